@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+
+# The version comes from pyproject.toml when scikit-build-core drives the build.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(ATSTAR_VERSION ${SKBUILD_PROJECT_VERSION})
+else()
+  set(ATSTAR_VERSION 0.1.0)
+endif()
+
+project(atstar VERSION ${ATSTAR_VERSION} LANGUAGES CXX)
+
+if(DEFINED SKBUILD)
+  set(_atstar_is_wheel ON)
+else()
+  set(_atstar_is_wheel OFF)
+endif()
+
+option(ATSTAR_BUILD_PYTHON "Build the pybind11 extension atstar._core" ${_atstar_is_wheel})
+if(_atstar_is_wheel)
+  option(ATSTAR_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
+else()
+  option(ATSTAR_BUILD_TESTS "Build the C++ unit tests (ctest)" ON)
+endif()
+option(ATSTAR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(AtstarFindEigen)
+
+add_subdirectory(cpp)
+
+if(ATSTAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+
+if(ATSTAR_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()

@@ -1,0 +1,9 @@
+# The extension module atstar._core, linked statically to the core.
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+pybind11_add_module(_core MODULE module.cpp bind_astar.cpp)
+target_link_libraries(_core PRIVATE atstar::core)
+target_compile_definitions(_core PRIVATE ATSTAR_VERSION_INFO="${PROJECT_VERSION}")
+install(TARGETS _core DESTINATION atstar)

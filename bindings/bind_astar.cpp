@@ -1,0 +1,137 @@
+// Bindings of atstar/astar.hpp. Arguments are checked and mapped (no copy)
+// while the GIL is held; the search runs with the GIL released. That is safe
+// because the arrays are kept alive by the call's arguments and the core
+// touches no Python object.
+
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "arrays.hpp"
+#include "atstar/astar.hpp"
+
+namespace atstar_bind {
+
+namespace {
+
+// Raises if an object is entered from two threads at once instead of racing.
+class BusyGuard {
+ public:
+  BusyGuard(std::atomic<bool>& flag, const char* what) : flag_(flag) {
+    if (flag_.exchange(true)) {
+      throw std::runtime_error(std::string(what) +
+                               " is in use by another thread; create one object per thread");
+    }
+  }
+  ~BusyGuard() { flag_.store(false); }
+  BusyGuard(const BusyGuard&) = delete;
+  BusyGuard& operator=(const BusyGuard&) = delete;
+
+ private:
+  std::atomic<bool>& flag_;
+};
+
+py::tuple run(atstar::AStar& workspace, const py::array& free, atstar::Cell start, atstar::Cell goal,
+              const atstar::AStarOptions& options, const py::object& cost) {
+  const FreeMap grid = free_view(free);
+  atstar::SearchStats stats;
+  if (cost.is_none()) {
+    py::gil_scoped_release release;
+    stats = workspace.search(grid, start, goal, options);
+  } else {
+    const CostMap costs = cost_view(cost.cast<py::array>());
+    py::gil_scoped_release release;
+    stats = workspace.search(grid, costs, start, goal, options);
+  }
+  py::object path = py::none();
+  if (stats.status == atstar::SearchStatus::kFound) path = cells_array(workspace.path().data(), workspace.path().size());
+  return py::make_tuple(path, stats.cost, stats.expansions);
+}
+
+class PyAStar {
+ public:
+  explicit PyAStar(const atstar::AStarOptions& options) : options_(options) {}
+  py::tuple search(const py::array& free, atstar::Cell start, atstar::Cell goal, const py::object& cost) {
+    BusyGuard guard(busy_, "this AStar object");
+    return run(workspace_, free, start, goal, options_, cost);
+  }
+  const atstar::AStar& workspace() const { return workspace_; }
+  const atstar::AStarOptions& options() const { return options_; }
+
+ private:
+  atstar::AStar workspace_;
+  atstar::AStarOptions options_;
+  std::atomic<bool> busy_{false};
+};
+
+atstar::Cell cell(std::int64_t row, std::int64_t col, const char* name) {
+  // Python ints are unbounded: refuse what does not fit before narrowing.
+  if (row < INT32_MIN || row > INT32_MAX || col < INT32_MIN || col > INT32_MAX) {
+    throw py::index_error(std::string(name) + " (" + std::to_string(row) + ", " + std::to_string(col) +
+                          ") is outside the grid");
+  }
+  return atstar::Cell{static_cast<std::int32_t>(row), static_cast<std::int32_t>(col)};
+}
+
+}  // namespace
+
+void init_astar(py::module_& m) {
+  m.def(
+      "astar",
+      [](const py::array& free, std::int64_t sr, std::int64_t sc, std::int64_t gr, std::int64_t gc, bool diagonal,
+         bool corner_cutting, const py::object& cost) {
+        // One workspace per thread: repeated calls allocate nothing.
+        thread_local atstar::AStar workspace;
+        atstar::AStarOptions options;
+        options.diagonal = diagonal;
+        options.corner_cutting = corner_cutting;
+        return run(workspace, free, cell(sr, sc, "start"), cell(gr, gc, "goal"), options, cost);
+      },
+      py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
+      py::arg("diagonal"), py::arg("corner_cutting"), py::arg("cost"),
+      "A* on a bool/uint8 grid; returns (path (k, 2) int32 or None, cost, expansions).");
+
+  py::class_<PyAStar>(m, "AStar")
+      .def(py::init([](bool diagonal, bool corner_cutting, bool jump_points) {
+             atstar::AStarOptions options;
+             options.diagonal = diagonal;
+             options.corner_cutting = corner_cutting;
+             options.jump_points = jump_points;
+             return new PyAStar(options);
+           }),
+           py::arg("diagonal"), py::arg("corner_cutting"), py::arg("jump_points"))
+      .def(
+          "search",
+          [](PyAStar& self, const py::array& free, std::int64_t sr, std::int64_t sc, std::int64_t gr, std::int64_t gc,
+             const py::object& cost) {
+            return self.search(free, cell(sr, sc, "start"), cell(gr, gc, "goal"), cost);
+          },
+          py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
+          py::arg("cost"))
+      .def_property_readonly("diagonal", [](const PyAStar& s) { return s.options().diagonal; })
+      .def_property_readonly("corner_cutting", [](const PyAStar& s) { return s.options().corner_cutting; })
+      .def_property_readonly("jump_points", [](const PyAStar& s) { return s.options().jump_points; })
+      .def_property_readonly("queries", [](const PyAStar& s) { return s.workspace().queries(); })
+      .def_property_readonly("total_expansions", [](const PyAStar& s) { return s.workspace().total_expansions(); })
+      .def_property_readonly("last_expansions", [](const PyAStar& s) { return s.workspace().last().expansions; })
+      .def_property_readonly("last_cost", [](const PyAStar& s) { return s.workspace().last().cost; })
+      .def_property_readonly("last_found", [](const PyAStar& s) {
+        return s.workspace().queries() > 0 && s.workspace().last().status == atstar::SearchStatus::kFound;
+      });
+
+  m.def(
+      "path_length",
+      [](const py::array& path) {
+        const py::dtype dt = path.dtype();
+        if (!(dt.kind() == 'i' && dt.itemsize() == 4) || path.ndim() != 2 || path.shape(1) != 2 ||
+            !(path.flags() & py::array::c_style)) {
+          throw py::type_error("path: expected a C-contiguous (k, 2) int32 array");
+        }
+        const auto* cells = static_cast<const atstar::Cell*>(path.data());
+        return atstar::path_length(cells, static_cast<std::size_t>(path.shape(0)));
+      },
+      py::arg("path"), "Octile length of a (k, 2) int32 cell path, in cells.");
+}
+
+}  // namespace atstar_bind

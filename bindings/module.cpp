@@ -1,0 +1,18 @@
+// atstar._core: the compiled core. Private: the public API is the Python
+// package atstar, which converts and checks arguments before calling here.
+
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace atstar_bind {
+void init_astar(py::module_& m);
+}  // namespace atstar_bind
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "atstar compiled core (private; use the atstar package)";
+#ifdef ATSTAR_VERSION_INFO
+  m.attr("__version__") = ATSTAR_VERSION_INFO;
+#endif
+  atstar_bind::init_astar(m);
+}

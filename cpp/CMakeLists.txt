@@ -1,0 +1,18 @@
+# The atstar C++ core: a static, position-independent library that builds and
+# tests without Python or pybind11.
+add_library(atstar_core STATIC
+  src/types.cpp
+  src/astar.cpp
+)
+add_library(atstar::core ALIAS atstar_core)
+target_include_directories(atstar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(atstar_core PUBLIC Eigen3::Eigen)
+target_compile_features(atstar_core PUBLIC cxx_std_17)
+set_target_properties(atstar_core PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_EXTENSIONS OFF)
+
+if(MSVC)
+  target_compile_options(atstar_core PRIVATE /W4 $<$<BOOL:${ATSTAR_WARNINGS_AS_ERRORS}>:/WX>)
+else()
+  target_compile_options(atstar_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                         $<$<BOOL:${ATSTAR_WARNINGS_AS_ERRORS}>:-Werror>)
+endif()

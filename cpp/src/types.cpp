@@ -1,0 +1,22 @@
+#include "atstar/types.hpp"
+
+#include <stdexcept>
+
+namespace atstar {
+
+std::string to_string(const Cell& cell) {
+  return "(" + std::to_string(cell.row) + ", " + std::to_string(cell.col) + ")";
+}
+
+void check_grid_shape(Eigen::Index rows, Eigen::Index cols, const char* name) {
+  if (rows <= 0 || cols <= 0) {
+    throw std::invalid_argument(std::string(name) + ": grid is empty (shape " + std::to_string(rows) + "x" +
+                                std::to_string(cols) + "); it needs at least one row and one column");
+  }
+  if (static_cast<std::int64_t>(rows) * static_cast<std::int64_t>(cols) > kMaxGridCells) {
+    throw std::invalid_argument(std::string(name) + ": grid of shape " + std::to_string(rows) + "x" +
+                                std::to_string(cols) + " has more than 2^31 - 1 cells, the most atstar indexes");
+  }
+}
+
+}  // namespace atstar

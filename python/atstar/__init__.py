@@ -1,0 +1,24 @@
+"""atstar: heading-stable path re-planning for person-following robots.
+
+AT* (A* + walkable-area thinning under a heading constraint) as a C++ core
+with a Python API. Conventions: cells are ``(row, col)``; world points
+``(x, y)`` in metres; headings in radians in ``(-pi, pi]``.
+"""
+
+from __future__ import annotations
+
+try:
+    from . import _core
+except ImportError as exc:  # pragma: no cover - depends on the installation
+    raise ImportError(
+        "atstar's compiled core (atstar._core) could not be imported. Install the package with "
+        "'python -m pip install .' from the source tree (it builds the C++ extension); do not run "
+        "from the python/ folder of a checkout. Original error: " + str(exc)
+    ) from exc
+
+from . import maps
+from ._astar import AStar, astar, path_length
+
+__version__: str = _core.__version__
+
+__all__ = ["AStar", "__version__", "astar", "maps", "path_length"]

@@ -1,0 +1,158 @@
+"""Grid A* (ALGORITHM.md section 3): the function form and the reusable class."""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._convert import as_cell, as_cost, as_flag, as_free_grid, as_path
+
+__all__ = ["AStar", "astar", "path_length"]
+
+Path = npt.NDArray[np.int32]
+
+
+def astar(
+    free: Any,
+    start: Any,
+    goal: Any,
+    *,
+    diagonal: bool = True,
+    corner_cutting: bool = False,
+    cost: Any = None,
+) -> Optional[Path]:
+    """Shortest grid path from ``start`` to ``goal``.
+
+    Parameters
+    ----------
+    free : array_like, shape (rows, cols)
+        Walkable flags: nonzero / True is walkable. C-contiguous bool and uint8
+        arrays are used in place (no copy).
+    start, goal : (row, col)
+        Integer cell indices.
+    diagonal : bool
+        8-connected (default; straight moves cost 1, diagonals sqrt(2)) or
+        4-connected.
+    corner_cutting : bool
+        When False (default) a diagonal move needs both side cells walkable.
+    cost : array_like, shape (rows, cols), optional
+        Per-cell cost multipliers, finite and >= 1: a move costs its step
+        length times the multiplier of the cell it enters.
+
+    Returns
+    -------
+    ndarray of shape (k, 2), int32, or None
+        The optimal path's cells ``(row, col)`` from start to goal inclusive,
+        or None when the goal is unreachable. ``start == goal`` gives one cell.
+
+    Raises
+    ------
+    ValueError
+        ``free`` is not a non-empty 2-D grid, start or goal is an obstacle, or
+        ``cost`` has the wrong shape or a NaN, infinite or < 1 value.
+    IndexError
+        start or goal lies outside the grid.
+    TypeError
+        an argument has an unsupported type or dtype.
+    """
+    grid = as_free_grid(free)
+    sr, sc = as_cell(start, "start")
+    gr, gc = as_cell(goal, "goal")
+    costs = None if cost is None else as_cost(cost, grid.shape)
+    path: Optional[Path] = _core.astar(
+        grid, sr, sc, gr, gc, as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), costs
+    )[0]
+    return path
+
+
+class AStar:
+    """A* with a workspace kept between queries.
+
+    Repeated queries on grids of one size allocate nothing in C++ and clear
+    nothing (nodes carry generation stamps), which is what a rolling window
+    re-planned at 10 Hz wants. Statistics of the last query and totals are
+    kept.
+
+    One object must not be used from two threads at once (doing so raises
+    ``RuntimeError``); create one per thread. The GIL is released while the
+    search runs, so different objects search in parallel.
+
+    Parameters
+    ----------
+    diagonal, corner_cutting
+        As for :func:`astar`.
+    jump_points : bool
+        Use Jump Point Search where it applies (8-connected, no corner
+        cutting, no cost grid). The cost is the same; False gives plain A*
+        (useful to compare expansion counts).
+    """
+
+    __slots__ = ("_impl",)
+
+    def __init__(self, *, diagonal: bool = True, corner_cutting: bool = False, jump_points: bool = True) -> None:
+        self._impl = _core.AStar(
+            as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), as_flag(jump_points, "jump_points")
+        )
+
+    def search(self, free: Any, start: Any, goal: Any, *, cost: Any = None) -> Optional[Path]:
+        """Shortest path from ``start`` to ``goal``; see :func:`astar`."""
+        grid = as_free_grid(free)
+        sr, sc = as_cell(start, "start")
+        gr, gc = as_cell(goal, "goal")
+        costs = None if cost is None else as_cost(cost, grid.shape)
+        path: Optional[Path] = self._impl.search(grid, sr, sc, gr, gc, costs)[0]
+        return path
+
+    __call__ = search
+
+    @property
+    def diagonal(self) -> bool:
+        """True when 8-connected."""
+        return bool(self._impl.diagonal)
+
+    @property
+    def corner_cutting(self) -> bool:
+        """True when diagonal moves may cut corners."""
+        return bool(self._impl.corner_cutting)
+
+    @property
+    def jump_points(self) -> bool:
+        """True when Jump Point Search is used where it applies."""
+        return bool(self._impl.jump_points)
+
+    @property
+    def queries(self) -> int:
+        """Number of searches run."""
+        return int(self._impl.queries)
+
+    @property
+    def expansions(self) -> int:
+        """Nodes expanded by the last search (jump points under JPS); 0 before any."""
+        return int(self._impl.last_expansions)
+
+    @property
+    def total_expansions(self) -> int:
+        """Expansions summed over all searches."""
+        return int(self._impl.total_expansions)
+
+    @property
+    def cost(self) -> Optional[float]:
+        """Cost of the last path found, in cells; None if the last search found none."""
+        return float(self._impl.last_cost) if self._impl.last_found else None
+
+    def __repr__(self) -> str:
+        return (
+            f"AStar(diagonal={self.diagonal}, corner_cutting={self.corner_cutting}, "
+            f"jump_points={self.jump_points}; queries={self.queries})"
+        )
+
+
+def path_length(path: Any) -> float:
+    """Octile length of a cell path, in cells (straight step 1, diagonal sqrt(2)).
+
+    Raises ``ValueError`` when two consecutive cells are not 8-adjacent.
+    """
+    return float(_core.path_length(as_path(path)))

@@ -1,0 +1,102 @@
+"""Map I/O.
+
+MovingAI benchmark maps and scenarios (https://movingai.com/benchmarks/formats.html):
+``.map`` files hold a header (``type``, ``height``, ``width``, ``map``) and
+then ``height`` rows of ``width`` characters, where ``.``, ``G`` and ``S``
+are walkable and everything else (``@``, ``O``, ``T``, ``W``) is blocked.
+``.scen`` files list queries as ``bucket map width height start_x start_y
+goal_x goal_y optimal_length`` with ``x`` the column and ``y`` the row.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import NamedTuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["Scenario", "load_movingai", "load_scenarios"]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+_WALKABLE = np.zeros(256, dtype=bool)
+for _ch in b".GS":
+    _WALKABLE[_ch] = True
+
+
+class Scenario(NamedTuple):
+    """One MovingAI scenario row; cells are ``(row, col)``."""
+
+    bucket: int
+    map_name: str
+    width: int
+    height: int
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    optimal: float
+
+
+def _read_lines(path: PathLike) -> list[str]:
+    with open(path, "rb") as fh:
+        data = fh.read()
+    try:
+        text = data.decode("ascii")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{os.fspath(path)}: not a MovingAI text file (byte {exc.start} is not ASCII)") from None
+    return text.splitlines()  # handles LF and CRLF
+
+
+def load_movingai(path: PathLike) -> npt.NDArray[np.bool_]:
+    """Read a MovingAI ``.map`` file as a bool grid of shape (height, width), True = walkable."""
+    where = os.fspath(path)
+    lines = _read_lines(path)
+    header: dict[str, str] = {}
+    i = 0
+    while i < len(lines):
+        line = lines[i].strip()
+        i += 1
+        if not line:
+            continue
+        if line.lower() == "map":
+            break
+        key, _, value = line.partition(" ")
+        header[key.lower()] = value.strip()
+    else:
+        raise ValueError(f"{where}: no 'map' line; not a MovingAI .map file")
+    try:
+        height = int(header["height"])
+        width = int(header["width"])
+    except KeyError as exc:
+        raise ValueError(f"{where}: header lacks '{exc.args[0]}'") from None
+    except ValueError:
+        raise ValueError(f"{where}: height/width in the header are not integers: {header}") from None
+    if height <= 0 or width <= 0:
+        raise ValueError(f"{where}: header gives an empty map ({height} x {width})")
+    rows = lines[i : i + height]
+    if len(rows) < height:
+        raise ValueError(f"{where}: header says height {height} but only {len(rows)} map rows follow")
+    for r, row in enumerate(rows):
+        if len(row) != width:
+            raise ValueError(f"{where}: map row {r} has {len(row)} characters, the header says width {width}")
+    raw = np.frombuffer("".join(rows).encode("ascii"), dtype=np.uint8).reshape(height, width)
+    return _WALKABLE[raw]
+
+
+def load_scenarios(path: PathLike) -> list[Scenario]:
+    """Read a MovingAI ``.scen`` file (version 1). Coordinates become ``(row, col)`` cells."""
+    where = os.fspath(path)
+    out: list[Scenario] = []
+    for n, line in enumerate(_read_lines(path), start=1):
+        if not line.strip() or line.lower().startswith("version"):
+            continue
+        parts = line.split("\t") if "\t" in line else line.split()
+        if len(parts) != 9:
+            raise ValueError(f"{where}:{n}: expected 9 fields, got {len(parts)}: {line!r}")
+        try:
+            bucket, width, height, sx, sy, gx, gy = (int(parts[k]) for k in (0, 2, 3, 4, 5, 6, 7))
+            optimal = float(parts[8])
+        except ValueError:
+            raise ValueError(f"{where}:{n}: non-numeric field in {line!r}") from None
+        out.append(Scenario(bucket, parts[1], width, height, (sy, sx), (gy, gx), optimal))
+    return out

@@ -1,0 +1,326 @@
+// Unit tests of the A* core: exact paths, costs and expansion counts on small
+// hand-made grids, thrown errors, a seeded cross-check of every search mode
+// against an independent Dijkstra, and a check that a reused workspace does
+// not allocate.
+
+#include "atstar/astar.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <ostream>
+#include <queue>
+#include <random>
+#include <stdexcept>
+#include <utility>
+
+#include "check.hpp"
+#include "grid_helpers.hpp"
+
+// Count heap allocations, to prove that a reused workspace allocates nothing.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using atstar::AStar;
+using atstar::AStarOptions;
+using atstar::Cell;
+using atstar::GridF64;
+using atstar::GridU8;
+using atstar::SearchStatus;
+
+namespace atstar {
+// Found by argument-dependent lookup from the CHECK_EQ messages.
+std::ostream& operator<<(std::ostream& os, const std::vector<Cell>& path) {
+  for (const Cell& c : path) os << "(" << c.row << "," << c.col << ")";
+  return os;
+}
+}  // namespace atstar
+
+namespace {
+
+const double kSqrt2 = std::sqrt(2.0);
+
+AStarOptions four() {
+  AStarOptions o;
+  o.diagonal = false;
+  return o;
+}
+AStarOptions plain() {
+  AStarOptions o;
+  o.jump_points = false;
+  return o;
+}
+AStarOptions cutting() {
+  AStarOptions o;
+  o.corner_cutting = true;
+  return o;
+}
+
+// Independent reference: Dijkstra with doubles over the same neighbour rules.
+double dijkstra(const GridU8& g, const GridF64* cost, Cell s, Cell t, bool diagonal, bool corner_cutting) {
+  const int rows = static_cast<int>(g.rows()), cols = static_cast<int>(g.cols());
+  std::vector<double> dist(static_cast<std::size_t>(rows * cols), INFINITY);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+  auto ok = [&](int r, int c) { return r >= 0 && c >= 0 && r < rows && c < cols && g(r, c) != 0; };
+  dist[static_cast<std::size_t>(s.row * cols + s.col)] = 0;
+  pq.push({0.0, s.row * cols + s.col});
+  while (!pq.empty()) {
+    auto [d, n] = pq.top();
+    pq.pop();
+    if (d > dist[static_cast<std::size_t>(n)]) continue;
+    const int r = n / cols, c = n % cols;
+    if (r == t.row && c == t.col) return d;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        if ((dr == 0 && dc == 0) || (!diagonal && dr != 0 && dc != 0)) continue;
+        const int nr = r + dr, nc = c + dc;
+        if (!ok(nr, nc)) continue;
+        const bool diag = dr != 0 && dc != 0;
+        if (diag && !corner_cutting && (!ok(r + dr, c) || !ok(r, c + dc))) continue;
+        const double step = (diag ? kSqrt2 : 1.0) * (cost ? (*cost)(nr, nc) : 1.0);
+        const std::size_t m = static_cast<std::size_t>(nr * cols + nc);
+        if (d + step < dist[m]) {
+          dist[m] = d + step;
+          pq.push({d + step, nr * cols + nc});
+        }
+      }
+  }
+  return INFINITY;
+}
+
+// A path is valid when it runs start..goal through walkable cells by legal moves.
+bool valid_path(const GridU8& g, const std::vector<Cell>& p, Cell s, Cell t, bool diagonal, bool corner_cutting) {
+  if (p.empty() || p.front() != s || p.back() != t) return false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!atstar::in_bounds(p[i], g.rows(), g.cols()) || g(p[i].row, p[i].col) == 0) return false;
+    if (i == 0) continue;
+    const int dr = p[i].row - p[i - 1].row, dc = p[i].col - p[i - 1].col;
+    if (std::abs(dr) > 1 || std::abs(dc) > 1 || (dr == 0 && dc == 0)) return false;
+    if (dr != 0 && dc != 0) {
+      if (!diagonal) return false;
+      if (!corner_cutting && (g(p[i - 1].row + dr, p[i - 1].col) == 0 || g(p[i - 1].row, p[i - 1].col + dc) == 0))
+        return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(open_diagonal_is_one_jump) {
+  const GridU8 g = test::grid_from({".....", ".....", ".....", ".....", "....."});
+  AStar a;
+  auto st = a.search(g, {0, 0}, {4, 4});
+  CHECK(st.status == SearchStatus::kFound);
+  CHECK_NEAR(st.cost, 4 * kSqrt2, 1e-12);
+  CHECK_EQ(a.path(), (std::vector<Cell>{{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 4}}));
+  CHECK_EQ(st.expansions, 2);  // JPS: the start, then the goal found by one diagonal jump
+  st = a.search(g, {0, 0}, {4, 4}, plain());
+  CHECK_NEAR(st.cost, 4 * kSqrt2, 1e-12);
+  CHECK_EQ(st.expansions, 5);  // plain A*: one expansion per diagonal cell, thanks to the larger-g tie-break
+}
+
+TEST(corridor_expansions) {
+  const GridU8 g = test::grid_from({"....."});
+  AStar a;
+  auto st = a.search(g, {0, 0}, {0, 4});
+  CHECK_NEAR(st.cost, 4.0, 0);
+  CHECK_EQ(st.expansions, 2);
+  CHECK_EQ(a.path().size(), 5u);
+  st = a.search(g, {0, 0}, {0, 4}, plain());
+  CHECK_EQ(st.expansions, 5);
+  st = a.search(g, {0, 4}, {0, 0}, four());
+  CHECK_EQ(st.expansions, 5);
+  CHECK_EQ(a.path(), (std::vector<Cell>{{0, 4}, {0, 3}, {0, 2}, {0, 1}, {0, 0}}));
+}
+
+TEST(four_connected_tie_break_is_deterministic) {
+  const GridU8 g = test::grid_from({"...", "...", "..."});
+  AStar a;
+  const auto st = a.search(g, {0, 0}, {2, 2}, four());
+  CHECK_NEAR(st.cost, 4.0, 0);
+  // Equal f: the larger g first, then the smaller cell index.
+  CHECK_EQ(a.path(), (std::vector<Cell>{{0, 0}, {0, 1}, {0, 2}, {1, 2}, {2, 2}}));
+  CHECK_EQ(st.expansions, 5);
+}
+
+TEST(corner_cutting_rule) {
+  const GridU8 pinch = test::grid_from({".#", "#."});
+  AStar a;
+  CHECK(a.search(pinch, {0, 0}, {1, 1}).status == SearchStatus::kUnreachable);
+  CHECK(a.path().empty());
+  CHECK(a.search(pinch, {0, 0}, {1, 1}, plain()).status == SearchStatus::kUnreachable);
+  auto st = a.search(pinch, {0, 0}, {1, 1}, cutting());
+  CHECK(st.status == SearchStatus::kFound);
+  CHECK_NEAR(st.cost, kSqrt2, 1e-12);
+
+  const GridU8 side = test::grid_from({"..", "#."});
+  st = a.search(side, {0, 0}, {1, 1});
+  CHECK_NEAR(st.cost, 2.0, 1e-12);
+  CHECK_EQ(a.path(), (std::vector<Cell>{{0, 0}, {0, 1}, {1, 1}}));
+  st = a.search(side, {0, 0}, {1, 1}, cutting());
+  CHECK_NEAR(st.cost, kSqrt2, 1e-12);
+}
+
+TEST(detour_around_wall) {
+  const GridU8 g = test::grid_from({
+      ".......",
+      "...#...",
+      "...#...",
+      "...#...",
+      ".......",
+  });
+  AStar a;
+  for (const AStarOptions& o : {AStarOptions{}, plain()}) {
+    const auto st = a.search(g, {2, 0}, {2, 6}, o);
+    CHECK(st.status == SearchStatus::kFound);
+    // Over the wall's end: two diagonals up to (0,2), two straight moves along
+    // row 0 (no corner cutting past (1,3)), two diagonals down to the goal.
+    CHECK_NEAR(st.cost, 4 * kSqrt2 + 2, 1e-12);
+    CHECK(valid_path(g, a.path(), {2, 0}, {2, 6}, true, false));
+    CHECK_NEAR(atstar::path_length(a.path()), st.cost, 1e-12);
+  }
+}
+
+TEST(unreachable_goal) {
+  const GridU8 g = test::grid_from({"..#..", "..#..", "..#.."});
+  AStar a;
+  for (const AStarOptions& o : {plain(), four(), cutting()}) {
+    const auto st = a.search(g, {0, 0}, {2, 4}, o);
+    CHECK(st.status == SearchStatus::kUnreachable);
+    CHECK_EQ(st.cost, 0.0);
+    CHECK_EQ(st.expansions, 6);  // every cell reachable from the start
+  }
+  // JPS: no jump from the start meets a forced neighbour, so only the start is expanded.
+  const auto jps = a.search(g, {0, 0}, {2, 4});
+  CHECK(jps.status == SearchStatus::kUnreachable);
+  CHECK_EQ(jps.expansions, 1);
+}
+
+TEST(start_equals_goal) {
+  const GridU8 g = test::grid_from({"...", "..."});
+  AStar a;
+  const auto st = a.search(g, {1, 2}, {1, 2});
+  CHECK(st.status == SearchStatus::kFound);
+  CHECK_EQ(st.cost, 0.0);
+  CHECK_EQ(a.path(), (std::vector<Cell>{{1, 2}}));
+}
+
+TEST(cost_multipliers) {
+  const GridU8 g = test::grid_from({"...", "...", "..."});
+  GridF64 cost = GridF64::Ones(3, 3);
+  cost(1, 1) = 10.0;
+  cost(2, 1) = 2.0;
+  AStar a;
+  const auto st = a.search(g, cost, {1, 0}, {1, 2});
+  CHECK_NEAR(st.cost, 2 * kSqrt2, 1e-12);
+  CHECK_EQ(a.path(), (std::vector<Cell>{{1, 0}, {0, 1}, {1, 2}}));
+  // 4-connected: (1,0) -> (0,0) -> (0,1) -> (0,2) -> (1,2) costs 4, through the centre 11.
+  const auto st4 = a.search(g, cost, {1, 0}, {1, 2}, four());
+  CHECK_NEAR(st4.cost, 4.0, 1e-12);
+  // The multiplier of the cell entered counts, not the one left.
+  GridF64 exit_cost = GridF64::Ones(3, 3);
+  exit_cost(1, 0) = 50.0;
+  CHECK_NEAR(a.search(g, exit_cost, {1, 0}, {1, 2}).cost, 2.0, 1e-12);
+}
+
+TEST(errors_name_the_argument) {
+  const GridU8 g = test::grid_from({"..#", "..."});
+  AStar a;
+  CHECK_THROWS(a.search(g, {-1, 0}, {0, 0}), std::out_of_range, "start (-1, 0) is outside the grid of shape 2x3");
+  CHECK_THROWS(a.search(g, {0, 0}, {2, 0}), std::out_of_range, "goal (2, 0)");
+  CHECK_THROWS(a.search(g, {0, 0}, {0, 3}), std::out_of_range, "goal (0, 3)");
+  CHECK_THROWS(a.search(g, {0, 2}, {0, 0}), std::invalid_argument, "start (0, 2) is an obstacle cell");
+  CHECK_THROWS(a.search(g, {0, 0}, {0, 2}), std::invalid_argument, "goal (0, 2) is an obstacle cell");
+  const GridU8 empty(0, 4);
+  CHECK_THROWS(a.search(empty, {0, 0}, {0, 0}), std::invalid_argument, "free: grid is empty (shape 0x4)");
+  GridF64 cost = GridF64::Ones(2, 3);
+  CHECK_THROWS(a.search(g, GridF64::Ones(3, 2), {0, 0}, {1, 2}), std::invalid_argument, "cost: shape 3x2");
+  cost(1, 1) = 0.5;
+  CHECK_THROWS(a.search(g, cost, {0, 0}, {1, 2}), std::invalid_argument, "at cell (1, 1)");
+  cost(1, 1) = std::nan("");
+  CHECK_THROWS(a.search(g, cost, {0, 0}, {1, 2}), std::invalid_argument, "not a finite multiplier");
+  cost(1, 1) = INFINITY;
+  CHECK_THROWS(a.search(g, cost, {0, 0}, {1, 2}), std::invalid_argument, "not a finite multiplier");
+  const std::vector<Cell> jump{{0, 0}, {0, 2}};
+  CHECK_THROWS(atstar::path_length(jump), std::invalid_argument, "not 8-adjacent");
+}
+
+TEST(path_length_octile) {
+  CHECK_EQ(atstar::path_length(std::vector<Cell>{}), 0.0);
+  CHECK_EQ(atstar::path_length(std::vector<Cell>{{3, 3}}), 0.0);
+  CHECK_NEAR(atstar::path_length(std::vector<Cell>{{0, 0}, {1, 1}, {1, 2}, {0, 3}}), 1 + 2 * kSqrt2, 1e-12);
+}
+
+// Every mode against the reference on seeded random grids; JPS and plain A*
+// must agree, and every path must be valid and cost what is reported.
+TEST(random_grids_match_dijkstra) {
+  std::mt19937 rng(20261213);
+  AStar a;
+  int compared = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int rows = 1 + static_cast<int>(rng() % 40), cols = 1 + static_cast<int>(rng() % 40);
+    const double density = 0.45 * static_cast<double>(rng() % 100) / 100.0;
+    GridU8 g = test::random_grid(rng, rows, cols, density);
+    GridF64 cost(rows, cols);
+    std::uniform_real_distribution<double> mult(1.0, 4.0);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) cost(r, c) = mult(rng);
+    Cell s{static_cast<int>(rng() % rows), static_cast<int>(rng() % cols)};
+    Cell t{static_cast<int>(rng() % rows), static_cast<int>(rng() % cols)};
+    g(s.row, s.col) = 1;
+    g(t.row, t.col) = 1;
+    struct Mode {
+      AStarOptions o;
+      bool weighted;
+    };
+    AStarOptions jps, pl = plain(), f4 = four(), cc = cutting();
+    for (const Mode& m : {Mode{jps, false}, Mode{pl, false}, Mode{f4, false}, Mode{cc, false}, Mode{jps, true},
+                          Mode{f4, true}, Mode{cc, true}}) {
+      const double ref = dijkstra(g, m.weighted ? &cost : nullptr, s, t, m.o.diagonal, m.o.corner_cutting);
+      const auto st = m.weighted ? a.search(g, cost, s, t, m.o) : a.search(g, s, t, m.o);
+      if (std::isinf(ref)) {
+        CHECK(st.status == SearchStatus::kUnreachable);
+        continue;
+      }
+      ++compared;
+      CHECK(st.status == SearchStatus::kFound);
+      CHECK_NEAR(st.cost, ref, 1e-9 * (1 + ref));
+      CHECK(valid_path(g, a.path(), s, t, m.o.diagonal, m.o.corner_cutting));
+      if (!m.weighted) CHECK_NEAR(atstar::path_length(a.path()), st.cost, 1e-9 * (1 + ref));
+    }
+  }
+  CHECK(compared > 1500);
+}
+
+TEST(reused_workspace_allocates_nothing) {
+  std::mt19937 rng(7);
+  const GridU8 g = test::random_grid(rng, 60, 80, 0.2);
+  GridU8 h = g;
+  h(0, 0) = h(59, 79) = h(30, 40) = 1;
+  AStar a;
+  AStar fresh;
+  const auto first = a.search(h, {0, 0}, {59, 79});
+  (void)a.search(h, {0, 0}, {59, 79}, plain());  // let the buffers reach their largest size
+  (void)a.search(h, {0, 0}, {59, 79}, four());
+  const long before = g_allocations.load();
+  const auto again = a.search(h, {0, 0}, {59, 79});
+  (void)a.search(h, {30, 40}, {59, 79}, plain());
+  (void)a.search(h, {0, 0}, {30, 40}, four());
+  CHECK_EQ(g_allocations.load() - before, 0L);
+  CHECK_EQ(again.cost, first.cost);
+  CHECK_EQ(again.expansions, first.expansions);
+  const auto other = fresh.search(h, {0, 0}, {59, 79});
+  CHECK_EQ(other.expansions, first.expansions);
+  CHECK_EQ(a.queries(), 6);
+}
+
+ATSTAR_TEST_MAIN
