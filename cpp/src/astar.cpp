@@ -7,6 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace atstar {
 
 namespace {
@@ -65,6 +69,8 @@ inline int sign(std::int32_t v) { return (v > 0) - (v < 0); }
 // between equal entries resolve the same way on every run.
 constexpr int kDr[8] = {-1, 0, 1, 0, -1, 1, 1, -1};
 constexpr int kDc[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+// Index k of the direction (dr, dc), looked up at (dr + 1) * 3 + (dc + 1).
+constexpr int kDirIndex[9] = {7, 0, 4, 3, -1, 1, 6, 2, 5};
 
 void check_endpoint(const Cell& cell, const FreeRef& free, const char* name) {
   if (!in_bounds(cell, free.rows(), free.cols())) {
@@ -110,45 +116,143 @@ struct AStar::View {
   }
 };
 
-void AStar::prepare(Eigen::Index rows, Eigen::Index cols) {
-  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
-  if (nodes_.size() != n) {
+namespace {
+
+// Bit i set when byte i of p[0..n) is nonzero (n <= 64).
+inline std::uint64_t pack_bytes(const std::uint8_t* p, int n) {
+#if defined(__SSE2__)
+  if (n == 64) {
+    std::uint64_t bits = 0;
+    const __m128i zero = _mm_setzero_si128();
+    for (int j = 0; j < 4; ++j) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * j));
+      const unsigned zeros = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
+      bits |= static_cast<std::uint64_t>(~zeros & 0xffffu) << (16 * j);
+    }
+    return bits;
+  }
+#endif
+  std::uint64_t bits = 0;
+  for (int i = 0; i < n; ++i) bits |= static_cast<std::uint64_t>(p[i] != 0) << i;
+  return bits;
+}
+
+inline int lowest_bit(std::uint64_t v) { return __builtin_ctzll(v); }
+inline int highest_bit(std::uint64_t v) { return 63 - __builtin_clzll(v); }
+
+// Straight-line scan for JPS over 64-bit words of a line of cells (`line`)
+// and of the two lines beside it (line - 1 and line + 1); word(line, k) gives
+// cells 64k..64k+63 of a line. Returns the first position from
+// `start` in direction `step` (+1 / -1) that is blocked (-1 is returned), the
+// goal (`goal_pos`, or -1 for none) or has a forced neighbour: a side cell
+// walkable while the side cell one step back is blocked. Word(k) returns 0
+// outside the line, so a scan always ends.
+// `behind_a` / `behind_b` tell whether the side cells one step behind `start`
+// are walkable (read by the caller from the grid, cheaper than a word).
+template <class Words>
+std::int32_t scan_line(const Words& word, std::int32_t line, std::int32_t start, int step, std::int32_t goal_pos,
+                       bool behind_a, bool behind_b) {
+  auto self = [&](std::int32_t k) { return word(line, k); };
+  auto a = [&](std::int32_t k) { return word(line - 1, k); };
+  auto b = [&](std::int32_t k) { return word(line + 1, k); };
+  std::int32_t k = start >> 6;  // arithmetic shift: start -1 gives word -1
+  const std::int32_t goal_word = goal_pos >= 0 ? goal_pos >> 6 : INT32_MIN;
+  if (step > 0) {
+    std::uint64_t a_prev = static_cast<std::uint64_t>(behind_a) << 63, b_prev = static_cast<std::uint64_t>(behind_b) << 63;
+    std::uint64_t first_mask = ~std::uint64_t{0} << (start & 63);
+    for (;; ++k) {
+      const std::uint64_t s = self(k), wa = a(k), wb = b(k);
+      const std::uint64_t back_a = (wa << 1) | (a_prev >> 63);
+      const std::uint64_t back_b = (wb << 1) | (b_prev >> 63);
+      std::uint64_t events = ~s | (wa & ~back_a) | (wb & ~back_b);
+      if (k == goal_word) events |= std::uint64_t{1} << (goal_pos & 63);
+      events &= first_mask;
+      if (events) {
+        const int bit = lowest_bit(events);
+        return ((s >> bit) & 1) ? k * 64 + bit : -1;
+      }
+      first_mask = ~std::uint64_t{0};
+      a_prev = wa;
+      b_prev = wb;
+    }
+  }
+  if (k < 0) return -1;
+  std::uint64_t a_next = behind_a, b_next = behind_b;
+  const int top = start & 63;
+  std::uint64_t first_mask = top == 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << (top + 1)) - 1;
+  for (; k >= 0; --k) {
+    const std::uint64_t s = self(k), wa = a(k), wb = b(k);
+    const std::uint64_t back_a = (wa >> 1) | (a_next << 63);
+    const std::uint64_t back_b = (wb >> 1) | (b_next << 63);
+    std::uint64_t events = ~s | (wa & ~back_a) | (wb & ~back_b);
+    if (k == goal_word) events |= std::uint64_t{1} << (goal_pos & 63);
+    events &= first_mask;
+    if (events) {
+      const int bit = highest_bit(events);
+      return ((s >> bit) & 1) ? k * 64 + bit : -1;
+    }
+    first_mask = ~std::uint64_t{0};
+    a_next = wa;
+    b_next = wb;
+  }
+  return -1;  // ran off the grid's first cell: blocked
+}
+
+}  // namespace
+
+void AStar::prepare(const View& grid) {
+  const std::size_t n = static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
+  if (nodes_.size() != n || rows_ != grid.rows) {
     nodes_.assign(n, Node{0, -1, 0});
+    nodes4_.clear();  // reallocated by the next 4-connected search
+    rows_ = grid.rows;
+    cols_ = grid.cols;
+    words_per_row_ = (grid.cols + 63) / 64;
+    words_per_col_ = (grid.rows + 63) / 64;
+    row_words_.assign(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(words_per_row_), BitWord{0, 0});
+    col_words_.assign(static_cast<std::size_t>(grid.cols) * static_cast<std::size_t>(words_per_col_), BitWord{0, 0});
     gen_ = 0;
   }
-  cols_ = static_cast<std::int32_t>(cols);
   ++gen_;
-  if (gen_ >= 0x7fffffffu) {  // stamps would wrap: clear once every 2^31 queries
-    for (Node& node : nodes_) node.stamp = 0;
+  if (gen_ >= (1u << 28)) {  // stamps would wrap: clear once every 2^28 queries
+    for (Node& node : nodes_) node.tag = 0;
+    for (Node4& node : nodes4_) node.tag = 0;
+    for (BitWord& w : row_words_) w.stamp = 0;
+    for (BitWord& w : col_words_) w.stamp = 0;
     gen_ = 1;
   }
-  heap_.clear();
+  open_.clear();
+  bucket_now_.clear();
+  bucket_next_.clear();
   path_.clear();
 }
 
-// Min-heap order: smaller f first; on equal f the smaller h (larger g); then
-// the smaller node index. `worse(a, b)` is true when a comes after b.
-namespace {
-struct Worse {
-  template <class E>
-  bool operator()(const E& a, const E& b) const {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.h != b.h) return a.h > b.h;
-    return a.node > b.node;
-  }
-};
-}  // namespace
-
-void AStar::push(double f, double h, std::int32_t node) {
-  heap_.push_back(Entry{f, h, node});
-  std::push_heap(heap_.begin(), heap_.end(), Worse{});
+std::uint64_t AStar::build_row_word(const View& grid, std::int32_t r, std::int32_t k, BitWord& w) {
+  w.bits = pack_bytes(grid.data + r * grid.stride + 64 * k, std::min(64, cols_ - 64 * k));
+  w.stamp = gen_;
+  return w.bits;
 }
 
-AStar::Entry AStar::pop() {
-  std::pop_heap(heap_.begin(), heap_.end(), Worse{});
-  Entry e = heap_.back();
-  heap_.pop_back();
-  return e;
+std::uint64_t AStar::build_col_word(const View& grid, std::int32_t c, std::int32_t k, BitWord& w) {
+  const int n = std::min(64, rows_ - 64 * k);
+  const std::uint8_t* p = grid.data + static_cast<Eigen::Index>(64 * k) * grid.stride + c;
+  std::uint64_t bits = 0;
+  for (int j = 0; j < n; ++j) bits |= static_cast<std::uint64_t>(p[j * grid.stride] != 0) << j;
+  w.bits = bits;
+  w.stamp = gen_;
+  return bits;
+}
+
+void AStar::build_path4(std::int32_t goal) {
+  path_.clear();
+  std::int32_t n = goal;
+  for (;;) {
+    path_.push_back(Cell{n / cols_, n % cols_});
+    if (nodes4_[static_cast<std::size_t>(n)].g == 0) break;  // the start
+    const int move = static_cast<int>(nodes4_[static_cast<std::size_t>(n)].tag & 3u);
+    n -= kDr[move] * cols_ + kDc[move];
+  }
+  std::reverse(path_.begin(), path_.end());
 }
 
 void AStar::build_path(std::int32_t goal, bool jump_segments) {
@@ -185,13 +289,14 @@ SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOption
   check_grid_shape(free.rows(), free.cols(), "free");
   check_endpoint(start, free, "start");
   check_endpoint(goal, free, "goal");
-  prepare(free.rows(), free.cols());
   const View view{free.data(), free.outerStride(), static_cast<std::int32_t>(free.rows()),
                   static_cast<std::int32_t>(free.cols())};
+  prepare(view);
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
-  if (options.diagonal && !options.corner_cutting && options.jump_points) return finish(run_jps(view, s, t));
-  return finish(run_uniform(view, s, t, options.diagonal, options.corner_cutting));
+  if (!options.diagonal) return finish(run_four(view, s, t));
+  if (!options.corner_cutting && options.jump_points) return finish(run_jps(view, s, t));
+  return finish(run_uniform(view, s, t, options.corner_cutting));
 }
 
 SearchStats AStar::search(FreeRef free, CostRef cost, Cell start, Cell goal, const AStarOptions& options) {
@@ -199,34 +304,30 @@ SearchStats AStar::search(FreeRef free, CostRef cost, Cell start, Cell goal, con
   check_endpoint(start, free, "start");
   check_endpoint(goal, free, "goal");
   check_cost(free, cost);
-  prepare(free.rows(), free.cols());
   const View view{free.data(), free.outerStride(), static_cast<std::int32_t>(free.rows()),
                   static_cast<std::int32_t>(free.cols())};
+  prepare(view);
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
   return finish(run_weighted(view, cost, s, t, options.diagonal, options.corner_cutting));
 }
 
-SearchStats AStar::run_uniform(const View& grid, std::int32_t start, std::int32_t goal, bool diagonal,
-                               bool corner_cutting) {
-  const std::uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
+// 8-connected, uniform cost, plain A* (also the corner-cutting mode).
+SearchStats AStar::run_uniform(const View& grid, std::int32_t start, std::int32_t goal, bool corner_cutting) {
+  const std::uint32_t open = (2 * gen_) << 3, closed = (2 * gen_ + 1) << 3;
   const std::int32_t gr = goal / cols_, gc = goal % cols_;
-  const int directions = diagonal ? 8 : 4;
-  auto heuristic = [&](std::int32_t r, std::int32_t c) {
-    return diagonal ? octile_packed(r, c, gr, gc) : manhattan_packed(r, c, gr, gc);
-  };
 
   SearchStats stats;
   nodes_[static_cast<std::size_t>(start)] = Node{open, -1, 0};
   {
-    const double h = packed_value(heuristic(start / cols_, start % cols_));
-    push(h, h, start);
+    const double h = packed_value(octile_packed(start / cols_, start % cols_, gr, gc));
+    open_.push(detail::QueueEntry{detail::f_key(h), static_cast<float>(h), start});
   }
-  while (!heap_.empty()) {
-    const Entry e = pop();
+  while (!open_.empty()) {
+    const detail::QueueEntry e = open_.pop();
     Node& node = nodes_[static_cast<std::size_t>(e.node)];
-    if (node.stamp == closed) continue;  // a stale duplicate entry
-    node.stamp = closed;
+    if ((node.tag & ~7u) == closed) continue;  // a stale duplicate entry
+    node.tag = closed | (node.tag & 7u);
     ++stats.expansions;
     if (e.node == goal) {
       stats.status = SearchStatus::kFound;
@@ -236,19 +337,80 @@ SearchStats AStar::run_uniform(const View& grid, std::int32_t start, std::int32_
     }
     const std::int32_t r = e.node / cols_, c = e.node % cols_;
     const std::uint64_t g = node.g;
-    for (int k = 0; k < directions; ++k) {
+    for (int k = 0; k < 8; ++k) {
       const std::int32_t nr = r + kDr[k], nc = c + kDc[k];
       if (!grid.free(nr, nc)) continue;
       const bool diag = k >= 4;
       if (diag && !corner_cutting && (!grid.free(r + kDr[k], c) || !grid.free(r, c + kDc[k]))) continue;
       const std::int32_t m = nr * cols_ + nc;
       Node& next = nodes_[static_cast<std::size_t>(m)];
+      if ((next.tag & ~7u) == closed) continue;
       const std::uint64_t gm = g + (diag ? kDiagonal : kStraight);
-      if (next.stamp == closed) continue;
-      if (next.stamp == open && !packed_less(gm, next.g)) continue;
+      if ((next.tag & ~7u) == open && !packed_less(gm, next.g)) continue;
       next = Node{open, e.node, gm};
-      const std::uint64_t hm = heuristic(nr, nc);
-      push(packed_value(gm + hm), packed_value(hm), m);
+      const std::uint64_t hm = octile_packed(nr, nc, gr, gc);
+      open_.push(detail::QueueEntry{detail::f_key(packed_value(gm + hm)), static_cast<float>(packed_value(hm)), m});
+    }
+  }
+  return stats;
+}
+
+// 4-connected, uniform cost: f = g + Manhattan grows by exactly 0 or 2 per
+// move, so two buckets (f and f + 2) hold the whole open list. A bucket is
+// sorted when it becomes current (smallest h, i.e. largest g, last); a move
+// that keeps f has a smaller h than anything left in the bucket, so pushing
+// it on the back keeps the order.
+SearchStats AStar::run_four(const View& grid, std::int32_t start, std::int32_t goal) {
+  if (nodes4_.size() != nodes_.size()) nodes4_.assign(nodes_.size(), Node4{0, 0});
+  const std::uint32_t open = (2 * gen_) << 2, closed = (2 * gen_ + 1) << 2;
+  const std::int32_t gr = goal / cols_, gc = goal % cols_;
+  auto key = [](std::uint64_t h, std::int32_t node) { return (h << 32) | static_cast<std::uint32_t>(node); };
+
+  SearchStats stats;
+  nodes4_[static_cast<std::size_t>(start)] = Node4{open, 0};
+  const std::int64_t h0 = std::abs(start / cols_ - gr) + std::abs(start % cols_ - gc);
+  std::int64_t f = h0;
+  bucket_now_.push_back(key(static_cast<std::uint64_t>(h0), start));
+  for (;;) {
+    if (bucket_now_.empty()) {
+      if (bucket_next_.empty()) break;
+      std::swap(bucket_now_, bucket_next_);
+      std::sort(bucket_now_.begin(), bucket_now_.end(), std::greater<std::uint64_t>());
+      f += 2;
+    }
+    const std::uint64_t top = bucket_now_.back();
+    bucket_now_.pop_back();
+    const std::int32_t n = static_cast<std::int32_t>(top & 0xffffffffu);
+    Node4& node = nodes4_[static_cast<std::size_t>(n)];
+    if ((node.tag & ~3u) == closed) continue;
+    node.tag = closed | (node.tag & 3u);
+    ++stats.expansions;
+    if (n == goal) {
+      stats.status = SearchStatus::kFound;
+      stats.cost = static_cast<double>(node.g);
+      build_path4(goal);
+      return stats;
+    }
+    const std::int32_t r = n / cols_, c = n % cols_;
+    const std::uint32_t gm = node.g + 1;
+    // Neighbours in decreasing index order (S, E, W, N): pushed on the back of
+    // the current bucket, equal keys then pop in increasing index order, the
+    // same total order (f, h, index) as the other searches.
+    for (const int k : {2, 1, 3, 0}) {
+      const std::int32_t nr = r + kDr[k], nc = c + kDc[k];
+      if (!grid.free(nr, nc)) continue;
+      const std::int32_t m = nr * cols_ + nc;
+      Node4& next = nodes4_[static_cast<std::size_t>(m)];
+      const std::uint32_t stamp = next.tag & ~3u;
+      if (stamp == closed || (stamp == open && next.g <= gm)) continue;
+      next = Node4{open | static_cast<std::uint32_t>(k), gm};
+      const std::int64_t hm = std::abs(nr - gr) + std::abs(nc - gc);
+      const std::uint64_t entry = key(static_cast<std::uint64_t>(hm), m);
+      if (gm + hm == f) {
+        bucket_now_.push_back(entry);
+      } else {
+        bucket_next_.push_back(entry);
+      }
     }
   }
   return stats;
@@ -260,54 +422,56 @@ SearchStats AStar::run_uniform(const View& grid, std::int32_t start, std::int32_
 // the side cell behind it (beside the parent) is blocked, because that side
 // cell cannot then be reached diagonally from the parent.
 std::int32_t AStar::jump_straight(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc,
-                                  std::int32_t goal) const {
+                                  std::int32_t goal, Cell& at) {
+  const std::int32_t gr = goal / cols_, gc = goal % cols_;
   if (dc != 0) {
-    for (;; c += dc) {
-      if (!grid.free(r, c)) return -1;
-      const std::int32_t n = r * cols_ + c;
-      if (n == goal) return n;
-      if ((grid.free(r - 1, c) && !grid.free(r - 1, c - dc)) || (grid.free(r + 1, c) && !grid.free(r + 1, c - dc)))
-        return n;
-    }
+    if (static_cast<std::uint32_t>(r) >= static_cast<std::uint32_t>(rows_)) return -1;
+    auto words = [&](std::int32_t line, std::int32_t k) { return row_word(grid, line, k); };
+    const std::int32_t p =
+        scan_line(words, r, c, dc, gr == r ? gc : -1, grid.free(r - 1, c - dc), grid.free(r + 1, c - dc));
+    at = Cell{r, p};
+    return p < 0 ? -1 : r * cols_ + p;
   }
-  for (;; r += dr) {
-    if (!grid.free(r, c)) return -1;
-    const std::int32_t n = r * cols_ + c;
-    if (n == goal) return n;
-    if ((grid.free(r, c - 1) && !grid.free(r - dr, c - 1)) || (grid.free(r, c + 1) && !grid.free(r - dr, c + 1)))
-      return n;
-  }
+  if (static_cast<std::uint32_t>(c) >= static_cast<std::uint32_t>(cols_)) return -1;
+  auto words = [&](std::int32_t line, std::int32_t k) { return col_word(grid, line, k); };
+  const std::int32_t p =
+      scan_line(words, c, r, dr, gc == c ? gr : -1, grid.free(r - dr, c - 1), grid.free(r - dr, c + 1));
+  at = Cell{p, c};
+  return p < 0 ? -1 : p * cols_ + c;
 }
 
 // Diagonal jump to (r, c) = parent + (dr, dc). Each diagonal step needs both
 // side cells walkable. A cell is a jump point when a straight jump from it, in
 // either component direction, finds one.
 std::int32_t AStar::jump_diagonal(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc,
-                                  std::int32_t goal) const {
+                                  std::int32_t goal, Cell& at) {
+  Cell unused;
   for (;; r += dr, c += dc) {
     if (!grid.free(r, c) || !grid.free(r - dr, c) || !grid.free(r, c - dc)) return -1;
     const std::int32_t n = r * cols_ + c;
+    at = Cell{r, c};
     if (n == goal) return n;
-    if (jump_straight(grid, r, c + dc, 0, dc, goal) >= 0 || jump_straight(grid, r + dr, c, dr, 0, goal) >= 0) return n;
+    if (jump_straight(grid, r, c + dc, 0, dc, goal, unused) >= 0 || jump_straight(grid, r + dr, c, dr, 0, goal, unused) >= 0)
+      return n;
   }
 }
 
 SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t goal) {
-  const std::uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
+  const std::uint32_t open = (2 * gen_) << 3, closed = (2 * gen_ + 1) << 3;
   const std::int32_t gr = goal / cols_, gc = goal % cols_;
 
   SearchStats stats;
   nodes_[static_cast<std::size_t>(start)] = Node{open, -1, 0};
   {
     const double h = packed_value(octile_packed(start / cols_, start % cols_, gr, gc));
-    push(h, h, start);
+    open_.push(detail::QueueEntry{detail::f_key(h), static_cast<float>(h), start});
   }
   int dirs_r[8], dirs_c[8];
-  while (!heap_.empty()) {
-    const Entry e = pop();
+  while (!open_.empty()) {
+    const detail::QueueEntry e = open_.pop();
     Node& node = nodes_[static_cast<std::size_t>(e.node)];
-    if (node.stamp == closed) continue;
-    node.stamp = closed;
+    if ((node.tag & ~7u) == closed) continue;
+    node.tag = closed | (node.tag & 7u);
     ++stats.expansions;
     if (e.node == goal) {
       stats.status = SearchStatus::kFound;
@@ -317,53 +481,75 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
     }
     const std::int32_t r = e.node / cols_, c = e.node % cols_;
     const std::uint64_t g = node.g;
+    const int came = static_cast<int>(node.tag & 7u);  // index of the move direction from the parent
 
-    // Pruned successor directions (superset of the forced ones, which is safe).
+    // Pruned successors: the natural direction(s) and, after a straight move,
+    // the forced ones. Moving along +dc from the parent, a side cell s is
+    // forced when it is walkable while the cell behind it (beside the parent)
+    // is blocked: the parent cannot reach s, nor the diagonal past s, as
+    // cheaply without passing through this cell. Diagonal moves have no
+    // forced neighbours when corners may not be cut.
     int count = 0;
+    auto add = [&](int dr, int dc) {
+      dirs_r[count] = dr;
+      dirs_c[count++] = dc;
+    };
     if (node.parent < 0) {
-      for (int k = 0; k < 8; ++k) {
-        dirs_r[count] = kDr[k];
-        dirs_c[count++] = kDc[k];
-      }
+      for (int k = 0; k < 8; ++k) add(kDr[k], kDc[k]);
     } else {
-      const std::int32_t pr = node.parent / cols_, pc = node.parent % cols_;
-      const int dr = sign(r - pr), dc = sign(c - pc);
+      const int dr = kDr[came], dc = kDc[came];
       if (dr != 0 && dc != 0) {
-        dirs_r[0] = 0, dirs_c[0] = dc;
-        dirs_r[1] = dr, dirs_c[1] = 0;
-        dirs_r[2] = dr, dirs_c[2] = dc;
-        count = 3;
+        add(0, dc);
+        add(dr, 0);
+        add(dr, dc);
       } else if (dc != 0) {
-        dirs_r[0] = 0, dirs_c[0] = dc;
-        dirs_r[1] = -1, dirs_c[1] = 0;
-        dirs_r[2] = 1, dirs_c[2] = 0;
-        dirs_r[3] = -1, dirs_c[3] = dc;
-        dirs_r[4] = 1, dirs_c[4] = dc;
-        count = 5;
+        add(0, dc);
+        for (const int side : {-1, 1}) {
+          if (grid.free(r + side, c) && !grid.free(r + side, c - dc)) {
+            add(side, 0);
+            add(side, dc);
+          }
+        }
       } else {
-        dirs_r[0] = dr, dirs_c[0] = 0;
-        dirs_r[1] = 0, dirs_c[1] = -1;
-        dirs_r[2] = 0, dirs_c[2] = 1;
-        dirs_r[3] = dr, dirs_c[3] = -1;
-        dirs_r[4] = dr, dirs_c[4] = 1;
-        count = 5;
+        add(dr, 0);
+        for (const int side : {-1, 1}) {
+          if (grid.free(r, c + side) && !grid.free(r - dr, c + side)) {
+            add(0, side);
+            add(dr, side);
+          }
+        }
       }
     }
+    // Jump in every direction first, prefetching each jump point's record,
+    // then relax them: the scans hide the latency of the record loads.
+    std::int32_t found[8];
+    Cell found_at[8];
+    int found_dir[8];
+    int nfound = 0;
     for (int k = 0; k < count; ++k) {
       const int dr = dirs_r[k], dc = dirs_c[k];
       const bool diag = dr != 0 && dc != 0;
-      const std::int32_t j = diag ? jump_diagonal(grid, r + dr, c + dc, dr, dc, goal)
-                                  : jump_straight(grid, r + dr, c + dc, dr, dc, goal);
+      Cell at;
+      const std::int32_t j = diag ? jump_diagonal(grid, r + dr, c + dc, dr, dc, goal, at)
+                                  : jump_straight(grid, r + dr, c + dc, dr, dc, goal, at);
       if (j < 0) continue;
+      __builtin_prefetch(&nodes_[static_cast<std::size_t>(j)]);
+      found[nfound] = j;
+      found_at[nfound] = at;
+      found_dir[nfound++] = kDirIndex[(dr + 1) * 3 + (dc + 1)];
+    }
+    for (int k = 0; k < nfound; ++k) {
+      const std::int32_t j = found[k];
       Node& next = nodes_[static_cast<std::size_t>(j)];
-      if (next.stamp == closed) continue;
-      const std::int32_t jr = j / cols_, jc = j % cols_;
+      if ((next.tag & ~7u) == closed) continue;
+      const std::int32_t jr = found_at[k].row, jc = found_at[k].col;
       const std::uint32_t steps = static_cast<std::uint32_t>(std::max(std::abs(jr - r), std::abs(jc - c)));
+      const bool diag = found_dir[k] >= 4;
       const std::uint64_t gj = g + (diag ? steps * kDiagonal : steps * kStraight);
-      if (next.stamp == open && !packed_less(gj, next.g)) continue;
-      next = Node{open, e.node, gj};
+      if ((next.tag & ~7u) == open && !packed_less(gj, next.g)) continue;
+      next = Node{open | static_cast<std::uint32_t>(found_dir[k]), e.node, gj};
       const std::uint64_t hj = octile_packed(jr, jc, gr, gc);
-      push(packed_value(gj + hj), packed_value(hj), j);
+      open_.push(detail::QueueEntry{detail::f_key(packed_value(gj + hj)), static_cast<float>(packed_value(hj)), j});
     }
   }
   return stats;
@@ -371,7 +557,7 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
 
 SearchStats AStar::run_weighted(const View& grid, const CostRef& cost, std::int32_t start, std::int32_t goal,
                                 bool diagonal, bool corner_cutting) {
-  const std::uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
+  const std::uint32_t open = (2 * gen_) << 3, closed = (2 * gen_ + 1) << 3;
   const std::int32_t gr = goal / cols_, gc = goal % cols_;
   const int directions = diagonal ? 8 : 4;
   const double* cost_data = cost.data();
@@ -384,13 +570,13 @@ SearchStats AStar::run_weighted(const View& grid, const CostRef& cost, std::int3
   nodes_[static_cast<std::size_t>(start)] = Node{open, -1, double_bits(0.0)};
   {
     const double h = heuristic(start / cols_, start % cols_);
-    push(h, h, start);
+    open_.push(detail::QueueEntry{detail::f_key(h), static_cast<float>(h), start});
   }
-  while (!heap_.empty()) {
-    const Entry e = pop();
+  while (!open_.empty()) {
+    const detail::QueueEntry e = open_.pop();
     Node& node = nodes_[static_cast<std::size_t>(e.node)];
-    if (node.stamp == closed) continue;
-    node.stamp = closed;
+    if ((node.tag & ~7u) == closed) continue;
+    node.tag = closed | (node.tag & 7u);
     ++stats.expansions;
     const double g = bits_double(node.g);
     if (e.node == goal) {
@@ -407,12 +593,12 @@ SearchStats AStar::run_weighted(const View& grid, const CostRef& cost, std::int3
       if (diag && !corner_cutting && (!grid.free(r + kDr[k], c) || !grid.free(r, c + kDc[k]))) continue;
       const std::int32_t m = nr * cols_ + nc;
       Node& next = nodes_[static_cast<std::size_t>(m)];
-      if (next.stamp == closed) continue;
+      if ((next.tag & ~7u) == closed) continue;
       const double gm = g + (diag ? kSqrt2 : 1.0) * cost_data[nr * cost_stride + nc];
-      if (next.stamp == open && !(gm < bits_double(next.g))) continue;
+      if ((next.tag & ~7u) == open && !(gm < bits_double(next.g))) continue;
       next = Node{open, e.node, double_bits(gm)};
       const double hm = heuristic(nr, nc);
-      push(gm + hm, hm, m);
+      open_.push(detail::QueueEntry{detail::f_key(gm + hm), static_cast<float>(hm), m});
     }
   }
   return stats;

@@ -133,6 +133,8 @@ def as_path(path: Any, name: str = "path") -> npt.NDArray[np.int32]:
         a = np.asarray(path)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name}: cannot read {type(path).__name__} as (k, 2) cells: {exc}") from None
+    if a.dtype.kind == "O":
+        raise TypeError(f"{name}: expected a (k, 2) array of integer (row, col) cells, got {type(path).__name__}")
     if a.size == 0:
         return np.zeros((0, 2), dtype=np.int32)
     if a.ndim != 2 or a.shape[1] != 2:

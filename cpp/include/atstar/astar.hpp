@@ -17,6 +17,9 @@
 ///  - Uniform-cost 8-connected searches without corner cutting use Jump Point
 ///    Search (Harabor & Grastien 2011, in the no-corner-cutting form); the path
 ///    still comes back cell by cell.
+///  - 4-connected uniform-cost searches use a two-bucket queue (f grows by 0
+///    or 2 per move), other searches a radix heap on f
+///    (f never decreases under a consistent heuristic).
 ///  - The workspace marks nodes with generation stamps: a repeated query on a
 ///    grid of the same size allocates nothing and clears nothing.
 
@@ -24,6 +27,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "atstar/detail/monotone_queue.hpp"
 #include "atstar/types.hpp"
 
 namespace atstar {
@@ -93,33 +97,65 @@ class AStar {
 
  private:
   struct Node {
-    std::uint32_t stamp;   // 2*gen: seen (open), 2*gen+1: closed; anything else: untouched
+    std::uint32_t tag;     // (stamp << 3) | direction of the move from the parent (JPS);
+                           // stamp 2*gen: seen (open), 2*gen+1: closed; anything else: untouched
     std::int32_t parent;   // node index of the predecessor (jump point under JPS)
-    std::uint64_t g;       // exact packed counts (uniform cost) or the bits of a double (weighted)
+    std::uint64_t g;       // exact packed move counts (uniform cost) or the bits of a double (weighted)
   };
-  struct Entry {
-    double f;
-    double h;
-    std::int32_t node;
+  struct Node4 {           // 8 bytes, for the 4-connected search: half the memory traffic
+    std::uint32_t tag;     // (stamp << 2) | index of the move that reached the node
+    std::uint32_t g;       // moves from the start
   };
+  struct View;
 
-  void prepare(Eigen::Index rows, Eigen::Index cols);
-  void push(double f, double h, std::int32_t node);
-  Entry pop();
+  void prepare(const View& grid);
   void build_path(std::int32_t goal, bool jump_segments);
+  void build_path4(std::int32_t goal);
   SearchStats finish(SearchStats stats);
 
-  struct View;
-  SearchStats run_uniform(const View& grid, std::int32_t start, std::int32_t goal, bool diagonal, bool corner_cutting);
+  SearchStats run_uniform(const View& grid, std::int32_t start, std::int32_t goal, bool corner_cutting);
+  SearchStats run_four(const View& grid, std::int32_t start, std::int32_t goal);
   SearchStats run_jps(const View& grid, std::int32_t start, std::int32_t goal);
   SearchStats run_weighted(const View& grid, const CostRef& cost, std::int32_t start, std::int32_t goal, bool diagonal,
                            bool corner_cutting);
-  std::int32_t jump_straight(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t goal) const;
-  std::int32_t jump_diagonal(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t goal) const;
+  std::int32_t jump_straight(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t goal,
+                             Cell& at);
+  std::int32_t jump_diagonal(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t goal,
+                             Cell& at);
+  struct BitWord {
+    std::uint64_t bits;
+    std::uint32_t stamp;
+  };
+  // Bits of cells 64k..64k+63 of row r / column c (0 outside the grid).
+  std::uint64_t row_word(const View& grid, std::int32_t r, std::int32_t k) {
+    if (static_cast<std::uint32_t>(r) >= static_cast<std::uint32_t>(rows_) ||
+        static_cast<std::uint32_t>(k) >= static_cast<std::uint32_t>(words_per_row_))
+      return 0;
+    BitWord& w = row_words_[static_cast<std::size_t>(r) * static_cast<std::size_t>(words_per_row_) +
+                            static_cast<std::size_t>(k)];
+    return w.stamp == gen_ ? w.bits : build_row_word(grid, r, k, w);
+  }
+  std::uint64_t col_word(const View& grid, std::int32_t c, std::int32_t k) {
+    if (static_cast<std::uint32_t>(c) >= static_cast<std::uint32_t>(cols_) ||
+        static_cast<std::uint32_t>(k) >= static_cast<std::uint32_t>(words_per_col_))
+      return 0;
+    BitWord& w = col_words_[static_cast<std::size_t>(c) * static_cast<std::size_t>(words_per_col_) +
+                            static_cast<std::size_t>(k)];
+    return w.stamp == gen_ ? w.bits : build_col_word(grid, c, k, w);
+  }
+  std::uint64_t build_row_word(const View& grid, std::int32_t r, std::int32_t k, BitWord& w);
+  std::uint64_t build_col_word(const View& grid, std::int32_t c, std::int32_t k, BitWord& w);
 
   std::vector<Node> nodes_;
-  std::vector<Entry> heap_;
+  std::vector<Node4> nodes4_;  // allocated on the first 4-connected search
+  detail::MonotoneQueue open_;
+  std::vector<std::uint64_t> bucket_now_, bucket_next_;  // 4-connected bucket queue: (h << 32 | node)
+  // JPS scans 64 cells at a time on bit words built lazily from the grid, at
+  // most once per word and query (stamped with the generation, never cleared).
+  std::vector<BitWord> row_words_, col_words_;
+  std::int32_t words_per_row_ = 0, words_per_col_ = 0;
   std::vector<Cell> path_;
+  std::int32_t rows_ = 0;
   std::int32_t cols_ = 0;
   std::uint32_t gen_ = 0;
   SearchStats last_;
