@@ -16,7 +16,7 @@ from typing import NamedTuple, Union
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Scenario", "load_movingai", "load_scenarios"]
+__all__ = ["Scenario", "load_movingai", "load_scenarios", "random_obstacles"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -100,3 +100,37 @@ def load_scenarios(path: PathLike) -> list[Scenario]:
             raise ValueError(f"{where}:{n}: non-numeric field in {line!r}") from None
         out.append(Scenario(bucket, parts[1], width, height, (sy, sx), (gy, gx), optimal))
     return out
+
+
+def random_obstacles(
+    shape: tuple[int, int] = (128, 192),
+    *,
+    rectangles: int = 24,
+    discs: int = 16,
+    max_size: int = 18,
+    seed: int = 0,
+) -> npt.NDArray[np.bool_]:
+    """A seeded map of random rectangles and discs: True = walkable.
+
+    The same arguments always give the same map. Useful as an embedded default
+    and for tests and benchmarks.
+    """
+    rows, cols = shape
+    if rows <= 0 or cols <= 0:
+        raise ValueError(f"shape: expected positive (rows, cols), got {shape}")
+    if rectangles < 0 or discs < 0 or max_size < 1:
+        raise ValueError(
+            f"rectangles, discs must be >= 0 and max_size >= 1, got {rectangles}, {discs}, {max_size}"
+        )
+    rng = np.random.default_rng(seed)
+    free = np.ones((rows, cols), dtype=bool)
+    for _ in range(rectangles):
+        h, w = rng.integers(1, max_size + 1, size=2)
+        r, c = rng.integers(0, rows), rng.integers(0, cols)
+        free[r : r + h, c : c + w] = False
+    rr, cc = np.mgrid[0:rows, 0:cols]
+    for _ in range(discs):
+        radius = rng.uniform(1.0, max_size / 2)
+        r, c = rng.uniform(0, rows), rng.uniform(0, cols)
+        free[(rr - r) ** 2 + (cc - c) ** 2 <= radius**2] = False
+    return free

@@ -1,0 +1,7 @@
+"""``python -m atstar``: the same as the ``atstar`` command."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,54 @@
+"""The command line, run in-process."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from atstar import cli, maps
+
+
+def test_demo_writes_pictures_and_json(tmp_path, capsys):
+    assert cli.main(["demo", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "octile (JPS)" in out and "4-connected" in out
+    png = tmp_path / "astar.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    data = json.loads((tmp_path / "astar.json").read_text())
+    costs = {m["mode"]: m["cost"] for m in data["modes"]}
+    # every octile mode finds the same optimal cost; 4-connected costs more
+    assert costs["octile (JPS)"] == pytest.approx(costs["octile (plain A*)"])
+    assert costs["4-connected"] > costs["octile (JPS)"]
+    jps = next(m for m in data["modes"] if m["mode"] == "octile (JPS)")
+    plain = next(m for m in data["modes"] if m["mode"] == "octile (plain A*)")
+    assert jps["expansions"] < plain["expansions"]
+
+
+def test_demo_json_flag(tmp_path, capsys):
+    assert cli.main(["demo", "--out", str(tmp_path), "--json", "--seed", "3"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["map"]["seed"] == 3 and len(data["modes"]) == 4
+
+
+def test_help_and_version(capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--help"])
+    assert exc.value.code == 0
+    assert "demo" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        cli.main(["--version"])
+    assert "atstar" in capsys.readouterr().out
+    assert cli.main([]) == 2
+
+
+def test_random_obstacles_is_seeded():
+    a = maps.random_obstacles((40, 60), seed=5)
+    b = maps.random_obstacles((40, 60), seed=5)
+    c = maps.random_obstacles((40, 60), seed=6)
+    assert a.shape == (40, 60) and a.dtype == np.bool_
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    assert 0.05 < 1 - a.mean() < 0.9
+    with pytest.raises(ValueError, match="shape"):
+        maps.random_obstacles((0, 5))
