@@ -15,6 +15,7 @@ BUILD=build/cpp-tests
 if [ ! -x "$VENV/bin/python" ]; then
   "$PY" -m venv "$VENV"
 fi
+VENV=$(cd "$VENV" && pwd)
 VPY="$VENV/bin/python"
 
 echo "== installing atstar[test] into $VENV"
