@@ -7,6 +7,7 @@ namespace py = pybind11;
 
 namespace atstar_bind {
 void init_astar(py::module_& m);
+void init_thinning(py::module_& m);
 }  // namespace atstar_bind
 
 PYBIND11_MODULE(_core, m) {
@@ -15,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = ATSTAR_VERSION_INFO;
 #endif
   atstar_bind::init_astar(m);
+  atstar_bind::init_thinning(m);
 }

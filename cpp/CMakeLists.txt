@@ -3,6 +3,7 @@
 add_library(atstar_core STATIC
   src/types.cpp
   src/astar.cpp
+  src/thinning.cpp
 )
 add_library(atstar::core ALIAS atstar_core)
 target_include_directories(atstar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,7 +18,18 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
 
 from . import maps
 from ._astar import AStar, astar, path_length
+from ._thinning import Thinning, keep_modification, thin, zhang_suen_table
 
 __version__: str = _core.__version__
 
-__all__ = ["AStar", "__version__", "astar", "maps", "path_length"]
+__all__ = [
+    "AStar",
+    "Thinning",
+    "__version__",
+    "astar",
+    "keep_modification",
+    "maps",
+    "path_length",
+    "thin",
+    "zhang_suen_table",
+]

@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._convert import as_cell, as_cost, as_flag, as_free_grid, as_path
+from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid
 
 __all__ = ["AStar", "astar", "path_length"]
 
@@ -155,4 +155,4 @@ def path_length(path: Any) -> float:
 
     Raises ``ValueError`` when two consecutive cells are not 8-adjacent.
     """
-    return float(_core.path_length(as_path(path)))
+    return float(_core.path_length(as_cells(path)))

@@ -127,8 +127,8 @@ def as_flag(value: Any, name: str) -> bool:
     raise TypeError(f"{name}: expected True or False, got {value!r}")
 
 
-def as_path(path: Any, name: str = "path") -> npt.NDArray[np.int32]:
-    """Return ``path`` as a C-contiguous ``(k, 2)`` int32 array of cells."""
+def as_cells(path: Any, name: str = "path") -> npt.NDArray[np.int32]:
+    """Return ``path`` (a sequence of (row, col) cells) as a C-contiguous ``(k, 2)`` int32 array."""
     try:
         a = np.asarray(path)
     except (TypeError, ValueError) as exc:

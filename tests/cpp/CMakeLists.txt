@@ -7,3 +7,4 @@ function(atstar_add_test name)
 endfunction()
 
 atstar_add_test(test_astar)
+atstar_add_test(test_thinning)

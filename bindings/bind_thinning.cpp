@@ -1,0 +1,135 @@
+// Bindings of atstar/thinning.hpp. Inputs are checked and mapped (no copy)
+// with the GIL held; thinning runs with the GIL released into an output
+// array allocated here.
+
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "arrays.hpp"
+#include "atstar/thinning.hpp"
+
+namespace atstar_bind {
+
+namespace {
+
+using OutMap = Eigen::Map<atstar::GridU8, 0, Eigen::OuterStride<>>;
+
+// A C-contiguous (k, 2) int32 array of (row, col) cells, or None.
+std::pair<const atstar::Cell*, std::size_t> cells_view(const py::object& cells, const char* name) {
+  if (cells.is_none()) return {nullptr, 0};
+  const auto a = cells.cast<py::array>();
+  const py::dtype dt = a.dtype();
+  if (!(dt.kind() == 'i' && dt.itemsize() == 4) || a.ndim() != 2 || a.shape(1) != 2 ||
+      !(a.flags() & py::array::c_style)) {
+    throw py::type_error(std::string(name) + ": expected a C-contiguous (k, 2) int32 array of cells");
+  }
+  return {static_cast<const atstar::Cell*>(a.data()), static_cast<std::size_t>(a.shape(0))};
+}
+
+py::array_t<bool> bool_grid(py::ssize_t rows, py::ssize_t cols) { return py::array_t<bool>({rows, cols}); }
+
+OutMap out_view(py::array_t<bool>& a) {
+  return OutMap(reinterpret_cast<std::uint8_t*>(a.mutable_data()), a.shape(0), a.shape(1),
+                Eigen::OuterStride<>(a.shape(1)));
+}
+
+class PyThinning {
+ public:
+  py::array_t<bool> thin(const py::array& free, const py::object& keep, bool fixed_border, bool full_scan) {
+    if (busy_.exchange(true)) {
+      throw std::runtime_error("this Thinning object is in use by another thread; create one object per thread");
+    }
+    struct Release {
+      std::atomic<bool>& flag;
+      ~Release() { flag.store(false); }
+    } release_flag{busy_};
+    return run(workspace_, free, keep, fixed_border, full_scan);
+  }
+  static py::array_t<bool> run(atstar::Thinning& workspace, const py::array& free, const py::object& keep,
+                               bool fixed_border, bool full_scan) {
+    const FreeMap grid = free_view(free);
+    const auto cells = cells_view(keep, "keep");
+    atstar::check_grid_shape(grid.rows(), grid.cols(), "free");
+    py::array_t<bool> out = bool_grid(grid.rows(), grid.cols());
+    OutMap dst = out_view(out);
+    atstar::ThinningOptions options;
+    options.fixed_border = fixed_border;
+    options.full_scan = full_scan;
+    {
+      py::gil_scoped_release release;
+      workspace.thin(grid, dst, cells.first, cells.second, options);
+    }
+    return out;
+  }
+  const atstar::Thinning& workspace() const { return workspace_; }
+
+ private:
+  atstar::Thinning workspace_;
+  std::atomic<bool> busy_{false};
+};
+
+}  // namespace
+
+void init_thinning(py::module_& m) {
+  m.def(
+      "thin",
+      [](const py::array& free, const py::object& keep, bool fixed_border, bool full_scan) {
+        thread_local atstar::Thinning workspace;  // one per thread: no allocation on reuse
+        return PyThinning::run(workspace, free, keep, fixed_border, full_scan);
+      },
+      py::arg("free"), py::arg("keep"), py::arg("fixed_border"), py::arg("full_scan"),
+      "Zhang-Suen thinning (improved variant with kept cells); returns a bool skeleton.");
+
+  py::class_<PyThinning>(m, "Thinning")
+      .def(py::init<>())
+      .def("thin", &PyThinning::thin, py::arg("free"), py::arg("keep"), py::arg("fixed_border"),
+           py::arg("full_scan"))
+      .def_property_readonly("sub_iterations",
+                             [](const PyThinning& t) { return t.workspace().last_sub_iterations(); })
+      .def_property_readonly("evaluations", [](const PyThinning& t) { return t.workspace().last_evaluations(); });
+
+  m.def(
+      "modify_for_keep",
+      [](const py::array& free, const py::object& keep) {
+        const FreeMap grid = free_view(free);
+        const auto cells = cells_view(keep, "keep");
+        atstar::check_grid_shape(grid.rows(), grid.cols(), "free");
+        py::array_t<bool> modified = bool_grid(grid.rows(), grid.cols());
+        py::array_t<bool> protect = bool_grid(grid.rows(), grid.cols());
+        OutMap mod = out_view(modified), prot = out_view(protect);
+        for (Eigen::Index r = 0; r < grid.rows(); ++r)
+          for (Eigen::Index c = 0; c < grid.cols(); ++c) mod(r, c) = grid(r, c) != 0 ? 1 : 0;
+        atstar::modify_for_keep(mod, prot, cells.first, cells.second);
+        return py::make_tuple(modified, protect);
+      },
+      py::arg("free"), py::arg("keep"), "The improved thinning's modification (eqs. 15-18): (walkable, protected).");
+
+  m.def(
+      "keep_kind",
+      [](std::int64_t row, std::int64_t col, std::int64_t rows, std::int64_t cols) {
+        switch (atstar::keep_kind(atstar::Cell{static_cast<std::int32_t>(row), static_cast<std::int32_t>(col)}, rows,
+                                  cols)) {
+          case atstar::KeepKind::kCorner:
+            return std::string("corner");
+          case atstar::KeepKind::kEdge:
+            return std::string("edge");
+          default:
+            return std::string("inner");
+        }
+      },
+      py::arg("row"), py::arg("col"), py::arg("rows"), py::arg("cols"));
+
+  m.def(
+      "zhang_suen_table",
+      [](int sub) {
+        const std::uint8_t* t = atstar::zhang_suen_table(sub);
+        py::array_t<std::uint8_t> out(256);
+        std::memcpy(out.mutable_data(), t, 256);
+        return out;
+      },
+      py::arg("sub"), "The 256-entry deletion table of sub-iteration 0 or 1.");
+}
+
+}  // namespace atstar_bind

@@ -1,0 +1,103 @@
+#pragma once
+/// \file thinning.hpp
+/// Zhang-Suen thinning of the walkable area (ALGORITHM.md section 7, paper
+/// eqs. 8-14) and the paper's improved variant that keeps chosen cells on the
+/// skeleton (eqs. 15-18).
+///
+/// Foreground is walkable space (nonzero), background is obstacles; cells
+/// outside the grid count as obstacles. The result equals, cell for cell,
+/// OpenCV's cv2.ximgproc.thinning(THINNING_ZHANGSUEN) run on the grid padded
+/// with one obstacle cell on every side and cropped back.
+///
+/// Speed: a sub-iteration visits only cells that can change (contour cells,
+/// re-queued from the neighbours of deleted cells) and decides each with a
+/// 256-entry lookup table. A cell leaves the queue once both sub-iterations
+/// have kept it with an unchanged neighbourhood, so the result is identical
+/// to scanning the whole grid every time (ThinningOptions::full_scan).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "atstar/types.hpp"
+
+namespace atstar {
+
+/// Writable view of a row-major byte grid.
+using GridU8Ref = Eigen::Ref<GridU8, 0, Eigen::OuterStride<>>;
+
+struct ThinningOptions {
+  /// OpenCV's own border convention: cells of the outermost rows and columns
+  /// are never deleted (they still count as neighbours). False (default):
+  /// cells outside the grid are obstacles and border cells thin like any other.
+  bool fixed_border = false;
+  /// Reference mode: evaluate every cell in every sub-iteration (slow; the
+  /// definition the fast mode is tested against).
+  bool full_scan = false;
+};
+
+/// Which of the paper's modifications applies to a kept cell.
+enum class KeepKind : int {
+  kCorner = 0,  ///< eq. 16: the in-grid diagonal neighbour becomes an obstacle
+  kEdge = 1,    ///< eq. 17: the inward perpendicular neighbour becomes an obstacle
+  kInner = 2,   ///< eq. 18: the cell itself becomes an obstacle; its ring is kept
+};
+
+/// Classify `cell` of a `rows` x `cols` grid (corner, edge or inner).
+KeepKind keep_kind(Cell cell, Eigen::Index rows, Eigen::Index cols);
+
+/// The paper's improved-thinning modification (eqs. 15-18), in place.
+///
+/// For every kept cell: it and its in-grid 8 neighbours become walkable
+/// (eq. 15); then a corner cell's diagonal neighbour, an edge cell's inward
+/// perpendicular neighbour or an inner cell itself becomes an obstacle
+/// (eqs. 16-18). `protect` receives the cells that must stay on the
+/// skeleton: a corner or edge cell itself, an inner cell's 8 neighbours.
+/// Where kept cells are so close that one's new obstacle would fall on a
+/// cell another one needs protected, the protected cell wins and stays
+/// walkable, so every protected cell is walkable.
+/// \throws std::invalid_argument if `protect` differs in shape from `free`.
+/// \throws std::out_of_range if a kept cell lies outside the grid.
+void modify_for_keep(GridU8Ref free, GridU8Ref protect, const Cell* keep, std::size_t count);
+
+/// Zhang-Suen thinning with a reusable workspace.
+class Thinning {
+ public:
+  /// Thin `free` into `out` (same shape; 1 = skeleton, 0 = not). With kept
+  /// cells, the improved variant: modify_for_keep() first, then thin with the
+  /// protected cells never deleted.
+  /// \throws std::invalid_argument for an empty grid or a shape mismatch.
+  /// \throws std::out_of_range if a kept cell lies outside the grid.
+  void thin(FreeRef free, GridU8Ref out, const Cell* keep = nullptr, std::size_t count = 0,
+            const ThinningOptions& options = {});
+
+  /// Sub-iterations run by the last call (including the final one that
+  /// deleted nothing).
+  int last_sub_iterations() const { return sub_iterations_; }
+  /// Cell evaluations (lookup-table tests) made by the last call.
+  std::int64_t last_evaluations() const { return evaluations_; }
+
+ private:
+  void run(bool full_scan);
+
+  std::vector<std::uint8_t> image_;    // padded working image, 0 border
+  std::vector<std::uint8_t> fixed_;    // padded: 1 = never delete
+  std::vector<std::uint8_t> queued_;   // padded: 1 = in the candidate list
+  std::vector<std::uint8_t> misses_;   // padded: kept in a row with an unchanged neighbourhood
+  std::vector<std::int32_t> list_, deleted_;
+  GridU8 protect_;                     // scratch for modify_for_keep
+  GridU8 modified_;
+  std::int32_t rows_ = 0, cols_ = 0, stride_ = 0;
+  int sub_iterations_ = 0;
+  std::int64_t evaluations_ = 0;
+};
+
+/// One-off thinning: returns the skeleton (1 = skeleton cell).
+GridU8 thin(FreeRef free, const std::vector<Cell>& keep = {}, const ThinningOptions& options = {});
+
+/// The 256-entry table of sub-iteration `sub` (0 or 1): entry `code` is 1 when
+/// a walkable cell whose neighbours P2..P9 (N, NE, E, SE, S, SW, W, NW) are the
+/// bits 0..7 of `code` is deleted.
+const std::uint8_t* zhang_suen_table(int sub);
+
+}  // namespace atstar

@@ -1,0 +1,128 @@
+"""Walkable-area thinning (ALGORITHM.md section 7): Zhang-Suen and the paper's
+improved variant that keeps chosen cells (robot, goal) on the skeleton."""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._convert import as_cells, as_free_grid
+
+__all__ = ["Thinning", "keep_modification", "thin", "zhang_suen_table"]
+
+BoolGrid = npt.NDArray[np.bool_]
+
+_BORDERS = ("obstacle", "fixed")
+_METHODS = ("contour", "full-scan")
+
+
+def _options(border: str, method: str) -> tuple[bool, bool]:
+    if border not in _BORDERS:
+        raise ValueError(f"border: expected one of {_BORDERS}, got {border!r}")
+    if method not in _METHODS:
+        raise ValueError(f"method: expected one of {_METHODS}, got {method!r}")
+    return border == "fixed", method == "full-scan"
+
+
+def _keep(keep: Any) -> Optional[npt.NDArray[np.int32]]:
+    if keep is None:
+        return None
+    cells = as_cells(keep, "keep")
+    return cells if len(cells) else None
+
+
+def thin(free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "contour") -> BoolGrid:
+    """Zhang-Suen skeleton of the walkable area.
+
+    Parameters
+    ----------
+    free : array_like, shape (rows, cols)
+        Walkable flags (nonzero / True = walkable, the foreground).
+    keep : sequence of (row, col), optional
+        Cells to keep on the skeleton (the paper's improved thinning, eqs.
+        15-18): each is modified as a corner, edge or inner cell (see
+        :func:`keep_modification`) and the protected cells are never deleted.
+    border : {"obstacle", "fixed"}
+        "obstacle" (default): cells outside the grid are obstacles, which is
+        ``cv2.ximgproc.thinning`` on the grid padded with one obstacle cell,
+        cropped back. "fixed": OpenCV's own convention on the unpadded image,
+        where the outermost rows and columns are never deleted.
+    method : {"contour", "full-scan"}
+        "contour" (default) visits only cells that can change; "full-scan" is
+        the slow reference definition. Both give the same result.
+
+    Returns
+    -------
+    ndarray of bool, shape (rows, cols)
+        True on skeleton cells.
+    """
+    fixed, full = _options(border, method)
+    grid = as_free_grid(free)
+    skeleton: BoolGrid = _core.thin(grid, _keep(keep), fixed, full)
+    return skeleton
+
+
+def keep_modification(free: Any, keep: Any) -> tuple[BoolGrid, BoolGrid]:
+    """The improved thinning's modification step, on its own (paper eqs. 15-18).
+
+    For every kept cell, it and its 8 neighbours become walkable (eq. 15);
+    then a corner cell's diagonal neighbour (eq. 16), an edge cell's inward
+    perpendicular neighbour (eq. 17) or an inner cell itself (eq. 18) becomes
+    an obstacle, never on a cell another kept cell needs protected.
+
+    Returns
+    -------
+    (walkable, protected) : two bool arrays of the grid's shape
+        The modified walkable area, and the cells that thinning will keep: a
+        corner or edge cell itself, an inner cell's 8 neighbours.
+    """
+    grid = as_free_grid(free)
+    cells = _keep(keep)
+    walkable, protected = _core.modify_for_keep(grid, cells)
+    return walkable, protected
+
+
+class Thinning:
+    """Thinning with a workspace kept between calls, and statistics.
+
+    One object must not be used from two threads at once (that raises
+    ``RuntimeError``); the GIL is released while it runs.
+    """
+
+    __slots__ = ("_impl",)
+
+    def __init__(self) -> None:
+        self._impl = _core.Thinning()
+
+    def thin(self, free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "contour") -> BoolGrid:
+        """See :func:`thin`."""
+        fixed, full = _options(border, method)
+        skeleton: BoolGrid = self._impl.thin(as_free_grid(free), _keep(keep), fixed, full)
+        return skeleton
+
+    __call__ = thin
+
+    @property
+    def sub_iterations(self) -> int:
+        """Sub-iterations run by the last call (the last one deleted nothing)."""
+        return int(self._impl.sub_iterations)
+
+    @property
+    def evaluations(self) -> int:
+        """Cells tested against the lookup tables by the last call."""
+        return int(self._impl.evaluations)
+
+
+def zhang_suen_table(sub: int) -> npt.NDArray[np.uint8]:
+    """The 256-entry deletion table of sub-iteration ``sub`` (0 or 1).
+
+    Entry ``code`` is 1 when a walkable cell whose neighbours P2..P9 (N, NE, E,
+    SE, S, SW, W, NW) are bits 0..7 of ``code`` is deleted.
+    """
+    if sub not in (0, 1):
+        raise ValueError(f"sub: expected 0 or 1, got {sub!r}")
+    table: npt.NDArray[np.uint8] = _core.zhang_suen_table(sub)
+    return table
