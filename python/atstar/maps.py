@@ -16,7 +16,7 @@ from typing import NamedTuple, Union
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Scenario", "load_movingai", "load_scenarios", "random_obstacles"]
+__all__ = ["Scenario", "load_movingai", "load_scenarios", "maze", "random_obstacles"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -133,4 +133,54 @@ def random_obstacles(
         radius = rng.uniform(1.0, max_size / 2)
         r, c = rng.uniform(0, rows), rng.uniform(0, cols)
         free[(rr - r) ** 2 + (cc - c) ** 2 <= radius**2] = False
+    return free
+
+
+def maze(
+    shape: tuple[int, int] = (63, 63), *, corridor: int = 1, wall: int = 1, seed: int = 0
+) -> npt.NDArray[np.bool_]:
+    """A seeded perfect maze (randomised depth-first search): True = walkable.
+
+    Corridors are ``corridor`` cells wide and walls ``wall`` cells thick; the
+    grid is cropped or padded with walls to ``shape``.
+    """
+    rows, cols = shape
+    if rows <= 0 or cols <= 0:
+        raise ValueError(f"shape: expected positive (rows, cols), got {shape}")
+    if corridor < 1 or wall < 1:
+        raise ValueError(f"corridor and wall must be >= 1, got {corridor} and {wall}")
+    pitch = corridor + wall
+    n_r = max(1, (rows - wall) // pitch)
+    n_c = max(1, (cols - wall) // pitch)
+    rng = np.random.default_rng(seed)
+    free = np.zeros((rows, cols), dtype=bool)
+
+    def open_cell(i: int, j: int) -> None:
+        r0, c0 = wall + i * pitch, wall + j * pitch
+        free[r0 : r0 + corridor, c0 : c0 + corridor] = True
+
+    seen = np.zeros((n_r, n_c), dtype=bool)
+    stack = [(0, 0)]
+    seen[0, 0] = True
+    open_cell(0, 0)
+    while stack:
+        i, j = stack[-1]
+        options = [
+            (i + di, j + dj)
+            for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1))
+            if 0 <= i + di < n_r and 0 <= j + dj < n_c and not seen[i + di, j + dj]
+        ]
+        if not options:
+            stack.pop()
+            continue
+        ni, nj = options[int(rng.integers(len(options)))]
+        seen[ni, nj] = True
+        open_cell(ni, nj)
+        # knock down the wall between (i, j) and (ni, nj)
+        r0, c0 = wall + min(i, ni) * pitch, wall + min(j, nj) * pitch
+        if ni != i:
+            free[r0 + corridor : r0 + pitch, c0 : c0 + corridor] = True
+        else:
+            free[r0 : r0 + corridor, c0 + corridor : c0 + pitch] = True
+        stack.append((ni, nj))
     return free
