@@ -120,9 +120,9 @@ def test_known_zhang_suen_losses_and_the_kept_cell_cure():
     for i in range(1, 12):
         stroke[i, i] = stroke[i, i + 1] = True
     assert atstar.thin(stroke).sum() == 2
-    kept = atstar.thin(stroke, [(1, 1), (11, 12)])
+    kept = atstar.thin(stroke, [(1, 1), (11, 12)])  # inner cells: their rings are kept
     lab, _ = ndimage.label(kept, structure=EIGHT)
-    assert lab[1, 1] and lab[1, 1] == lab[11, 12]
+    assert lab[0, 0] and lab[0, 0] == lab[12, 13]  # one ring cell of each, joined
 
 
 def test_connectivity_rate_over_1000_seeded_trials():
