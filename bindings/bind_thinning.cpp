@@ -37,7 +37,7 @@ OutMap out_view(py::array_t<bool>& a) {
 
 class PyThinning {
  public:
-  py::array_t<bool> thin(const py::array& free, const py::object& keep, bool fixed_border, bool full_scan) {
+  py::array_t<bool> thin(const py::array& free, const py::object& keep, bool fixed_border, int method) {
     if (busy_.exchange(true)) {
       throw std::runtime_error("this Thinning object is in use by another thread; create one object per thread");
     }
@@ -45,10 +45,10 @@ class PyThinning {
       std::atomic<bool>& flag;
       ~Release() { flag.store(false); }
     } release_flag{busy_};
-    return run(workspace_, free, keep, fixed_border, full_scan);
+    return run(workspace_, free, keep, fixed_border, method);
   }
   static py::array_t<bool> run(atstar::Thinning& workspace, const py::array& free, const py::object& keep,
-                               bool fixed_border, bool full_scan) {
+                               bool fixed_border, int method) {
     const FreeMap grid = free_view(free);
     const auto cells = cells_view(keep, "keep");
     atstar::check_grid_shape(grid.rows(), grid.cols(), "free");
@@ -56,7 +56,8 @@ class PyThinning {
     OutMap dst = out_view(out);
     atstar::ThinningOptions options;
     options.fixed_border = fixed_border;
-    options.full_scan = full_scan;
+    if (method < 0 || method > 3) throw py::value_error("method: expected 0..3, got " + std::to_string(method));
+    options.method = static_cast<atstar::ThinningMethod>(method);
     {
       py::gil_scoped_release release;
       workspace.thin(grid, dst, cells.first, cells.second, options);
@@ -75,11 +76,11 @@ class PyThinning {
 void init_thinning(py::module_& m) {
   m.def(
       "thin",
-      [](const py::array& free, const py::object& keep, bool fixed_border, bool full_scan) {
+      [](const py::array& free, const py::object& keep, bool fixed_border, int method) {
         thread_local atstar::Thinning workspace;  // one per thread: no allocation on reuse
-        return PyThinning::run(workspace, free, keep, fixed_border, full_scan);
+        return PyThinning::run(workspace, free, keep, fixed_border, method);
       },
-      py::arg("free"), py::arg("keep"), py::arg("fixed_border"), py::arg("full_scan"),
+      py::arg("free"), py::arg("keep"), py::arg("fixed_border"), py::arg("method"),
       "Zhang-Suen thinning (improved variant with kept cells); returns a bool skeleton.");
 
   py::class_<PyThinning>(m, "Thinning")

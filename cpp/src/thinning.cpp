@@ -132,8 +132,7 @@ void Thinning::thin(FreeRef free, GridU8Ref out, const Cell* keep, std::size_t c
   const std::size_t padded = static_cast<std::size_t>(rows_ + 2) * static_cast<std::size_t>(stride_);
   image_.assign(padded, 0);
   fixed_.assign(padded, 0);
-  queued_.assign(padded, 0);
-  misses_.assign(padded, 0);
+  blocked_.resize(padded);
 
   const std::uint8_t* src = free.data();
   Eigen::Index src_stride = free.outerStride();
@@ -163,7 +162,21 @@ void Thinning::thin(FreeRef free, GridU8Ref out, const Cell* keep, std::size_t c
     }
   }
 
-  run(options.full_scan);
+  // kAuto: the bitwise method was the fastest on every map of
+  // benchmarks/thinning.py, from 50x50 windows to 1024x1024 maps.
+  const ThinningMethod method = options.method == ThinningMethod::kAuto ? ThinningMethod::kBitwise : options.method;
+  sub_iterations_ = 0;
+  evaluations_ = 0;
+  switch (method) {
+    case ThinningMethod::kFullScan:
+      run_full_scan();
+      break;
+    case ThinningMethod::kBitwise:
+      run_bitwise();
+      break;
+    default:
+      run_contour();
+  }
 
   for (std::int32_t r = 0; r < rows_; ++r) {
     const std::uint8_t* row = image_.data() + (r + 1) * stride_ + 1;
@@ -171,58 +184,79 @@ void Thinning::thin(FreeRef free, GridU8Ref out, const Cell* keep, std::size_t c
   }
 }
 
-void Thinning::run(bool full_scan) {
+void Thinning::run_full_scan() {
+  // The definition: every walkable cell, every sub-iteration, until a whole
+  // pass (both sub-iterations) deletes nothing.
   const auto& t = tables();
   const std::ptrdiff_t s = stride_;
   std::uint8_t* img = image_.data();
-  sub_iterations_ = 0;
-  evaluations_ = 0;
-
-  if (full_scan) {
-    // The definition: every walkable cell, every sub-iteration, until a
-    // whole pass (both sub-iterations) deletes nothing.
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (int sub = 0; sub < 2; ++sub) {
-        deleted_.clear();
-        for (std::int32_t r = 1; r <= rows_; ++r)
-          for (std::int32_t c = 1; c <= cols_; ++c) {
-            const std::int32_t i = r * stride_ + c;
-            if (!img[i] || fixed_[static_cast<std::size_t>(i)]) continue;
-            ++evaluations_;
-            if (t[static_cast<std::size_t>(sub)][code_at(img + i, s)]) deleted_.push_back(i);
-          }
-        for (const std::int32_t i : deleted_) img[i] = 0;
-        changed = changed || !deleted_.empty();
-        ++sub_iterations_;
-      }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int sub = 0; sub < 2; ++sub) {
+      deleted_.clear();
+      for (std::int32_t r = 1; r <= rows_; ++r)
+        for (std::int32_t c = 1; c <= cols_; ++c) {
+          const std::int32_t i = r * stride_ + c;
+          if (!img[i] || fixed_[static_cast<std::size_t>(i)]) continue;
+          ++evaluations_;
+          if (t[static_cast<std::size_t>(sub)][code_at(img + i, s)]) deleted_.push_back(i);
+        }
+      for (const std::int32_t i : deleted_) img[i] = 0;
+      changed = changed || !deleted_.empty();
+      ++sub_iterations_;
     }
-    return;
   }
+}
+
+void Thinning::run_contour() {
+  const auto& t = tables();
+  const std::ptrdiff_t s = stride_;
+  std::uint8_t* img = image_.data();
+
+  // `blocked_` marks the cells that may not be queued: obstacles, padding,
+  // fixed cells, deleted cells and cells already queued. One byte answers
+  // "queue this neighbour?" when a cell is deleted.
+  for (std::size_t i = 0; i < blocked_.size(); ++i) blocked_[i] = static_cast<std::uint8_t>((img[i] ^ 1) | fixed_[i]);
 
   // Candidates: walkable cells that one of the two tables deletes as they
   // stand. Any other cell can only become deletable when a neighbour goes,
-  // and is queued then.
+  // and is queued then. A candidate that the current table keeps stays
+  // queued only if the other table would delete it as it stands. Only cells
+  // with an obstacle among their 8 neighbours can be deleted: rows are
+  // screened for those first (a loop the compiler vectorises).
   list_.clear();
-  for (std::int32_t r = 1; r <= rows_; ++r)
+  near_.assign(static_cast<std::size_t>(stride_), 0);
+  for (std::int32_t r = 1; r <= rows_; ++r) {
+    const std::uint8_t* up = img + (r - 1) * s;
+    const std::uint8_t* mid = img + r * s;
+    const std::uint8_t* down = img + (r + 1) * s;
+    std::uint8_t* col_any_obstacle = near_.data();
+    for (std::int32_t c = 0; c < stride_; ++c) col_any_obstacle[c] = static_cast<std::uint8_t>((up[c] & mid[c] & down[c]) ^ 1);
     for (std::int32_t c = 1; c <= cols_; ++c) {
+      if (!(col_any_obstacle[c - 1] | col_any_obstacle[c] | col_any_obstacle[c + 1])) continue;
       const std::int32_t i = r * stride_ + c;
-      if (!img[i] || fixed_[static_cast<std::size_t>(i)]) continue;
+      if (blocked_[static_cast<std::size_t>(i)]) continue;
       const unsigned code = code_at(img + i, s);
       if (t[0][code] | t[1][code]) {
         list_.push_back(i);
-        queued_[static_cast<std::size_t>(i)] = 1;
+        blocked_[static_cast<std::size_t>(i)] = 1;
       }
     }
+  }
   int sub = 0;
   while (!list_.empty()) {
     deleted_.clear();
+    next_.clear();
     const auto& table = t[static_cast<std::size_t>(sub)];
+    const auto& other = t[static_cast<std::size_t>(sub ^ 1)];
     for (const std::int32_t i : list_) {
-      if (table[code_at(img + i, s)]) {
+      const unsigned code = code_at(img + i, s);
+      if (table[code]) {
         deleted_.push_back(i);
+      } else if (other[code]) {
+        next_.push_back(i);  // the other sub-iteration may delete it as it stands
       } else {
-        ++misses_[static_cast<std::size_t>(i)];
+        blocked_[static_cast<std::size_t>(i)] = 0;  // neither can: wait for a neighbour to go
       }
     }
     evaluations_ += static_cast<std::int64_t>(list_.size());
@@ -230,29 +264,116 @@ void Thinning::run(bool full_scan) {
     for (const std::int32_t i : deleted_) {
       for (const std::ptrdiff_t d : {-s - 1, -s, -s + 1, std::ptrdiff_t{-1}, std::ptrdiff_t{1}, s - 1, s, s + 1}) {
         const std::size_t n = static_cast<std::size_t>(i + d);
-        if (!img[n] || fixed_[n]) continue;  // the padding is 0, so it is never queued
-        misses_[n] = 0;
-        if (!queued_[n]) {
-          queued_[n] = 1;
-          list_.push_back(static_cast<std::int32_t>(n));
+        if (!blocked_[n]) {  // deleted cells stay blocked: they were queued
+          blocked_[n] = 1;
+          next_.push_back(static_cast<std::int32_t>(n));
         }
       }
     }
-    // Drop deleted cells and cells kept by both sub-iterations in a row with
-    // an unchanged neighbourhood: they cannot change until a neighbour does.
-    std::size_t kept = 0;
-    for (const std::int32_t i : list_) {
-      const std::size_t u = static_cast<std::size_t>(i);
-      if (img[u] && misses_[u] < 2) {
-        list_[kept++] = i;
-      } else {
-        queued_[u] = 0;
-        misses_[u] = 0;
-      }
-    }
-    list_.resize(kept);
+    std::swap(list_, next_);
     ++sub_iterations_;
     sub ^= 1;
+  }
+}
+
+
+// Zhang-Suen on bit planes: bit j of word k of a row is padded column
+// 64k + j. For each word, the eight neighbour planes P2..P9 are shifts of the
+// rows above, at and below; then, per cell lane:
+//   A = 1   exactly one 0 -> 1 transition in P2, P3, ..., P9, P2;
+//   B >= 2  given A = 1 the walkable neighbours form one run, so B >= 2
+//           exactly when two circularly adjacent neighbours are both walkable;
+//   B <= 6  likewise, when two adjacent neighbours are both obstacles;
+// and the two products of the sub-iteration (eqs. 10-11 or 13-14).
+// A row is evaluated only if it or a row beside it changed in the last two
+// sub-iterations: otherwise its cells were all kept by this same table
+// before, with the same neighbourhoods.
+void Thinning::run_bitwise() {
+  const std::int32_t prow = rows_ + 2;
+  const std::int32_t words = (stride_ + 63) / 64;
+  const std::size_t n = static_cast<std::size_t>(prow) * static_cast<std::size_t>(words);
+  bits_.assign(n, 0);
+  fixed_bits_.assign(n, 0);
+  deletions_.assign(n, 0);
+  row_changed_.assign(static_cast<std::size_t>(prow), 0);
+  for (std::int32_t r = 1; r <= rows_; ++r) {
+    const std::uint8_t* src = image_.data() + r * stride_;
+    const std::uint8_t* fix = fixed_.data() + r * stride_;
+    std::uint64_t* dst = bits_.data() + static_cast<std::size_t>(r) * words;
+    std::uint64_t* fdst = fixed_bits_.data() + static_cast<std::size_t>(r) * words;
+    for (std::int32_t c = 1; c <= cols_; ++c) {
+      dst[c >> 6] |= static_cast<std::uint64_t>(src[c]) << (c & 63);
+      fdst[c >> 6] |= static_cast<std::uint64_t>(fix[c]) << (c & 63);
+    }
+  }
+  // Sub-iteration k is "recent" for a row that changed at k - 1 or k - 2;
+  // row_changed_ starts at 0 and sub-iterations count from 1, so every row
+  // is evaluated in the first two.
+  int idle = 0;  // consecutive sub-iterations without a deletion
+  for (std::int32_t k = 1; idle < 2; ++k) {
+    const int sub = (k - 1) & 1;
+    bool any = false;
+    for (std::int32_t r = 1; r <= rows_; ++r) {
+      std::uint64_t* del = deletions_.data() + static_cast<std::size_t>(r) * words;
+      const std::int32_t recent = std::max(row_changed_[static_cast<std::size_t>(r - 1)],
+                                           std::max(row_changed_[static_cast<std::size_t>(r)],
+                                                    row_changed_[static_cast<std::size_t>(r + 1)]));
+      if (k > 2 && recent < k - 2) {
+        for (std::int32_t w = 0; w < words; ++w) del[w] = 0;
+        continue;
+      }
+      const std::uint64_t* up = bits_.data() + static_cast<std::size_t>(r - 1) * words;
+      const std::uint64_t* mid = up + words;
+      const std::uint64_t* down = mid + words;
+      const std::uint64_t* fix = fixed_bits_.data() + static_cast<std::size_t>(r) * words;
+      for (std::int32_t w = 0; w < words; ++w) {
+        const std::uint64_t m = mid[w];
+        if (!m) {
+          del[w] = 0;
+          continue;
+        }
+        evaluations_ += 64;
+        auto east = [&](const std::uint64_t* row) {  // neighbour at column + 1
+          return (row[w] >> 1) | (w + 1 < words ? row[w + 1] << 63 : 0);
+        };
+        auto west = [&](const std::uint64_t* row) {  // neighbour at column - 1
+          return (row[w] << 1) | (w > 0 ? row[w - 1] >> 63 : 0);
+        };
+        const std::uint64_t p2 = up[w], p3 = east(up), p4 = east(mid), p5 = east(down);
+        const std::uint64_t p6 = down[w], p7 = west(down), p8 = west(mid), p9 = west(up);
+        const std::uint64_t p[9] = {p2, p3, p4, p5, p6, p7, p8, p9, p2};
+        std::uint64_t one = 0, two = 0, ones_pair = 0, zeros_pair = 0;
+        for (int i = 0; i < 8; ++i) {
+          const std::uint64_t rise = ~p[i] & p[i + 1];
+          two |= one & rise;
+          one |= rise;
+          ones_pair |= p[i] & p[i + 1];
+          zeros_pair |= ~(p[i] | p[i + 1]);
+        }
+        const std::uint64_t products = sub == 0 ? ~(p2 & p4 & p6) & ~(p4 & p6 & p8) : ~(p2 & p4 & p8) & ~(p2 & p6 & p8);
+        del[w] = m & ~fix[w] & one & ~two & ones_pair & zeros_pair & products;
+      }
+    }
+    for (std::int32_t r = 1; r <= rows_; ++r) {
+      std::uint64_t* row = bits_.data() + static_cast<std::size_t>(r) * words;
+      const std::uint64_t* del = deletions_.data() + static_cast<std::size_t>(r) * words;
+      std::uint64_t changed = 0;
+      for (std::int32_t w = 0; w < words; ++w) {
+        row[w] &= ~del[w];
+        changed |= del[w];
+      }
+      if (changed) {
+        row_changed_[static_cast<std::size_t>(r)] = k;
+        any = true;
+      }
+    }
+    ++sub_iterations_;
+    idle = any ? 0 : idle + 1;
+  }
+  for (std::int32_t r = 1; r <= rows_; ++r) {
+    std::uint8_t* dst = image_.data() + r * stride_;
+    const std::uint64_t* src = bits_.data() + static_cast<std::size_t>(r) * words;
+    for (std::int32_t c = 1; c <= cols_; ++c) dst[c] = static_cast<std::uint8_t>((src[c >> 6] >> (c & 63)) & 1);
   }
 }
 

@@ -16,15 +16,15 @@ __all__ = ["Thinning", "keep_modification", "thin", "zhang_suen_table"]
 BoolGrid = npt.NDArray[np.bool_]
 
 _BORDERS = ("obstacle", "fixed")
-_METHODS = ("contour", "full-scan")
+_METHODS = ("auto", "contour", "bitwise", "full-scan")
 
 
-def _options(border: str, method: str) -> tuple[bool, bool]:
+def _options(border: str, method: str) -> tuple[bool, int]:
     if border not in _BORDERS:
         raise ValueError(f"border: expected one of {_BORDERS}, got {border!r}")
     if method not in _METHODS:
         raise ValueError(f"method: expected one of {_METHODS}, got {method!r}")
-    return border == "fixed", method == "full-scan"
+    return border == "fixed", _METHODS.index(method)
 
 
 def _keep(keep: Any) -> Optional[npt.NDArray[np.int32]]:
@@ -34,7 +34,7 @@ def _keep(keep: Any) -> Optional[npt.NDArray[np.int32]]:
     return cells if len(cells) else None
 
 
-def thin(free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "contour") -> BoolGrid:
+def thin(free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "auto") -> BoolGrid:
     """Zhang-Suen skeleton of the walkable area.
 
     Parameters
@@ -50,18 +50,22 @@ def thin(free: Any, keep: Any = None, *, border: str = "obstacle", method: str =
         ``cv2.ximgproc.thinning`` on the grid padded with one obstacle cell,
         cropped back. "fixed": OpenCV's own convention on the unpadded image,
         where the outermost rows and columns are never deleted.
-    method : {"contour", "full-scan"}
-        "contour" (default) visits only cells that can change; "full-scan" is
-        the slow reference definition. Both give the same result.
+    method : {"auto", "contour", "bitwise", "full-scan"}
+        How cells are visited; every method gives the same skeleton.
+        "contour" queues only the cells that can change and decides each by
+        a lookup table; "bitwise" decides 64 cells at once on bit planes,
+        skipping rows whose neighbourhood did not change; "auto" (default)
+        is "bitwise", the fastest on every map measured; "full-scan" is the
+        slow reference definition.
 
     Returns
     -------
     ndarray of bool, shape (rows, cols)
         True on skeleton cells.
     """
-    fixed, full = _options(border, method)
+    fixed, how = _options(border, method)
     grid = as_free_grid(free)
-    skeleton: BoolGrid = _core.thin(grid, _keep(keep), fixed, full)
+    skeleton: BoolGrid = _core.thin(grid, _keep(keep), fixed, how)
     return skeleton
 
 
@@ -97,10 +101,10 @@ class Thinning:
     def __init__(self) -> None:
         self._impl = _core.Thinning()
 
-    def thin(self, free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "contour") -> BoolGrid:
+    def thin(self, free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "auto") -> BoolGrid:
         """See :func:`thin`."""
-        fixed, full = _options(border, method)
-        skeleton: BoolGrid = self._impl.thin(as_free_grid(free), _keep(keep), fixed, full)
+        fixed, how = _options(border, method)
+        skeleton: BoolGrid = self._impl.thin(as_free_grid(free), _keep(keep), fixed, how)
         return skeleton
 
     __call__ = thin

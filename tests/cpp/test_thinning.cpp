@@ -18,10 +18,11 @@ using atstar::ThinningOptions;
 
 namespace {
 
-GridU8 thin(const GridU8& g, const std::vector<Cell>& keep = {}, bool fixed_border = false, bool full = false) {
+GridU8 thin(const GridU8& g, const std::vector<Cell>& keep = {}, bool fixed_border = false,
+            atstar::ThinningMethod method = atstar::ThinningMethod::kAuto) {
   ThinningOptions o;
   o.fixed_border = fixed_border;
-  o.full_scan = full;
+  o.method = method;
   return atstar::thin(g, keep, o);
 }
 
@@ -147,11 +148,11 @@ TEST(kept_cells_stay_on_the_skeleton) {
   CHECK_THROWS(thin(g, {{12, 0}}), std::out_of_range, "keep[0] (12, 0)");
 }
 
-TEST(contour_queue_equals_full_scan_and_is_a_fixed_point) {
+TEST(every_method_equals_full_scan_and_is_a_fixed_point) {
   std::mt19937 rng(99);
   int compared = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int rows = 1 + static_cast<int>(rng() % 45), cols = 1 + static_cast<int>(rng() % 45);
+    const int rows = 1 + static_cast<int>(rng() % 45), cols = 1 + static_cast<int>(rng() % (trial % 3 ? 45 : 200));
     const double density = 0.9 * static_cast<double>(rng() % 100) / 100.0;
     const GridU8 g = test::random_grid(rng, rows, cols, density);
     std::vector<Cell> keep;
@@ -159,9 +160,11 @@ TEST(contour_queue_equals_full_scan_and_is_a_fixed_point) {
     for (int i = 0; i < nkeep; ++i)
       keep.push_back({static_cast<int>(rng() % rows), static_cast<int>(rng() % cols)});
     const bool fixed = rng() % 4 == 0;
-    const GridU8 fast = thin(g, keep, fixed, false);
-    const GridU8 slow = thin(g, keep, fixed, true);
+    const GridU8 fast = thin(g, keep, fixed, atstar::ThinningMethod::kContour);
+    const GridU8 slow = thin(g, keep, fixed, atstar::ThinningMethod::kFullScan);
+    const GridU8 bits = thin(g, keep, fixed, atstar::ThinningMethod::kBitwise);
     CHECK(same(fast, slow));
+    CHECK(same(bits, slow));
     ++compared;
     if (keep.empty()) CHECK(same(thin(fast, {}, fixed), fast));  // thinning again changes nothing
     // The skeleton lies inside the (modified) walkable area, and protected cells are on it.
@@ -181,15 +184,17 @@ TEST(workspace_reuse_and_statistics) {
   const GridU8 a = test::random_grid(rng, 40, 30, 0.3), b = test::random_grid(rng, 20, 50, 0.2);
   atstar::Thinning t;
   GridU8 out_a(40, 30), out_b(20, 50), again(40, 30);
-  t.thin(a, out_a);
+  ThinningOptions contour;
+  contour.method = atstar::ThinningMethod::kContour;
+  t.thin(a, out_a, nullptr, 0, contour);
   const auto evals = t.last_evaluations();
-  t.thin(b, out_b);
-  t.thin(a, again);
+  t.thin(b, out_b, nullptr, 0, contour);
+  t.thin(a, again, nullptr, 0, contour);
   CHECK(same(out_a, again));
   CHECK_EQ(t.last_evaluations(), evals);
   CHECK(t.last_sub_iterations() >= 1);
   ThinningOptions full;
-  full.full_scan = true;
+  full.method = atstar::ThinningMethod::kFullScan;
   t.thin(a, again, nullptr, 0, full);
   CHECK(t.last_evaluations() > evals);  // the contour queue does less work
   CHECK_THROWS(t.thin(a, out_b), std::invalid_argument, "out: shape 20x50");

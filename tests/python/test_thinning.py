@@ -87,7 +87,8 @@ def test_random_kept_cells_properties():
             keep.append((min(rows - 1, r + int(rng.integers(0, 3))), min(cols - 1, c + int(rng.integers(0, 3)))))
         walk, prot = atstar.keep_modification(free, keep)
         skel = atstar.thin(free, keep)
-        assert np.array_equal(skel, atstar.thin(free, keep, method="full-scan"))
+        for method in ("contour", "bitwise", "full-scan"):
+            assert np.array_equal(skel, atstar.thin(free, keep, method=method)), method
         assert not (skel & ~walk).any(), "skeleton outside the modified walkable area"
         assert skel[prot].all(), "a protected cell was deleted"
         assert prot.any()
@@ -142,7 +143,7 @@ def test_connectivity_rate_over_1000_seeded_trials():
 def test_thinning_class_statistics():
     free = atstar.maps.random_obstacles((80, 120), seed=2)
     t = atstar.Thinning()
-    skel = t.thin(free)
+    skel = t.thin(free, method="contour")
     fast = t.evaluations
     assert t.sub_iterations >= 2 and fast > 0
     assert np.array_equal(t(free, method="full-scan"), skel)

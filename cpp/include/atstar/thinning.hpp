@@ -9,11 +9,15 @@
 /// OpenCV's cv2.ximgproc.thinning(THINNING_ZHANGSUEN) run on the grid padded
 /// with one obstacle cell on every side and cropped back.
 ///
-/// Speed: a sub-iteration visits only cells that can change (contour cells,
-/// re-queued from the neighbours of deleted cells) and decides each with a
-/// 256-entry lookup table. A cell leaves the queue once both sub-iterations
-/// have kept it with an unchanged neighbourhood, so the result is identical
-/// to scanning the whole grid every time (ThinningOptions::full_scan).
+/// Speed (ThinningMethod): the contour method visits only cells that can
+/// change (contour cells, re-queued from the neighbours of deleted cells) and
+/// decides each with a 256-entry lookup table; the bitwise method decides 64
+/// cells at once from bit planes of the neighbours, skipping rows whose
+/// neighbourhood did not change in the last two sub-iterations. A kept cell stays queued only while the other
+/// sub-iteration's table would delete it as it stands, and a cell's
+/// neighbourhood changes only when a neighbour is deleted, which re-queues
+/// it; so the result is identical to scanning the whole grid every time
+/// (ThinningMethod::kFullScan).
 
 #include <cstddef>
 #include <cstdint>
@@ -26,14 +30,20 @@ namespace atstar {
 /// Writable view of a row-major byte grid.
 using GridU8Ref = Eigen::Ref<GridU8, 0, Eigen::OuterStride<>>;
 
+/// How thinning visits cells; every method gives the same skeleton.
+enum class ThinningMethod : int {
+  kAuto = 0,      ///< the fastest here: kBitwise
+  kContour = 1,   ///< a queue of the cells that can change, decided by lookup tables
+  kBitwise = 2,   ///< 64 cells at a time with bitwise logic, rows that can change only
+  kFullScan = 3,  ///< every cell in every sub-iteration: the reference definition
+};
+
 struct ThinningOptions {
   /// OpenCV's own border convention: cells of the outermost rows and columns
   /// are never deleted (they still count as neighbours). False (default):
   /// cells outside the grid are obstacles and border cells thin like any other.
   bool fixed_border = false;
-  /// Reference mode: evaluate every cell in every sub-iteration (slow; the
-  /// definition the fast mode is tested against).
-  bool full_scan = false;
+  ThinningMethod method = ThinningMethod::kAuto;
 };
 
 /// Which of the paper's modifications applies to a kept cell.
@@ -74,17 +84,22 @@ class Thinning {
   /// Sub-iterations run by the last call (including the final one that
   /// deleted nothing).
   int last_sub_iterations() const { return sub_iterations_; }
-  /// Cell evaluations (lookup-table tests) made by the last call.
+  /// Cell evaluations made by the last call: lookup-table tests, or 64 per
+  /// word under the bitwise method.
   std::int64_t last_evaluations() const { return evaluations_; }
 
  private:
-  void run(bool full_scan);
+  void run_contour();
+  void run_full_scan();
+  void run_bitwise();
 
   std::vector<std::uint8_t> image_;    // padded working image, 0 border
   std::vector<std::uint8_t> fixed_;    // padded: 1 = never delete
-  std::vector<std::uint8_t> queued_;   // padded: 1 = in the candidate list
-  std::vector<std::uint8_t> misses_;   // padded: kept in a row with an unchanged neighbourhood
-  std::vector<std::int32_t> list_, deleted_;
+  std::vector<std::uint8_t> blocked_;  // padded: 1 = may not be queued (obstacle, fixed, queued)
+  std::vector<std::uint8_t> near_;     // one padded row: a column of 3 holds an obstacle
+  std::vector<std::int32_t> list_, next_, deleted_;
+  std::vector<std::uint64_t> bits_, fixed_bits_, deletions_;  // bitwise method: rows of words
+  std::vector<std::int32_t> row_changed_;                      // sub-iteration of a row's last change
   GridU8 protect_;                     // scratch for modify_for_keep
   GridU8 modified_;
   std::int32_t rows_ = 0, cols_ = 0, stride_ = 0;
