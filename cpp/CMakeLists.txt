@@ -4,6 +4,11 @@ add_library(atstar_core STATIC
   src/types.cpp
   src/astar.cpp
   src/thinning.cpp
+  src/goal.cpp
+  src/smoothing.cpp
+  src/los.cpp
+  src/planner.cpp
+  src/vfh.cpp
 )
 add_library(atstar::core ALIAS atstar_core)
 target_include_directories(atstar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

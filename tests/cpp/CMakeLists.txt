@@ -8,3 +8,4 @@ endfunction()
 
 atstar_add_test(test_astar)
 atstar_add_test(test_thinning)
+atstar_add_test(test_planning)

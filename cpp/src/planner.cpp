@@ -1,0 +1,125 @@
+#include "atstar/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "atstar/los.hpp"
+#include "atstar/smoothing.hpp"
+
+namespace atstar {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double micros(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+}  // namespace
+
+void check_planner_options(const PlannerOptions& options) {
+  check_lookahead(options.lookahead);
+  if (!std::isfinite(options.heading_threshold) || options.heading_threshold < 0.0) {
+    throw std::invalid_argument("heading_threshold: " + std::to_string(options.heading_threshold) +
+                                " must be a finite angle >= 0 (radians)");
+  }
+}
+
+Replanner::Replanner(const PlannerOptions& options) : options_(options) { check_planner_options(options_); }
+
+Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double> prev_heading) {
+  if (prev_heading && !std::isfinite(*prev_heading)) {
+    throw std::invalid_argument("prev_heading: " + std::to_string(*prev_heading) + " is not a finite angle");
+  }
+  const Clock::time_point t0 = Clock::now();
+  timings_ = PlanTimings{};
+  path_.clear();
+  astar_path_.clear();
+  smoothed_.clear();
+  candidates_.clear();
+  heading_.reset();
+  astar_heading_.reset();
+  connection_.reset();
+  thinned_ = false;
+
+  AStarOptions search;
+  search.diagonal = options_.diagonal;
+  search.corner_cutting = options_.corner_cutting;
+  const FreeRef* check = options_.smoothing_checks_obstacles ? &free : nullptr;
+  const Point origin = to_point(start);
+
+  // 1. Plain A*, smoothed, and its LOS heading.
+  const SearchStats first = astar_.search(free, start, goal, search);
+  const Clock::time_point t1 = Clock::now();
+  timings_.astar = micros(t0, t1);
+  if (first.status != SearchStatus::kFound) {
+    branch_ = Branch::kNoPath;
+    timings_.total = micros(t0, Clock::now());
+    return branch_;
+  }
+  astar_path_.assign(astar_.path().begin(), astar_.path().end());
+  smooth_path(astar_path_.data(), astar_path_.size(), check, smoothed_);
+  astar_heading_ = los_heading(smoothed_.data(), smoothed_.size(), origin, options_.lookahead);
+  const Clock::time_point t2 = Clock::now();
+  timings_.smoothing = micros(t1, t2);
+  path_ = astar_path_;
+  heading_ = astar_heading_;
+  branch_ = Branch::kAStar;
+
+  // 2. The heading test (section 6).
+  if (!options_.thinning || !prev_heading ||
+      heading_change(*astar_heading_, *prev_heading) <= options_.heading_threshold) {
+    timings_.total = micros(t0, Clock::now());
+    return branch_;
+  }
+  const double astar_change = heading_change(*astar_heading_, *prev_heading);
+
+  // 3. Thin with robot and goal kept; candidates on the lookahead circle.
+  skeleton_.resize(free.rows(), free.cols());
+  const Cell keep[2] = {start, goal};
+  thinning_.thin(free, skeleton_, keep, start == goal ? 1 : 2);
+  thinned_ = true;
+  const Clock::time_point t3 = Clock::now();
+  timings_.thinning = micros(t2, t3);
+  connection_candidates(skeleton_, start, options_.lookahead, candidates_);
+  order_.clear();
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    const double change = heading_change(heading_between(origin, to_point(candidates_[i])), *prev_heading);
+    if (change < astar_change) order_.emplace_back(change, i);
+  }
+  std::stable_sort(order_.begin(), order_.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const Clock::time_point t4 = Clock::now();
+  timings_.candidates = micros(t3, t4);
+
+  // 4. A* through the best reachable candidate (section 8.3-8.4).
+  branch_ = Branch::kFallback;
+  for (const auto& [change, i] : order_) {
+    (void)change;
+    const Cell r = candidates_[i];
+    if (!free(r.row, r.col)) continue;  // the kept cells' modification can open cells A* cannot use
+    if (astar_.search(free, start, r, search).status != SearchStatus::kFound) continue;
+    leg_.assign(astar_.path().begin(), astar_.path().end());
+    if (astar_.search(free, r, goal, search).status != SearchStatus::kFound) continue;
+    leg_.insert(leg_.end(), astar_.path().begin() + 1, astar_.path().end());
+    smooth_path(leg_.data(), leg_.size(), check, trial_smoothed_);
+    const double h = los_heading(trial_smoothed_.data(), trial_smoothed_.size(), origin, options_.lookahead);
+    if (heading_change(h, *prev_heading) >= astar_change) continue;  // no better than plain A*
+    path_.swap(leg_);
+    smoothed_.swap(trial_smoothed_);
+    heading_ = h;
+    connection_ = r;
+    branch_ = Branch::kConnection;
+    break;
+  }
+  const Clock::time_point t5 = Clock::now();
+  timings_.connection = micros(t4, t5);
+  timings_.total = micros(t0, t5);
+  return branch_;
+}
+
+}  // namespace atstar
