@@ -8,6 +8,7 @@ namespace py = pybind11;
 namespace atstar_bind {
 void init_astar(py::module_& m);
 void init_thinning(py::module_& m);
+void init_planning(py::module_& m);
 }  // namespace atstar_bind
 
 PYBIND11_MODULE(_core, m) {
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
 #endif
   atstar_bind::init_astar(m);
   atstar_bind::init_thinning(m);
+  atstar_bind::init_planning(m);
 }

@@ -15,6 +15,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A candidate or a connection path must beat the A* path's heading change by
+// more than rounding noise.
+constexpr double kBetter = 1e-9;
+
 double micros(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
@@ -89,7 +93,7 @@ Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double
   order_.clear();
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
     const double change = heading_change(heading_between(origin, to_point(candidates_[i])), *prev_heading);
-    if (change < astar_change) order_.emplace_back(change, i);
+    if (change < astar_change - kBetter) order_.emplace_back(change, i);
   }
   std::stable_sort(order_.begin(), order_.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -108,7 +112,7 @@ Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double
     leg_.insert(leg_.end(), astar_.path().begin() + 1, astar_.path().end());
     smooth_path(leg_.data(), leg_.size(), check, trial_smoothed_);
     const double h = los_heading(trial_smoothed_.data(), trial_smoothed_.size(), origin, options_.lookahead);
-    if (heading_change(h, *prev_heading) >= astar_change) continue;  // no better than plain A*
+    if (heading_change(h, *prev_heading) >= astar_change - kBetter) continue;  // no better than plain A*
     path_.swap(leg_);
     smoothed_.swap(trial_smoothed_);
     heading_ = h;

@@ -18,12 +18,32 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
 
 from . import maps
 from ._astar import AStar, astar, path_length
+from ._planning import (
+    AStarPlanner,
+    ATStarPlanner,
+    Plan,
+    VFHPlanner,
+    connection_candidates,
+    los_heading,
+    los_point,
+    select_goal,
+    smooth,
+)
 from ._thinning import Thinning, keep_modification, thin, zhang_suen_table
 
 __version__: str = _core.__version__
 
 __all__ = [
     "AStar",
+    "AStarPlanner",
+    "ATStarPlanner",
+    "Plan",
+    "VFHPlanner",
+    "connection_candidates",
+    "los_heading",
+    "los_point",
+    "select_goal",
+    "smooth",
     "Thinning",
     "__version__",
     "astar",

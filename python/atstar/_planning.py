@@ -1,0 +1,302 @@
+"""AT* (ALGORITHM.md sections 2-9): goal selection, smoothing, LOS heading,
+connection candidates, and the planners with one interface,
+``plan(free, start, goal, prev_heading=None) -> Plan``.
+
+All positions here are in the window's cells: cells ``(row, col)`` and points
+in cell units ``(row, col)`` (cell ``(r, c)``'s centre is ``(r, c)``).
+Headings are window headings, ``atan2(d_row, d_col)`` in radians, ``(-pi, pi]``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._convert import as_cell, as_cells, as_flag, as_free_grid
+
+__all__ = [
+    "BRANCHES",
+    "AStarPlanner",
+    "ATStarPlanner",
+    "Plan",
+    "VFHPlanner",
+    "connection_candidates",
+    "los_heading",
+    "los_point",
+    "select_goal",
+    "smooth",
+]
+
+#: Branch names of a :class:`Plan`, by the core's branch codes; VFH adds "vfh".
+BRANCHES = ("astar", "connection", "fallback", "no_path")
+
+
+def _real(value: Any, name: str, *, positive: bool = False, nonnegative: bool = False) -> float:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a real number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: {v} is not finite")
+    if positive and v <= 0:
+        raise ValueError(f"{name}: {v} must be > 0")
+    if nonnegative and v < 0:
+        raise ValueError(f"{name}: {v} must be >= 0")
+    return v
+
+
+def _point(value: Any, name: str) -> tuple[float, float]:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected a (row, col) pair of numbers, got {value!r}") from None
+    if a.shape != (2,):
+        raise ValueError(f"{name}: expected a (row, col) pair, got shape {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name}: {tuple(a)} is not a finite point")
+    return float(a[0]), float(a[1])
+
+
+def _points(value: Any, name: str) -> npt.NDArray[np.float64]:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected an (m, 2) array of (row, col) points") from None
+    if a.ndim != 2 or a.shape[1] != 2:
+        raise ValueError(f"{name}: expected an array of shape (m, 2), got shape {a.shape}")
+    if len(a) == 0:
+        raise ValueError(f"{name}: the path is empty")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name}: contains a non-finite point")
+    return np.ascontiguousarray(a)
+
+
+def select_goal(free: Any, robot: Any, target: Any) -> Optional[tuple[int, int]]:
+    """The goal cell for a target at ``target`` (cell units; may lie outside the window).
+
+    Inside the window: the target's cell, or the walkable cell nearest it.
+    Outside: the border cell where the segment robot -> target leaves the
+    window, or the nearest walkable border cell from there, alternating one
+    cell each way, counter-clockwise first. ``None`` when there is none.
+    """
+    grid = as_free_grid(free)
+    r, c = as_cell(robot, "robot")
+    tr, tc = _point(target, "target")
+    goal: Optional[tuple[int, int]] = _core.select_goal(grid, r, c, tr, tc)
+    return goal
+
+
+def smooth(path: Any, free: Any = None) -> npt.NDArray[np.float64]:
+    """Quadratic B-spline smoothing of a cell path (paper eq. 2).
+
+    Returns an ``(m, 2)`` float64 array of points in cell units, from the
+    path's start to its goal, at most one cell apart. With ``free``, a segment
+    that would touch an obstacle cell keeps the raw polyline instead.
+    """
+    cells = as_cells(path, "path")
+    if len(cells) == 0:
+        raise ValueError("path: the path is empty")
+    grid = None if free is None else as_free_grid(free)
+    points: npt.NDArray[np.float64] = _core.smooth(cells, grid)
+    return points
+
+
+def los_point(points: Any, origin: Any, lookahead: float) -> tuple[float, float]:
+    """The first point of ``points`` at distance ``lookahead`` (cells) from ``origin``.
+
+    Interpolated on the segment that crosses the circle; a path that never
+    leaves the circle gives its last point.
+    """
+    pts = _points(points, "points")
+    orow, ocol = _point(origin, "origin")
+    la = _real(lookahead, "lookahead", positive=True)
+    row, col = _core.los_point(pts, orow, ocol, la)
+    return float(row), float(col)
+
+
+def los_heading(points: Any, origin: Any, lookahead: float) -> float:
+    """The desired heading gamma (eq. 7): from ``origin`` toward :func:`los_point`."""
+    row, col = los_point(points, origin, lookahead)
+    orow, ocol = _point(origin, "origin")
+    return math.atan2(row - orow, col - ocol)
+
+
+def connection_candidates(skeleton: Any, robot: Any, lookahead: float) -> npt.NDArray[np.int32]:
+    """Skeleton cells on the lookahead circle, one per 8-connected run (ALGORITHM.md §8.2).
+
+    Returns an ``(n, 2)`` int32 array, sorted by heading from the robot.
+    """
+    grid = as_free_grid(skeleton, "skeleton")
+    r, c = as_cell(robot, "robot")
+    la = _real(lookahead, "lookahead", positive=True)
+    cells: npt.NDArray[np.int32] = _core.connection_candidates(grid, r, c, la)
+    return cells
+
+
+@dataclass(frozen=True)
+class Plan:
+    """One planning cycle's result (enough to draw paper Figs. 5, 12, 17 and 22).
+
+    Attributes
+    ----------
+    path : (k, 2) int32 or None
+        Cells from start to goal (None when there is no path, or for VFH).
+    smoothed : (m, 2) float64 or None
+        The smoothed path in cell units, the one the robot follows.
+    heading : float or None
+        The desired heading: LOS heading of ``smoothed`` (VFH: its sector).
+    astar_heading : float or None
+        LOS heading of the plain A* path, for comparison.
+    branch : str
+        "astar", "connection", "fallback" or "no_path" ("vfh" for VFH).
+    connection_point : (row, col) or None
+        The chosen connection point on the "connection" branch.
+    candidates : (n, 2) int32
+        Connection candidates when AT* thinned the window (else empty).
+    skeleton : bool array or None
+        The improved-thinning skeleton when AT* thinned the window.
+    astar_path : (k, 2) int32 or None
+        The plain A* path (equal to ``path`` unless the branch is "connection").
+    timings : dict
+        Microseconds per stage: astar, smoothing, thinning, candidates,
+        connection, total.
+    """
+
+    path: Optional[npt.NDArray[np.int32]]
+    smoothed: Optional[npt.NDArray[np.float64]]
+    heading: Optional[float]
+    astar_heading: Optional[float]
+    branch: str
+    connection_point: Optional[tuple[int, int]] = None
+    candidates: npt.NDArray[np.int32] = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int32))
+    skeleton: Optional[npt.NDArray[np.bool_]] = None
+    astar_path: Optional[npt.NDArray[np.int32]] = None
+    timings: dict[str, float] = field(default_factory=dict)
+    histogram: Optional[npt.NDArray[np.float64]] = None
+
+    @property
+    def found(self) -> bool:
+        """True unless the branch is "no_path"."""
+        return self.branch != "no_path"
+
+
+def _prev(prev_heading: Any) -> Optional[float]:
+    return None if prev_heading is None else _real(prev_heading, "prev_heading")
+
+
+class _Replanning:
+    """Shared by the A* and AT* planners: one C++ planner keeps the workspaces."""
+
+    __slots__ = ("_impl", "_options")
+
+    def __init__(self, *, thinning: bool, lookahead: float, heading_threshold: float, diagonal: bool,
+                 corner_cutting: bool) -> None:
+        la = _real(lookahead, "lookahead", positive=True)
+        th = _real(heading_threshold, "heading_threshold", nonnegative=True)
+        self._options = {
+            "lookahead": la,
+            "heading_threshold": th,
+            "diagonal": as_flag(diagonal, "diagonal"),
+            "corner_cutting": as_flag(corner_cutting, "corner_cutting"),
+        }
+        self._impl = _core.Replanner(la, th, thinning, self._options["diagonal"], self._options["corner_cutting"])
+
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: Optional[float] = None) -> Plan:
+        """Plan from ``start`` to ``goal`` on the window ``free``.
+
+        ``prev_heading`` is the heading accepted in the previous cycle, already
+        turned into this window's frame (None on the first cycle).
+        """
+        grid = as_free_grid(free)
+        sr, sc = as_cell(start, "start")
+        gr, gc = as_cell(goal, "goal")
+        out = self._impl.plan(grid, sr, sc, gr, gc, _prev(prev_heading))
+        return Plan(
+            path=out["path"],
+            smoothed=out["smoothed"],
+            heading=out["heading"],
+            astar_heading=out["astar_heading"],
+            branch=BRANCHES[out["branch"]],
+            connection_point=out["connection_point"],
+            candidates=out["candidates"],
+            skeleton=out["skeleton"],
+            astar_path=out["astar_path"],
+            timings=out["timings"],
+        )
+
+    def __repr__(self) -> str:
+        opts = ", ".join(f"{k}={v!r}" for k, v in self._options.items())
+        return f"{type(self).__name__}({opts})"
+
+
+class AStarPlanner(_Replanning):
+    """Plain A* re-planning, the paper's baseline: every cycle takes the A* path."""
+
+    __slots__ = ()
+
+    def __init__(self, *, lookahead: float = 4.0, diagonal: bool = True, corner_cutting: bool = False) -> None:
+        super().__init__(thinning=False, lookahead=lookahead, heading_threshold=0.0, diagonal=diagonal,
+                         corner_cutting=corner_cutting)
+
+
+class ATStarPlanner(_Replanning):
+    """AT*: A* re-planning under a heading constraint (ALGORITHM.md §6 and §8).
+
+    The A* path is accepted when its LOS heading is within
+    ``heading_threshold`` (radians) of ``prev_heading``; otherwise the window
+    is thinned with start and goal kept and the path goes through the
+    reachable connection candidate closest to ``prev_heading`` (closer than
+    the A* path's heading). No such candidate: the A* path ("fallback").
+    """
+
+    __slots__ = ()
+
+    def __init__(self, *, heading_threshold: float = math.radians(30), lookahead: float = 4.0, diagonal: bool = True,
+                 corner_cutting: bool = False) -> None:
+        super().__init__(thinning=True, lookahead=lookahead, heading_threshold=heading_threshold, diagonal=diagonal,
+                         corner_cutting=corner_cutting)
+
+
+class VFHPlanner:
+    """Vector Field Histogram (ALGORITHM.md §9): a heading, no path.
+
+    Obstacle cells within ``d_max`` cells vote ``d_max - d`` into sectors of
+    ``sector_deg`` degrees; the histogram is smoothed over ``smoothing``
+    sectors each side; sectors below ``threshold`` are free, and the heading
+    is the centre of the free sector nearest the goal's direction.
+    """
+
+    __slots__ = ("d_max", "sector_deg", "smoothing", "threshold")
+
+    def __init__(self, *, d_max: float = 20.0, sector_deg: float = 10.0, threshold: float = 5.0,
+                 smoothing: int = 2) -> None:
+        self.d_max = _real(d_max, "d_max", positive=True)
+        self.sector_deg = _real(sector_deg, "sector_deg", positive=True)
+        n = 360.0 / self.sector_deg
+        if abs(n - round(n)) > 1e-9:
+            raise ValueError(f"sector_deg: {self.sector_deg} must divide 360 into a whole number of sectors")
+        self.threshold = _real(threshold, "threshold", nonnegative=True)
+        if isinstance(smoothing, (bool, np.bool_)) or not isinstance(smoothing, (int, np.integer)):
+            raise TypeError(f"smoothing: expected an integer number of sectors, got {smoothing!r}")
+        if not 0 <= int(smoothing) <= 17:
+            raise ValueError(f"smoothing: {smoothing} must be 0..17 sectors")
+        self.smoothing = int(smoothing)
+
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: Optional[float] = None) -> Plan:
+        """Heading from ``start`` toward ``goal``; ``prev_heading`` is accepted and unused."""
+        grid = as_free_grid(free)
+        sr, sc = as_cell(start, "start")
+        gr, gc = as_cell(goal, "goal")
+        _prev(prev_heading)
+        heading, hist = _core.vfh(grid, sr, sc, float(gr), float(gc), self.d_max, self.sector_deg, self.threshold,
+                                  self.smoothing)
+        return Plan(path=None, smoothed=None, heading=heading, astar_heading=None,
+                    branch="vfh" if heading is not None else "no_path", histogram=hist)
+
+    def __repr__(self) -> str:
+        return (f"VFHPlanner(d_max={self.d_max}, sector_deg={self.sector_deg}, threshold={self.threshold}, "
+                f"smoothing={self.smoothing})")
