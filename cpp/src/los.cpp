@@ -92,8 +92,10 @@ void connection_candidates(FreeRef skeleton, Cell robot, double lookahead, std::
     out.push_back(pick);
   }
   const Point origin = to_point(robot);
-  std::stable_sort(out.begin(), out.end(), [&](const Cell& a, const Cell& b) {
-    return heading_between(origin, to_point(a)) < heading_between(origin, to_point(b));
+  std::sort(out.begin(), out.end(), [&](const Cell& a, const Cell& b) {  // std::sort: no allocation
+    const double ha = heading_between(origin, to_point(a)), hb = heading_between(origin, to_point(b));
+    if (ha != hb) return ha < hb;
+    return a.row != b.row ? a.row < b.row : a.col < b.col;
   });
 }
 

@@ -95,8 +95,7 @@ Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double
     const double change = heading_change(heading_between(origin, to_point(candidates_[i])), *prev_heading);
     if (change < astar_change - kBetter) order_.emplace_back(change, i);
   }
-  std::stable_sort(order_.begin(), order_.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(order_.begin(), order_.end());  // by heading change, then candidate index (no allocation)
   const Clock::time_point t4 = Clock::now();
   timings_.candidates = micros(t3, t4);
 

@@ -2,7 +2,10 @@
 // B-spline smoothing (eq. 2 by hand), LOS (eq. 7), connection candidates,
 // the re-planner's branches, and VFH.
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <stdexcept>
 
 #include "atstar/goal.hpp"
@@ -14,6 +17,16 @@
 #include "grid_helpers.hpp"
 
 using namespace atstar;
+
+// Count heap allocations, to prove that a reused planner allocates nothing.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 GridU8 open_grid(int rows, int cols) {
@@ -174,6 +187,26 @@ TEST(replanner_branches) {
   CHECK_THROWS(at.plan(g, {15, 0}, {15, 29}, NAN), std::invalid_argument, "prev_heading");
   CHECK_THROWS(Replanner(PlannerOptions{0.0}), std::invalid_argument, "lookahead");
   CHECK_THROWS(Replanner(PlannerOptions{4.0, -1.0}), std::invalid_argument, "heading_threshold");
+}
+
+TEST(connection_branch_and_no_allocation_on_reuse) {
+  GridU8 g = open_grid(50, 50);
+  for (int r = 19; r < 32; ++r)
+    for (int c = 6; c < 12; ++c) g(r, c) = 0;  // an obstacle ahead: passages fork near the robot
+  Replanner at;
+  CHECK(at.plan(g, {25, 0}, {29, 49}) == Branch::kAStar);
+  CHECK(*at.heading() > 0.5);
+  CHECK(at.plan(g, {25, 0}, {29, 49}, -0.7) == Branch::kConnection);
+  CHECK(*at.heading() < 0);
+  CHECK(heading_change(*at.heading(), -0.7) < heading_change(*at.astar_heading(), -0.7));
+  CHECK(at.connection_point().has_value());
+  CHECK(at.candidates().size() >= 2u);
+  const long before = g_allocations.load();
+  for (int i = 0; i < 3; ++i) {
+    CHECK(at.plan(g, {25, 0}, {29, 49}, -0.7) == Branch::kConnection);
+    CHECK(at.plan(g, {25, 0}, {29, 49}) == Branch::kAStar);
+  }
+  CHECK_EQ(g_allocations.load() - before, 0L);
 }
 
 TEST(vfh_heading_and_histogram) {
