@@ -1,0 +1,82 @@
+"""Frames and conversions (ALGORITHM.md §1): the one Python module where world
+metres, the robot frame, window cells and headings meet.
+
+- World: ``(x, y)`` metres, headings counter-clockwise from +x, ``(-pi, pi]``.
+- Robot frame (ROS REP-103): ``x`` forward, ``y`` left, origin at the robot.
+- Window: ``N x N`` cells of size ``c``, in the robot frame, the robot at cell
+  ``(N // 2, 0)``; cell ``(row, col)``'s centre is ``x = (col + 0.5) c``,
+  ``y = (row - N/2 + 0.5) c``. Points in cell units ``(row, col)`` extend that
+  to fractions of cells. Window headings are ``atan2(d_row, d_col)``: the same
+  angles as robot-frame headings, 0 straight ahead.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["Window", "robot_to_world", "world_to_robot", "wrap"]
+
+Array = npt.NDArray[np.float64]
+
+
+def wrap(angle: float | Array) -> float | Array:
+    """Angle(s) wrapped to (-pi, pi]."""
+    w = np.mod(np.asarray(angle, dtype=float) + np.pi, 2 * np.pi) - np.pi
+    w = np.where(w == -np.pi, np.pi, w)
+    return float(w) if np.ndim(w) == 0 else w
+
+
+def world_to_robot(points: npt.ArrayLike, pose: tuple[float, float, float]) -> Array:
+    """World points (..., 2) into the robot frame of ``pose = (x, y, theta)``."""
+    p = np.asarray(points, dtype=float) - (pose[0], pose[1])
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return np.stack([c * p[..., 0] + s * p[..., 1], -s * p[..., 0] + c * p[..., 1]], axis=-1)
+
+
+def robot_to_world(points: npt.ArrayLike, pose: tuple[float, float, float]) -> Array:
+    """Robot-frame points (..., 2) into the world frame."""
+    p = np.asarray(points, dtype=float)
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return np.stack([pose[0] + c * p[..., 0] - s * p[..., 1], pose[1] + s * p[..., 0] + c * p[..., 1]], axis=-1)
+
+
+@dataclass(frozen=True)
+class Window:
+    """The rolling window's geometry: ``cells`` a side, ``cell`` metres each."""
+
+    cells: int = 50
+    cell: float = 0.10
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.cells, (int, np.integer)) or self.cells < 3:
+            raise ValueError(f"cells: expected an integer >= 3, got {self.cells!r}")
+        if not (math.isfinite(self.cell) and self.cell > 0):
+            raise ValueError(f"cell: expected a size in metres > 0, got {self.cell!r}")
+
+    @property
+    def robot_cell(self) -> tuple[int, int]:
+        """The robot's cell: the middle of the rear edge."""
+        return (self.cells // 2, 0)
+
+    @property
+    def size(self) -> float:
+        """Side length in metres."""
+        return self.cells * self.cell
+
+    def to_xy(self, points: npt.ArrayLike) -> Array:
+        """Cell-unit points (..., 2) as (row, col) -> robot-frame metres (x, y)."""
+        p = np.asarray(points, dtype=float)
+        x = (p[..., 1] + 0.5) * self.cell
+        y = (p[..., 0] - self.cells / 2 + 0.5) * self.cell
+        return np.stack([x, y], axis=-1)
+
+    def to_cells(self, xy: npt.ArrayLike) -> Array:
+        """Robot-frame metres (..., 2) -> cell-unit points (row, col)."""
+        p = np.asarray(xy, dtype=float)
+        col = p[..., 0] / self.cell - 0.5
+        row = p[..., 1] / self.cell + self.cells / 2 - 0.5
+        return np.stack([row, col], axis=-1)

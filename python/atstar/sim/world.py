@@ -1,0 +1,167 @@
+"""The simulated world: static polygons and discs, moving discs, the person."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass
+class Disc:
+    """A disc obstacle; ``velocity`` (m/s) makes it move in a straight line."""
+
+    x: float
+    y: float
+    r: float
+    velocity: tuple[float, float] = (0.0, 0.0)
+    low: bool = False  # below the camera's line of sight
+
+    def center(self, t: float) -> tuple[float, float]:
+        return (self.x + self.velocity[0] * t, self.y + self.velocity[1] * t)
+
+
+@dataclass
+class Polygon:
+    """A static polygon obstacle (vertices in order, metres)."""
+
+    points: Array
+    low: bool = False  # below the camera's line of sight
+
+    def __post_init__(self) -> None:
+        self.points = np.asarray(self.points, dtype=float)
+        if self.points.ndim != 2 or self.points.shape[1] != 2 or len(self.points) < 3:
+            raise ValueError(f"polygon: expected at least 3 (x, y) vertices, got shape {self.points.shape}")
+
+    @staticmethod
+    def box(x: float, y: float, width: float, height: float, angle: float = 0.0, low: bool = False) -> Polygon:
+        """A rectangle centred at (x, y): ``width`` along its x axis, ``height`` along y, rotated by ``angle``."""
+        hw, hh = width / 2, height / 2
+        corners = np.array([(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)])
+        c, s = math.cos(angle), math.sin(angle)
+        rot = corners @ np.array([[c, s], [-s, c]])
+        return Polygon(rot + (x, y), low)
+
+    def segments(self) -> Array:
+        """(k, 4) array of edges (x0, y0, x1, y1)."""
+        p = self.points
+        return np.hstack([p, np.roll(p, -1, axis=0)])
+
+
+@dataclass
+class Person:
+    """The followed person (radius 0.3 m).
+
+    kind: "static"; "line" (constant ``velocity``); "waypoints" (``points``
+    visited at ``speed``, then standing still); "random_walk" (``speed``, the
+    heading diffusing with ``turn_sigma`` rad/sqrt(s), seeded).
+    """
+
+    kind: str = "static"
+    x: float = 0.0
+    y: float = 0.0
+    radius: float = 0.3
+    velocity: tuple[float, float] = (0.0, 0.0)
+    points: Optional[Array] = None
+    speed: float = 0.4
+    turn_sigma: float = 0.8
+    heading: float = 0.0
+    _rng: Any = field(default=None, repr=False)
+    _wp: int = field(default=0, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("static", "line", "waypoints", "random_walk"):
+            raise ValueError(f"person kind: expected static, line, waypoints or random_walk, got {self.kind!r}")
+        if self.kind == "waypoints":
+            if self.points is None or len(self.points) == 0:
+                raise ValueError("person: kind 'waypoints' needs 'points'")
+            self.points = np.asarray(self.points, dtype=float)
+
+    def reset(self, seed: int) -> None:
+        self._rng = np.random.default_rng(seed)
+        self._wp = 0
+
+    def step(self, dt: float) -> None:
+        if self.kind == "line":
+            self.x += self.velocity[0] * dt
+            self.y += self.velocity[1] * dt
+        elif self.kind == "waypoints":
+            assert self.points is not None
+            budget = self.speed * dt
+            while budget > 0 and self._wp < len(self.points):
+                tx, ty = self.points[self._wp]
+                d = math.hypot(tx - self.x, ty - self.y)
+                if d <= budget:
+                    self.x, self.y = float(tx), float(ty)
+                    budget -= d
+                    self._wp += 1
+                else:
+                    self.x += (tx - self.x) / d * budget
+                    self.y += (ty - self.y) / d * budget
+                    budget = 0
+        elif self.kind == "random_walk":
+            self.heading += float(self._rng.normal(0.0, self.turn_sigma * math.sqrt(dt)))
+            self.x += self.speed * math.cos(self.heading) * dt
+            self.y += self.speed * math.sin(self.heading) * dt
+
+
+@dataclass
+class World:
+    """Obstacles and the person at time ``t``."""
+
+    polygons: list[Polygon] = field(default_factory=list)
+    discs: list[Disc] = field(default_factory=list)
+    person: Person = field(default_factory=Person)
+    t: float = 0.0
+
+    def segments(self, tall_only: bool = False) -> Array:
+        polys = [p for p in self.polygons if not (tall_only and p.low)]
+        if not polys:
+            return np.zeros((0, 4))
+        return np.vstack([p.segments() for p in polys])
+
+    def circles(self, tall_only: bool = False) -> Array:
+        """(k, 3) discs at time t: (x, y, r)."""
+        discs = [d for d in self.discs if not (tall_only and d.low)]
+        if not discs:
+            return np.zeros((0, 3))
+        return np.array([(*d.center(self.t), d.r) for d in discs])
+
+    def clearance(self, x: float, y: float) -> float:
+        """Distance from (x, y) to the nearest obstacle surface (negative inside)."""
+        best = math.inf
+        seg = self.segments()
+        if len(seg):
+            a, b = seg[:, :2], seg[:, 2:]
+            ab = b - a
+            t = np.clip(((x - a[:, 0]) * ab[:, 0] + (y - a[:, 1]) * ab[:, 1]) / np.maximum((ab**2).sum(1), 1e-12), 0, 1)
+            d = np.hypot(a[:, 0] + t * ab[:, 0] - x, a[:, 1] + t * ab[:, 1] - y)
+            best = float(d.min())
+            for poly in self.polygons:
+                if _inside(poly.points, x, y):
+                    best = -best if best > 0 else best
+                    break
+        circ = self.circles()
+        if len(circ):
+            best = min(best, float((np.hypot(circ[:, 0] - x, circ[:, 1] - y) - circ[:, 2]).min()))
+        return best
+
+    def step(self, dt: float) -> None:
+        self.t += dt
+        self.person.step(dt)
+
+
+def _inside(poly: Array, x: float, y: float) -> bool:
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        x0, y0 = poly[i]
+        x1, y1 = poly[(i + 1) % n]
+        if (y0 > y) != (y1 > y) and x < (x1 - x0) * (y - y0) / (y1 - y0) + x0:
+            inside = not inside
+    return inside
