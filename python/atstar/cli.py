@@ -1,6 +1,8 @@
 """The ``atstar`` command line.
 
-    atstar demo [--out DIR] [--seed N] [--json]   the README's main command
+    atstar demo [--out DIR] [--seed N] [--no-gif] [--json]   the README's main command
+    atstar run --scenario NAME|FILE --planner atstar|astar|vfh [--seed N] [--out DIR] [--gif] [--json]
+    atstar astar [--out DIR] [--seed N] [--json]             grid A* on an embedded map
     atstar --version
 """
 
@@ -29,7 +31,143 @@ def _time_us(fn: Any, repeat: int = 20) -> float:
     return best / 1000.0
 
 
+class Progress:
+    """A one-line progress bar on stderr (silent when stderr is not a terminal and quiet is set)."""
+
+    def __init__(self, total: int, label: str, quiet: bool = False) -> None:
+        self.total, self.label, self.quiet = max(total, 1), label, quiet
+        self.done = 0
+        self.t0 = time.perf_counter()
+        self.shown = -1
+        self.tty = sys.stderr.isatty()
+
+    def advance(self, n: int = 1) -> None:
+        self.done += n
+        if self.quiet:
+            return
+        frac = min(1.0, self.done / self.total)
+        step = int(100 * frac) if self.tty else int(10 * frac) * 10  # a line per 10 % when not a terminal
+        if step == self.shown and self.done < self.total:
+            return
+        self.shown = step
+        if not self.tty:
+            sys.stderr.write(f"{self.label}: {step:3d}%  {time.perf_counter() - self.t0:5.1f}s\n")
+            sys.stderr.flush()
+            return
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r{self.label} [{bar:<30}] {100 * frac:5.1f}%  {time.perf_counter() - self.t0:5.1f}s")
+        if self.done >= self.total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+TABLE = [
+    ("max |Δγ|°", "max_heading_change_deg", "{:.1f}"),
+    ("mean°", "mean_heading_change_deg", "{:.2f}"),
+    ("p95°", "p95_heading_change_deg", "{:.1f}"),
+    (">thr", "heading_changes_over_threshold", "{}"),
+    ("coll", "collisions", "{}"),
+    ("clear m", "min_clearance_m", "{:.2f}"),
+    ("follow m", "mean_follow_distance_m", "{:.2f}"),
+    ("reach s", "time_to_reach_s", "{:.1f}"),
+    ("plan ms", "planner_ms_mean", "{:.3f}"),
+    ("thin", "thinning_replans", "{}"),
+]
+
+
+def _table(rows: list[tuple[str, str, dict[str, Any]]]) -> str:
+    head = f"{'scenario':<10}{'planner':<8}" + "".join(f"{h:>10}" for h, _, _ in TABLE)
+    lines = [head, "-" * len(head)]
+    for scen, planner, m in rows:
+        cells = "".join(f"{('-' if m[k] is None else fmt.format(m[k])):>10}" for _, k, fmt in TABLE)
+        lines.append(f"{scen:<10}{planner:<8}{cells}")
+    return "\n".join(lines)
+
+
+def _write_run_logs(out: str, run: Any) -> None:
+    base = os.path.join(out, f"log_{run.scenario}_{run.planner}")
+    run.save_npz(base + ".npz")
+    run.save_csv(base + ".csv")
+
+
 def _demo(args: argparse.Namespace) -> int:
+    """The paper's two experiments, static and moving, with AT*, A* and VFH."""
+    from . import plot
+    from .sim import SimConfig, scenario, simulate
+
+    cfg = SimConfig()
+    scenarios = ["static", "moving"]
+    planners = ["atstar", "astar", "vfh"]
+    total = sum(int(round(scenario(s)["duration"] / cfg.dt)) for s in scenarios) * len(planners)
+    bar = Progress(total, "simulating", quiet=args.json)
+    os.makedirs(args.out, exist_ok=True)
+    results: dict[str, dict[str, Any]] = {}
+    rows = []
+    for scen in scenarios:
+        runs = []
+        for planner in planners:
+            run = simulate(scen, planner, seed=args.seed, config=cfg,
+                           snapshot_every=2 if (planner == "atstar" and scen == "moving" and args.gif) else 0,
+                           progress=lambda k, n: bar.advance())
+            runs.append(run)
+            results.setdefault(scen, {})[planner] = run.metrics
+            rows.append((scen, planner, run.metrics))
+            _write_run_logs(args.out, run)
+        plot.save_trajectories(os.path.join(args.out, f"trajectories_{scen}.png"), runs,
+                               title=f"{scen}: robot paths (paper Fig. {'18' if scen == 'static' else '23'})")
+        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs,
+                           threshold_deg=cfg.heading_threshold_deg,
+                           title=f"{scen}: desired heading and |Δγ| per cycle (paper Fig. 19)")
+        at = runs[0]
+        connection = [s for s in at.snapshots if s["plan"].branch == "connection"]
+        if connection and scen == "static":
+            plot.save_window(os.path.join(args.out, "window_replan.png"), connection[0],
+                             title=f"{scen}, t = {connection[0]['t']:.1f} s: AT* re-plan (paper Figs. 12 / 17)")
+        if scen == "moving" and args.gif:
+            plot.save_animation(os.path.join(args.out, "atstar_moving.gif"), at, every=4)
+    with open(os.path.join(args.out, "metrics.json"), "w") as fh:
+        json.dump({"seed": args.seed, "metrics": results}, fh, indent=2)
+    if args.json:
+        print(json.dumps({"seed": args.seed, "metrics": results}, indent=2))
+        return 0
+    print(_table(rows))
+    print(f"\nwrote trajectories_*.png, headings_*.png, window_replan.png, "
+          f"{'atstar_moving.gif, ' if args.gif else ''}metrics.json and logs to {args.out}/")
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    """One scenario with one planner."""
+    from . import plot
+    from .sim import SimConfig, load_scenario, scenario, simulate
+
+    spec = load_scenario(args.scenario) if os.path.exists(args.scenario) else scenario(args.scenario)
+    cfg = SimConfig()
+    bar = Progress(int(round(float(spec.get("duration", 30.0)) / cfg.dt)), f"{spec['name']}/{args.planner}",
+                   quiet=args.json)
+    run = simulate(spec, args.planner, seed=args.seed, config=cfg, snapshot_every=2 if args.gif else 0,
+                   progress=lambda k, n: bar.advance())
+    os.makedirs(args.out, exist_ok=True)
+    _write_run_logs(args.out, run)
+    plot.save_trajectories(os.path.join(args.out, f"trajectory_{run.scenario}_{run.planner}.png"), [run],
+                           title=f"{run.scenario} / {run.planner}")
+    plot.save_headings(os.path.join(args.out, f"headings_{run.scenario}_{run.planner}.png"), [run],
+                       threshold_deg=cfg.heading_threshold_deg, title=f"{run.scenario} / {run.planner}")
+    if args.gif:
+        plot.save_animation(os.path.join(args.out, f"{run.scenario}_{run.planner}.gif"), run, every=4)
+    result = {"scenario": run.scenario, "planner": run.planner, "seed": run.seed, "end": run.end_reason,
+              "metrics": run.metrics}
+    with open(os.path.join(args.out, f"metrics_{run.scenario}_{run.planner}.json"), "w") as fh:
+        json.dump(result, fh, indent=2)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(_table([(run.scenario, run.planner, run.metrics)]))
+        print(f"\nwrote the trajectory, headings, log and metrics to {args.out}/")
+    return 0
+
+
+def _astar_demo(args: argparse.Namespace) -> int:
     """Plan across an embedded, seeded obstacle map in every A* mode and draw the paths."""
     free = maps.random_obstacles((128, 192), seed=args.seed)
     start, goal = (64, 2), (64, 189)
@@ -88,14 +226,42 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     demo = sub.add_parser(
         "demo",
-        help="plan on an embedded map and write pictures (the README's main command)",
+        help="the paper's experiments: static and moving target, AT* vs A* vs VFH (the main command)",
+        description="Simulate the paper's two experiments (static target behind an obstacle, Fig. 15; a target "
+        "walking past an obstacle, Fig. 20) with AT*, plain A* re-planning and VFH; print a comparison table "
+        "and write trajectory plots (Figs. 18, 23), heading curves (Fig. 19), a rolling-window snapshot at an "
+        "AT* re-plan (Figs. 12, 17), an animated GIF of the AT* run, metrics.json and per-cycle logs.",
+    )
+    demo.add_argument("--out", default="atstar-out", help="output folder (default: ./atstar-out)")
+    demo.add_argument("--seed", type=int, default=0, help="seed of sensor noise (default: 0)")
+    demo.add_argument("--no-gif", dest="gif", action="store_false", help="skip the animated GIF")
+    demo.add_argument("--json", action="store_true", help="print the metrics as JSON instead of a table")
+    demo.set_defaults(func=_demo)
+
+    run = sub.add_parser(
+        "run",
+        help="simulate one scenario with one planner",
+        description="Simulate one scenario (a built-in name: static, moving, corridor, cluttered, crossing; or a "
+        "YAML / JSON scenario file) with one planner, and write its plots, log (.npz, .csv) and metrics.",
+    )
+    run.add_argument("--scenario", required=True, help="built-in scenario name or a scenario file")
+    run.add_argument("--planner", choices=["atstar", "astar", "vfh"], default="atstar")
+    run.add_argument("--seed", type=int, default=0, help="seed of sensor noise and person motion")
+    run.add_argument("--out", default="atstar-out", help="output folder (default: ./atstar-out)")
+    run.add_argument("--gif", action="store_true", help="also write an animated GIF")
+    run.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    run.set_defaults(func=_run)
+
+    grid = sub.add_parser(
+        "astar",
+        help="grid A* in every mode on an embedded map",
         description="Plan across an embedded, seeded obstacle map with every A* mode, print a comparison "
         "table and write astar.png and astar.json to --out. No input files are needed.",
     )
-    demo.add_argument("--out", default="atstar-out", help="output folder (default: ./atstar-out)")
-    demo.add_argument("--seed", type=int, default=0, help="seed of the embedded map (default: 0)")
-    demo.add_argument("--json", action="store_true", help="print the results as JSON instead of a table")
-    demo.set_defaults(func=_demo)
+    grid.add_argument("--out", default="atstar-out", help="output folder (default: ./atstar-out)")
+    grid.add_argument("--seed", type=int, default=0, help="seed of the embedded map (default: 0)")
+    grid.add_argument("--json", action="store_true", help="print the results as JSON instead of a table")
+    grid.set_defaults(func=_astar_demo)
     return parser
 
 
@@ -105,7 +271,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    result: int = args.func(args)
+    try:
+        result: int = args.func(args)
+    except (ValueError, TypeError, OSError) as exc:
+        print(f"atstar {args.command}: error: {exc}", file=sys.stderr)
+        return 2
     return result
 
 

@@ -10,8 +10,31 @@ import pytest
 from atstar import cli, maps
 
 
-def test_demo_writes_pictures_and_json(tmp_path, capsys):
+def test_demo_runs_the_paper_experiments(tmp_path, capsys):
     assert cli.main(["demo", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    for word in ("static", "moving", "atstar", "astar", "vfh"):
+        assert word in out
+    for name in ("trajectories_static.png", "trajectories_moving.png", "headings_static.png", "headings_moving.png",
+                 "window_replan.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    assert (tmp_path / "atstar_moving.gif").read_bytes()[:6] == b"GIF89a"
+    metrics = json.loads((tmp_path / "metrics.json").read_text())["metrics"]
+    assert set(metrics) == {"static", "moving"} and set(metrics["static"]) == {"atstar", "astar", "vfh"}
+    assert (tmp_path / "log_static_atstar.csv").exists() and (tmp_path / "log_moving_vfh.npz").exists()
+
+
+def test_run_command(tmp_path, capsys):
+    assert cli.main(["run", "--scenario", "corridor", "--planner", "astar", "--out", str(tmp_path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["scenario"] == "corridor" and data["planner"] == "astar" and "max_heading_change_deg" in data["metrics"]
+    assert (tmp_path / "trajectory_corridor_astar.png").exists()
+    assert cli.main(["run", "--scenario", "nope", "--out", str(tmp_path)]) == 2
+    assert "unknown name" in capsys.readouterr().err
+
+
+def test_astar_command_writes_pictures_and_json(tmp_path, capsys):
+    assert cli.main(["astar", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "octile (JPS)" in out and "4-connected" in out
     png = tmp_path / "astar.png"
@@ -26,8 +49,8 @@ def test_demo_writes_pictures_and_json(tmp_path, capsys):
     assert jps["expansions"] < plain["expansions"]
 
 
-def test_demo_json_flag(tmp_path, capsys):
-    assert cli.main(["demo", "--out", str(tmp_path), "--json", "--seed", "3"]) == 0
+def test_astar_json_flag(tmp_path, capsys):
+    assert cli.main(["astar", "--out", str(tmp_path), "--json", "--seed", "3"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["map"]["seed"] == 3 and len(data["modes"]) == 4
 

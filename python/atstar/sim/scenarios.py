@@ -37,14 +37,15 @@ SCENARIOS: dict[str, dict[str, Any]] = {
         "person": {"kind": "static", "x": 6.5, "y": 0.0},
         "obstacles": [{"type": "box", "x": 3.2, "y": 0.0, "width": 0.6, "height": 1.4, "low": True}],
     },
-    # Paper Fig. 20: the target walks past an obstacle that the robot must go around.
+    # Paper Fig. 20: the target walks past an obstacle that the robot must go around: round
+    # its left side and back onto the line behind it, so A*'s best side keeps flipping.
     "moving": {
         "name": "moving",
         "duration": 35.0,
         "robot": {"x": 0.0, "y": 0.0, "theta": 0.0},
-        "person": {"kind": "waypoints", "x": 2.2, "y": 0.6, "speed": 0.35,
-                   "points": [[5.0, 0.6], [7.5, -0.8], [10.5, -1.0]]},
-        "obstacles": [{"type": "box", "x": 4.6, "y": -0.3, "width": 0.8, "height": 1.2}],
+        "person": {"kind": "waypoints", "x": 2.0, "y": 0.0, "speed": 0.3,
+                   "points": [[3.5, 0.9], [5.5, 0.0], [9.5, 0.0]]},
+        "obstacles": [{"type": "box", "x": 4.2, "y": 0.0, "width": 0.6, "height": 1.4, "low": True}],
     },
     "corridor": {
         "name": "corridor",
@@ -91,7 +92,8 @@ def scenario(name: str) -> dict[str, Any]:
 
 def load_scenario(path: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
     """Read a scenario from a YAML or JSON file (the dict shape above)."""
-    text = open(path, encoding="utf-8").read()
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
     where = os.fspath(path)
     if where.endswith(".json"):
         data = json.loads(text)

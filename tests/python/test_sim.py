@@ -1,0 +1,171 @@
+"""The simulator: sensors against geometry, perception frames, determinism,
+metrics, scenarios and the paper's claims on the static scene."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import atstar.sim as sim
+from atstar.frames import Window, robot_to_world, world_to_robot, wrap
+
+
+def test_frames_round_trip():
+    w = Window()
+    assert w.robot_cell == (25, 0) and w.size == pytest.approx(5.0)
+    xy = w.to_xy([(25, 0), (0, 49)])
+    assert np.allclose(xy, [(0.05, 0.05), (4.95, -2.45)])
+    assert np.allclose(w.to_cells(xy), [(25, 0), (0, 49)])
+    pose = (1.0, 2.0, 0.7)
+    pts = np.array([[3.0, -1.0], [0.5, 0.5]])
+    assert np.allclose(robot_to_world(world_to_robot(pts, pose), pose), pts)
+    assert np.allclose(world_to_robot([[1.0 + math.cos(0.7), 2.0 + math.sin(0.7)]], pose), [[1.0, 0.0]])
+    assert wrap(math.pi) == pytest.approx(math.pi) and wrap(-math.pi) == pytest.approx(math.pi)
+    with pytest.raises(ValueError, match="cells"):
+        Window(cells=2)
+
+
+def test_laser_exact_geometry():
+    world = sim.World(polygons=[sim.Polygon.box(3.0, 0.0, 1.0, 4.0)], discs=[sim.Disc(0.0, 2.0, 0.5)],
+                      person=sim.Person(x=-5.0, y=-5.0))
+    laser = sim.Laser(noise=0.0)
+    r = laser.scan(world, (0.0, 0.0, 0.0), np.random.default_rng(0))
+    a = laser.angles
+    assert len(a) == 361 and a[0] == pytest.approx(-math.pi / 2) and a[-1] == pytest.approx(math.pi / 2)
+    ahead = np.argmin(np.abs(a))
+    assert r[ahead] == pytest.approx(2.5)  # the wall's face at x = 2.5
+    i30 = np.argmin(np.abs(a - math.radians(30)))
+    assert r[i30] == pytest.approx(2.5 / math.cos(math.radians(30)))
+    left = np.argmin(np.abs(a - math.pi / 2))
+    assert r[left] == pytest.approx(1.5)  # the disc at (0, 2), r = 0.5
+    far = np.argmin(np.abs(a + math.radians(80)))
+    assert np.isinf(r[far])  # nothing within 8 m to the lower right
+    # the person's body returns too
+    world.person = sim.Person(x=0.0, y=-1.0)
+    r = laser.scan(world, (0.0, 0.0, 0.0), np.random.default_rng(0))
+    assert r[np.argmin(np.abs(a + math.pi / 2))] == pytest.approx(0.7)
+
+
+def test_laser_scan_is_fast():
+    world = sim.build_world(sim.scenario("cluttered"))
+    laser = sim.Laser()
+    rng = np.random.default_rng(0)
+    import time
+
+    laser.scan(world, (0, 0, 0), rng)
+    t0 = time.perf_counter()
+    for _ in range(50):
+        laser.scan(world, (0, 0, 0), rng)
+    assert (time.perf_counter() - t0) / 50 < 0.02  # a sanity bound; measured figures are in the README
+
+
+def test_camera_fov_and_occlusion():
+    cam = sim.Camera(noise_deg=0.0, range_noise=0.0)
+    rng = np.random.default_rng(0)
+    world = sim.World(person=sim.Person(x=4.0, y=1.0))
+    b, d = cam.observe(world, (0, 0, 0), rng)
+    assert b == pytest.approx(math.atan2(1, 4)) and d == pytest.approx(math.hypot(4, 1))
+    assert cam.observe(world, (0, 0, math.pi), rng) is None  # behind the robot
+    world.polygons = [sim.Polygon.box(2.0, 0.5, 0.4, 0.6)]
+    assert cam.observe(world, (0, 0, 0), rng) is None  # occluded
+    world.polygons = [sim.Polygon.box(2.0, 0.5, 0.4, 0.6, low=True)]
+    assert cam.observe(world, (0, 0, 0), rng) is not None  # a low box: the camera sees over it
+
+
+def test_perception_places_obstacles_in_the_robot_frame():
+    world = sim.World(polygons=[sim.Polygon.box(3.0, 1.0, 0.2, 0.2)], person=sim.Person(x=-9, y=-9))
+    laser = sim.Laser(noise=0.0)
+    pose = (1.0, 1.0, 0.0)  # the box is 2 m straight ahead
+    r = laser.scan(world, pose, np.random.default_rng(0))
+    p = sim.Perception(Window(), inflation=0.0)
+    free = p.build(r, laser.angles, None)
+    rows, cols = np.nonzero(~free)
+    assert set(cols) <= {18, 19} and 24 <= rows.min() and rows.max() <= 26  # the face at x = 1.9 m: col 18.5
+    inflated = sim.Perception(Window(), inflation=0.35).build(r, laser.angles, None)
+    assert (~inflated).sum() > (~free).sum()
+    assert inflated[24:27, 0:2].all()  # the robot's own cells stay walkable
+    # the person's own returns are cleared around the target estimate
+    world = sim.World(person=sim.Person(x=3.0, y=1.0))
+    r = laser.scan(world, pose, np.random.default_rng(0))
+    assert (~p.build(r, laser.angles, None)).any()
+    assert not (~p.build(r, laser.angles, np.array([2.0, 0.0]))).any()
+
+
+def test_runs_are_deterministic_and_complete():
+    a = sim.simulate("static", "atstar", seed=3)
+    b = sim.simulate("static", "atstar", seed=3)
+    assert set(a.metrics) == set(sim.METRIC_KEYS)
+    timing = {"planner_ms_mean", "planner_ms_p99"}  # wall-clock: the only thing that may differ
+    assert {k: v for k, v in a.metrics.items() if k not in timing} == {
+        k: v for k, v in b.metrics.items() if k not in timing}
+    for k in a.log:
+        if k != "planner_ms":
+            assert np.array_equal(a.log[k], b.log[k], equal_nan=k != "branch"), k
+    c = sim.simulate("static", "atstar", seed=4)
+    assert not np.array_equal(a.log["desired_heading"], c.log["desired_heading"], equal_nan=True)
+    assert a.metrics["cycles"] == 250 and a.metrics["collisions"] == 0
+
+
+@pytest.mark.parametrize("name", sorted(sim.SCENARIOS))
+@pytest.mark.parametrize("planner", ["atstar", "astar", "vfh"])
+def test_every_scenario_and_planner_runs(name, planner):
+    run = sim.simulate(name, planner, seed=0)
+    assert set(run.metrics) == set(sim.METRIC_KEYS)  # every key present (None where undefined)
+    assert run.metrics["cycles"] == len(run.log["t"])
+    assert run.metrics["path_length_m"] > 0.5  # the robot followed
+
+
+def test_log_files(tmp_path):
+    run = sim.simulate("static", "astar", seed=0)
+    run.save_npz(str(tmp_path / "log.npz"))
+    run.save_csv(str(tmp_path / "log.csv"))
+    data = np.load(tmp_path / "log.npz")
+    assert np.array_equal(data["robot_x"], run.log["robot_x"])
+    header = (tmp_path / "log.csv").read_text().splitlines()[0].split(",")
+    assert {"t", "robot_x", "robot_y", "person_x", "desired_heading", "branch"} <= set(header)
+
+
+def test_static_scene_reproduces_the_heading_claim():
+    # Over seeds 0-5 (fixed beforehand), AT*'s largest heading change is never
+    # above A*'s, and in total AT* has fewer changes above the threshold.
+    worse, at_over, a_over = 0, 0, 0
+    for seed in range(6):
+        at = sim.simulate("static", "atstar", seed=seed).metrics
+        a = sim.simulate("static", "astar", seed=seed).metrics
+        worse += at["max_heading_change_deg"] > a["max_heading_change_deg"] + 1e-9
+        at_over += at["heading_changes_over_threshold"]
+        a_over += a["heading_changes_over_threshold"]
+    assert worse == 0
+    assert at_over < a_over
+
+
+def test_user_scenario_files(tmp_path):
+    spec = sim.scenario("static")
+    spec["name"] = "mine"
+    (tmp_path / "mine.json").write_text(json.dumps(spec))
+    assert sim.load_scenario(tmp_path / "mine.json")["name"] == "mine"
+    yml = tmp_path / "walk.yaml"
+    yml.write_text(
+        "duration: 8\nperson: {kind: line, x: 2.0, y: 0.0, velocity: [0.2, 0.0]}\n"
+        "obstacles:\n  - {type: disc, x: 3.0, y: 0.3, r: 0.3}\n"
+    )
+    loaded = sim.load_scenario(yml)
+    assert loaded["name"] == "walk"
+    assert sim.simulate(loaded, "atstar").metrics["cycles"] == 80
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("person: {kind: flying, x: 1, y: 1}\n")
+    with pytest.raises(ValueError, match="person kind"):
+        sim.load_scenario(bad)
+    bad.write_text("person: {x: 1, y: 1}\nobstacles: [{type: star, x: 1}]\n")
+    with pytest.raises(ValueError, match=r"obstacles\[0\]: 'type' must be"):
+        sim.load_scenario(bad)
+    bad.write_text("person: {x: one, y: 1}\n")
+    with pytest.raises(ValueError, match="'x' must be a number"):
+        sim.load_scenario(bad)
+    with pytest.raises(ValueError, match="unknown name"):
+        sim.scenario("nope")
+    with pytest.raises(ValueError, match="planner"):
+        sim.make_planner("dijkstra")
