@@ -1,6 +1,7 @@
-"""Simulator speed: one 361-beam laser scan, one window built from it, and a
-whole control cycle (scan + perception + goal + AT* plan + control), on the
-built-in scenarios. Also the paper's claims over seeds 0-9 on static and moving.
+"""Simulator speed: one 361-beam laser scan, one window built from it, a whole
+control cycle (scan + perception + goal + AT* plan + control), and simulated
+seconds per wall second for every scenario and planner. Also the paper's
+claims over seeds 0-9 on static and moving.
 
     python benchmarks/sim.py
 """
@@ -38,6 +39,15 @@ def main():
         run = sim.simulate(name, "atstar", seed=0)
         cycle = (time.perf_counter() - t0) / run.metrics["cycles"] * 1e3
         print(f"{name:<10}{len(world.segments()):>6}{len(world.discs):>6}{scan:>10.1f}{win:>11.1f}{cycle:>10.2f}")
+    print("\nsimulated seconds per wall second (seed 0):")
+    print(f"{'scenario':<10}" + "".join(f"{p:>10}" for p in ("atstar", "astar", "vfh")))
+    for name in sorted(sim.SCENARIOS):
+        cells = []
+        for planner in ("atstar", "astar", "vfh"):
+            t0 = time.perf_counter()
+            run = sim.simulate(name, planner, seed=0)
+            cells.append(run.log["t"][-1] / (time.perf_counter() - t0))
+        print(f"{name:<10}" + "".join(f"{c:>9.0f}x" for c in cells))
     print("\nclaims over seeds 0-9 (max |Δγ| deg, changes over 30°, collisions):")
     for name in ("static", "moving"):
         for planner in ("atstar", "astar", "vfh"):

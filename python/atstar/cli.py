@@ -2,6 +2,7 @@
 
     atstar demo [--out DIR] [--seed N] [--no-gif] [--json]   the README's main command
     atstar run --scenario NAME|FILE --planner atstar|astar|vfh [--seed N] [--out DIR] [--gif] [--json]
+    atstar compare --scenario NAME|FILE [--planners atstar,astar,vfh] [--seeds N] [--json]
     atstar astar [--out DIR] [--seed N] [--json]             grid A* on an embedded map
     atstar --version
 """
@@ -167,6 +168,39 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _compare(args: argparse.Namespace) -> int:
+    """Planners side by side on one scenario, averaged over seeds 0..N-1."""
+    from .sim import METRIC_KEYS, SimConfig, load_scenario, scenario, simulate
+
+    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    bad = [p for p in planners if p not in ("atstar", "astar", "vfh")]
+    if bad or not planners:
+        raise ValueError(f"--planners: expected a comma list of atstar, astar, vfh; got {args.planners!r}")
+    if args.seeds < 1:
+        raise ValueError(f"--seeds: expected a count >= 1, got {args.seeds}")
+    spec = load_scenario(args.scenario) if os.path.exists(args.scenario) else scenario(args.scenario)
+    cfg = SimConfig()
+    steps = int(round(float(spec.get("duration", 30.0)) / cfg.dt))
+    bar = Progress(steps * args.seeds * len(planners), f"{spec['name']}", quiet=args.json)
+    out: dict[str, Any] = {}
+    rows = []
+    for planner in planners:
+        per_seed = [simulate(spec, planner, seed=s, config=cfg, progress=lambda k, n: bar.advance()).metrics
+                    for s in range(args.seeds)]
+        mean: dict[str, Any] = {}
+        for key in METRIC_KEYS:
+            values = [m[key] for m in per_seed if m[key] is not None]
+            mean[key] = None if not values else round(float(np.mean(values)), 4)
+        out[planner] = {"mean": mean, "per_seed": per_seed}
+        rows.append((spec["name"], planner, mean))
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(f"mean over seeds 0..{args.seeds - 1}:")
+        print(_table(rows))
+    return 0
+
+
 def _astar_demo(args: argparse.Namespace) -> int:
     """Plan across an embedded, seeded obstacle map in every A* mode and draw the paths."""
     free = maps.random_obstacles((128, 192), seed=args.seed)
@@ -251,6 +285,18 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--gif", action="store_true", help="also write an animated GIF")
     run.add_argument("--json", action="store_true", help="print the metrics as JSON")
     run.set_defaults(func=_run)
+
+    compare = sub.add_parser(
+        "compare",
+        help="planners side by side on one scenario over several seeds",
+        description="Simulate one scenario with several planners over seeds 0..N-1 and print a metrics table "
+        "per planner (the mean over seeds); with --json, {planner: {mean, per_seed}} on stdout.",
+    )
+    compare.add_argument("--scenario", required=True, help="built-in scenario name or a scenario file")
+    compare.add_argument("--planners", default="atstar,astar,vfh", help="comma list (default: atstar,astar,vfh)")
+    compare.add_argument("--seeds", type=int, default=5, help="number of seeds, 0..N-1 (default: 5)")
+    compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    compare.set_defaults(func=_compare)
 
     grid = sub.add_parser(
         "astar",

@@ -75,3 +75,15 @@ def test_random_obstacles_is_seeded():
     assert 0.05 < 1 - a.mean() < 0.9
     with pytest.raises(ValueError, match="shape"):
         maps.random_obstacles((0, 5))
+
+
+def test_compare_command(capsys):
+    assert cli.main(["compare", "--scenario", "static", "--planners", "atstar,astar", "--seeds", "2", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data) == {"atstar", "astar"}
+    assert len(data["atstar"]["per_seed"]) == 2 and "max_heading_change_deg" in data["atstar"]["mean"]
+    per = [m["max_heading_change_deg"] for m in data["astar"]["per_seed"]]
+    assert data["astar"]["mean"]["max_heading_change_deg"] == pytest.approx(sum(per) / 2, abs=1e-3)
+    assert cli.main(["compare", "--scenario", "static", "--planners", "rrt"]) == 2
+    assert "--planners" in capsys.readouterr().err
+    assert cli.main(["compare", "--scenario", "static", "--seeds", "0"]) == 2

@@ -128,18 +128,31 @@ def test_log_files(tmp_path):
     assert {"t", "robot_x", "robot_y", "person_x", "desired_heading", "branch"} <= set(header)
 
 
-def test_static_scene_reproduces_the_heading_claim():
-    # Over seeds 0-5 (fixed beforehand), AT*'s largest heading change is never
-    # above A*'s, and in total AT* has fewer changes above the threshold.
-    worse, at_over, a_over = 0, 0, 0
-    for seed in range(6):
-        at = sim.simulate("static", "atstar", seed=seed).metrics
-        a = sim.simulate("static", "astar", seed=seed).metrics
-        worse += at["max_heading_change_deg"] > a["max_heading_change_deg"] + 1e-9
-        at_over += at["heading_changes_over_threshold"]
-        a_over += a["heading_changes_over_threshold"]
-    assert worse == 0
-    assert at_over < a_over
+SEEDS = range(10)  # fixed before the results were looked at
+
+
+def test_the_papers_claims_as_measured():
+    """What really happens over seeds 0-9 (README: "The paper's claims, measured")."""
+    m = {(scene, p, s): sim.simulate(scene, p, seed=s).metrics
+         for scene in ("static", "moving") for p in ("atstar", "astar") for s in SEEDS}
+    for s in SEEDS:
+        # AT*'s largest heading change is never above A*'s, in either scene
+        assert m["static", "atstar", s]["max_heading_change_deg"] <= m["static", "astar", s]["max_heading_change_deg"]
+        assert m["moving", "atstar", s]["max_heading_change_deg"] <= m["moving", "astar", s]["max_heading_change_deg"]
+        # AT* never collides
+        assert m["static", "atstar", s]["collisions"] == 0 and m["moving", "atstar", s]["collisions"] == 0
+        # A* re-planning shows the side switch in "moving": a heading change above the threshold
+        assert m["moving", "astar", s]["heading_changes_over_threshold"] >= 1
+    # strictly below in "moving" for 7 of the 10 seeds; equal in the other 3 (their largest
+    # change comes from re-acquiring the target, not from a path flip)
+    below = [s for s in SEEDS
+             if m["moving", "atstar", s]["max_heading_change_deg"] < m["moving", "astar", s]["max_heading_change_deg"]]
+    assert len(below) == 7
+    # A* collided in "moving" in 2 of the 10 runs, in "static" in none
+    assert sum(m["moving", "astar", s]["collisions"] > 0 for s in SEEDS) == 2
+    assert sum(m["static", "astar", s]["collisions"] > 0 for s in SEEDS) == 0
+    over = sum(m["static", "atstar", s]["heading_changes_over_threshold"] for s in SEEDS)
+    assert over < sum(m["static", "astar", s]["heading_changes_over_threshold"] for s in SEEDS)
 
 
 def test_user_scenario_files(tmp_path):
