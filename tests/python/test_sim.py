@@ -182,3 +182,34 @@ def test_user_scenario_files(tmp_path):
         sim.scenario("nope")
     with pytest.raises(ValueError, match="planner"):
         sim.make_planner("dijkstra")
+
+
+def test_person_behind_makes_the_robot_turn_in_place():
+    spec = {"name": "behind", "duration": 6.0, "person": {"kind": "line", "x": 2.0, "y": 0.3, "velocity": [-1.2, 0.0]},
+            "obstacles": []}
+    run = sim.simulate(spec, "atstar", seed=0)
+    seen = run.log["target_seen"]
+    lost = np.nonzero(~seen)[0]
+    assert len(lost) and seen[: lost[0]].all()  # seen, then lost as it passes beside the robot
+    turning = (run.log["v"] == 0) & np.isclose(np.abs(run.log["omega"]), sim.Robot().omega_max)
+    assert turning[lost].sum() >= 5  # it turned in place...
+    assert (run.log["omega"][lost][turning[lost]] > 0).all()  # ...toward the side it was last seen (left)
+    assert abs(wrap(run.log["robot_theta"][-1])) > 2.5 and seen[-5:].all()  # and found the person behind it
+
+
+def test_lost_target_stops_after_the_timeout():
+    # The person walks behind a tall wall: lost, the robot goes on toward the last
+    # (dead-reckoned) estimate, then stops once lost_timeout has passed.
+    spec = {"name": "lost", "duration": 12.0, "person": {"kind": "waypoints", "x": 2.0, "y": 0.0, "speed": 0.6,
+                                                          "points": [[3.0, 1.6], [3.0, 6.0]]},
+            "obstacles": [{"type": "box", "x": 2.3, "y": 1.3, "width": 0.2, "height": 1.6}]}
+    run = sim.simulate(spec, "atstar", seed=0, config=sim.SimConfig(lost_timeout=2.0))
+    seen = run.log["target_seen"]
+    assert seen[:5].all() and not seen[-10:].any()
+    last_seen = run.log["t"][np.nonzero(seen)[0][-1]]
+    stopped = run.log["t"] > last_seen + 2.0 + 1e-9
+    assert (run.log["v"][stopped] == 0).all() and (run.log["omega"][stopped] == 0).all()
+    assert run.end_reason.startswith("stopped: target lost")
+    never = sim.simulate({"duration": 8.0, "person": {"kind": "static", "x": -3.0, "y": 0.0}}, "astar", seed=0)
+    assert never.end_reason == "target never seen" and never.metrics["path_length_m"] == 0
+    assert never.metrics["max_heading_change_deg"] is None  # undefined, but present

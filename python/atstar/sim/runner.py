@@ -185,6 +185,7 @@ def simulate(
     prev_world: Optional[float] = None
     target: Optional[npt.NDArray[np.float64]] = None  # robot frame, dead-reckoned while lost
     last_seen = 0.0
+    velocity = np.zeros(2)  # the person's estimated velocity over ground, robot frame (m/s)
     collisions = 0
     in_collision = False
     thinning = 0
@@ -198,12 +199,20 @@ def simulate(
         heading_est = cfg.compass.read(theta, rng)
         observation = cfg.camera.observe(world, pose, rng)
         seen = Perception.target_from(observation, ranges, angles, world.person.radius)
-        if seen is not None:
-            target, last_seen = seen, t
-        elif target is not None:  # lost: dead-reckon the last estimate with the commanded motion
+        if target is not None:
+            # Carry last cycle's estimate (and velocity) into this robot frame with the commanded
+            # motion: the robot has odometry of its own commands, not a localisation.
             c, s = math.cos(-omega * cfg.dt), math.sin(-omega * cfg.dt)
             px, py = target[0] - v * cfg.dt, target[1]
-            target = np.array([c * px - s * py, s * px + c * py])
+            carried = np.array([c * px - s * py, s * px + c * py])
+            velocity = np.array([c * velocity[0] - s * velocity[1], s * velocity[0] + c * velocity[1]])
+        if seen is not None:
+            if target is not None and t - last_seen <= 2 * cfg.dt + 1e-9:
+                # a smoothed estimate of the person's own motion, for the time they are out of view
+                velocity = 0.7 * velocity + 0.3 * (seen - carried) / cfg.dt
+            target, last_seen = seen, t
+        elif target is not None:  # lost: predict with the last velocity (for at most lost_timeout)
+            target = carried + velocity * cfg.dt
         free = perception.build(ranges, angles, target)
         plan: Optional[Plan] = None
         goal = None
@@ -223,11 +232,14 @@ def simulate(
         dist_est = math.hypot(*target) if target is not None else math.inf
         lost_for = t - last_seen if target is not None else t
         if target is None or lost_for > cfg.lost_timeout:
-            v = omega = 0.0
-            if target is None and k * cfg.dt > cfg.lost_timeout:
+            v = omega = 0.0  # nothing to follow: stop
+            if target is None and t > cfg.lost_timeout:
                 end_reason = "target never seen"
-        elif target is not None and abs(math.atan2(target[1], target[0])) > math.pi / 2:
-            v, omega = 0.0, math.copysign(cfg.robot.omega_max, math.atan2(target[1], target[0]))  # behind: turn
+            elif target is not None:
+                end_reason = f"stopped: target lost for more than {cfg.lost_timeout:g} s"
+        elif seen is None and abs(math.atan2(target[1], target[0])) > math.pi / 2:
+            # the (predicted) person is behind the robot: turn in place toward them
+            v, omega = 0.0, math.copysign(cfg.robot.omega_max, math.atan2(target[1], target[0]))
         elif window_heading is None:
             v, omega = 0.0, 0.0
         else:
