@@ -9,6 +9,7 @@ add_library(atstar_core STATIC
   src/los.cpp
   src/planner.cpp
   src/vfh.cpp
+  src/inflate.cpp
 )
 add_library(atstar::core ALIAS atstar_core)
 target_include_directories(atstar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -17,7 +17,7 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
     ) from exc
 
 from . import maps
-from ._astar import AStar, astar, path_length
+from ._astar import AStar, astar, inflate, obstacle_distance, path_length
 from ._planning import (
     AStarPlanner,
     ATStarPlanner,

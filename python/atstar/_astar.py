@@ -10,7 +10,7 @@ import numpy.typing as npt
 from . import _core
 from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid
 
-__all__ = ["AStar", "astar", "path_length"]
+__all__ = ["AStar", "astar", "inflate", "obstacle_distance", "path_length"]
 
 Path = npt.NDArray[np.int32]
 
@@ -156,3 +156,32 @@ def path_length(path: Any) -> float:
     Raises ``ValueError`` when two consecutive cells are not 8-adjacent.
     """
     return float(_core.path_length(as_cells(path)))
+
+
+def inflate(free: Any, radius: float) -> npt.NDArray[np.bool_]:
+    """Obstacles grown by an exact Euclidean ``radius`` in cells (a costmap's inflation).
+
+    A walkable cell stays walkable only if its centre is farther than
+    ``radius`` from every obstacle cell's centre. Cells outside the grid are
+    not obstacles.
+    """
+    grid = as_free_grid(free)
+    r = _radius(radius)
+    out: npt.NDArray[np.bool_] = _core.inflate(grid, r)
+    return out
+
+
+def obstacle_distance(free: Any) -> npt.NDArray[np.float64]:
+    """Euclidean distance in cells from every cell centre to the nearest obstacle cell (inf: none)."""
+    grid = as_free_grid(free)
+    out: npt.NDArray[np.float64] = _core.obstacle_distance(grid)
+    return out
+
+
+def _radius(radius: Any) -> float:
+    if isinstance(radius, (bool, np.bool_)) or not isinstance(radius, (int, float, np.integer, np.floating)):
+        raise TypeError(f"radius: expected a number of cells, got {radius!r}")
+    r = float(radius)
+    if not (np.isfinite(r) and r >= 0):
+        raise ValueError(f"radius: {r} must be a finite number of cells >= 0")
+    return r

@@ -3,6 +3,9 @@
     atstar demo [--out DIR] [--seed N] [--no-gif] [--json]   the README's main command
     atstar run --scenario NAME|FILE --planner atstar|astar|vfh [--seed N] [--out DIR] [--gif] [--json]
     atstar compare --scenario NAME|FILE [--planners atstar,astar,vfh] [--seeds N] [--json]
+    atstar plan MAP --start X,Y --goal X,Y [--cells] [--planner astar|atstar --prev-heading DEG]
+                [--inflate M] [--thin] --out plan.png [--json]
+    atstar thin MAP --out skeleton.png
     atstar astar [--out DIR] [--seed N] [--json]             grid A* on an embedded map
     atstar --version
 """
@@ -11,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -201,6 +205,96 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _pair(text: str, name: str, integer: bool) -> tuple[float, float]:
+    parts = text.replace(" ", "").split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        a, b = (int(p) if integer else float(p) for p in parts)
+    except ValueError:
+        kind = "two integers ROW,COL" if integer else "two numbers X,Y"
+        raise ValueError(f"{name}: expected {kind}, got {text!r}") from None
+    return a, b
+
+
+def _load_for_cli(args: argparse.Namespace) -> Any:
+    from . import maps
+    from ._astar import inflate
+
+    grid = maps.load_map(args.map, unknown=args.unknown)
+    free = grid.free
+    if args.inflate:
+        if args.inflate < 0:
+            raise ValueError(f"--inflate: expected metres >= 0, got {args.inflate}")
+        free = inflate(free, args.inflate / grid.resolution)
+    return grid, free
+
+
+def _plan(args: argparse.Namespace) -> int:
+    """Plan on a map file and draw it."""
+    from . import plot
+    from ._planning import ATStarPlanner, AStarPlanner
+    from ._thinning import thin
+
+    grid, free = _load_for_cli(args)
+    if args.cells:
+        start = _pair(args.start, "--start", True)
+        goal = _pair(args.goal, "--goal", True)
+    else:
+        start = tuple(int(v) for v in grid.world_to_cell(_pair(args.start, "--start", False)))
+        goal = tuple(int(v) for v in grid.world_to_cell(_pair(args.goal, "--goal", False)))
+    prev = None if args.prev_heading is None else grid.world_heading_to_grid(math.radians(args.prev_heading))
+    planner = ATStarPlanner() if args.planner == "atstar" else AStarPlanner()
+    t0 = time.perf_counter()
+    plan = planner.plan(free, start, goal, prev_heading=prev)
+    elapsed_ms = (time.perf_counter() - t0) * 1e3
+    from ._astar import AStar, path_length
+
+    searcher = AStar()
+    searcher.search(free, start, goal)
+    skeleton = thin(free, [start, goal]) if args.thin else None
+    length_cells = None if plan.path is None else path_length(plan.path)
+    result = {
+        "map": args.map, "shape": list(free.shape), "resolution_m": grid.resolution, "start_cell": list(start),
+        "goal_cell": list(goal), "planner": args.planner, "found": plan.found, "branch": plan.branch,
+        "length_cells": length_cells, "length_m": None if length_cells is None else length_cells * grid.resolution,
+        "cells": None if plan.path is None else len(plan.path), "expansions": searcher.expansions,
+        "time_ms": round(elapsed_ms, 3),
+        "heading_deg": None if plan.heading is None else math.degrees(grid.grid_heading_to_world(plan.heading)),
+    }
+    paths = [("path", plan.path), ("smoothed", plan.smoothed)]
+    if plan.branch == "connection":
+        paths.append(("A* path", plan.astar_path))
+    plot.save_paths_figure(args.out, free, paths, start=start, goal=goal, skeleton=skeleton,
+                           title=f"{os.path.basename(args.map)}: {args.planner} ({plan.branch})")
+    if args.json:
+        print(json.dumps(result, indent=2))
+    elif plan.found:
+        print(f"{args.planner}: {plan.branch}, {result['cells']} cells, length {length_cells:.2f} cells = "
+              f"{result['length_m']:.2f} m, {searcher.expansions} A* expansions, {elapsed_ms:.3f} ms; wrote {args.out}")
+    else:
+        print(f"{args.planner}: no path from {start} to {goal}; wrote {args.out}")
+    return 0
+
+
+def _thin(args: argparse.Namespace) -> int:
+    """The skeleton of a map file's walkable area, drawn."""
+    from . import plot
+    from ._thinning import thin
+
+    grid, free = _load_for_cli(args)
+    t0 = time.perf_counter()
+    skeleton = thin(free)
+    ms = (time.perf_counter() - t0) * 1e3
+    plot.save_paths_figure(args.out, free, [], skeleton=skeleton, title=f"{os.path.basename(args.map)}: skeleton")
+    result = {"map": args.map, "shape": list(free.shape), "skeleton_cells": int(skeleton.sum()), "time_ms": round(ms, 3)}
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"{int(skeleton.sum())} skeleton cells of {free.shape[0]}x{free.shape[1]} in {ms:.2f} ms; wrote {args.out}")
+    return 0
+
+
 def _astar_demo(args: argparse.Namespace) -> int:
     """Plan across an embedded, seeded obstacle map in every A* mode and draw the paths."""
     free = maps.random_obstacles((128, 192), seed=args.seed)
@@ -297,6 +391,38 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--seeds", type=int, default=5, help="number of seeds, 0..N-1 (default: 5)")
     compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
     compare.set_defaults(func=_compare)
+
+    def map_options(p: argparse.ArgumentParser) -> None:
+        p.add_argument("map", help="map file: ROS map_server .yaml, MovingAI .map, .png/.pgm image or .npy")
+        p.add_argument("--inflate", type=float, default=0.0, metavar="M",
+                       help="grow obstacles by M metres (an exact Euclidean radius) first")
+        p.add_argument("--unknown", choices=["obstacle", "free"], default="obstacle",
+                       help="how unknown cells of a ROS map count (default: obstacle)")
+        p.add_argument("--json", action="store_true", help="print the results as JSON")
+
+    plan = sub.add_parser(
+        "plan",
+        help="plan on a map file and draw the path",
+        description="Plan from --start to --goal on a map and draw the map, the path, the smoothed path and (with "
+        "--thin) the skeleton. Coordinates are world metres X,Y (from the map's resolution and origin) or, with "
+        "--cells, ROW,COL. Prints the length, A* expansions and planning time.",
+    )
+    map_options(plan)
+    plan.add_argument("--start", required=True, help="X,Y in metres (or ROW,COL with --cells)")
+    plan.add_argument("--goal", required=True, help="X,Y in metres (or ROW,COL with --cells)")
+    plan.add_argument("--cells", action="store_true", help="--start and --goal are ROW,COL cells")
+    plan.add_argument("--planner", choices=["astar", "atstar"], default="astar")
+    plan.add_argument("--prev-heading", type=float, default=None, metavar="DEG",
+                      help="previous heading for AT*, degrees counter-clockwise from the world's +x")
+    plan.add_argument("--thin", action="store_true", help="also draw the skeleton (start and goal kept)")
+    plan.add_argument("--out", default="plan.png", help="picture to write (default: plan.png)")
+    plan.set_defaults(func=_plan)
+
+    thin_cmd = sub.add_parser("thin", help="draw the skeleton of a map file",
+                              description="Zhang-Suen skeleton of a map's walkable area, drawn over the map.")
+    map_options(thin_cmd)
+    thin_cmd.add_argument("--out", default="skeleton.png", help="picture to write (default: skeleton.png)")
+    thin_cmd.set_defaults(func=_thin)
 
     grid = sub.add_parser(
         "astar",

@@ -39,8 +39,9 @@ def save_paths_figure(
     start: Optional[Sequence[int]] = None,
     goal: Optional[Sequence[int]] = None,
     title: Optional[str] = None,
+    skeleton: Any = None,
 ) -> None:
-    """Write a PNG of ``free`` with labelled paths, start (green) and goal (red)."""
+    """Write a PNG of ``free`` with labelled paths, start (green), goal (red) and an optional skeleton."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -50,6 +51,9 @@ def save_paths_figure(
     aspect = grid.shape[1] / max(grid.shape[0], 1)
     fig, ax = plt.subplots(figsize=(min(4.5 * aspect + 1.5, 14), 4.8), dpi=120)
     draw_grid(ax, grid, title=title)
+    if skeleton is not None:
+        r, c = np.nonzero(np.asarray(skeleton, dtype=bool))
+        ax.plot(c, r, "s", color="tab:cyan", markersize=max(0.5, 200 / max(grid.shape)), label="skeleton")
     colors = ["tab:blue", "tab:orange", "tab:purple", "tab:cyan"]
     for i, (label, path) in enumerate(paths):
         if path is not None:
@@ -58,7 +62,8 @@ def save_paths_figure(
         ax.plot(start[1], start[0], marker="o", color="tab:green", markersize=8, label="start")
     if goal is not None:
         ax.plot(goal[1], goal[0], marker="*", color="tab:red", markersize=12, label="goal")
-    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     fig.tight_layout()
     fig.savefig(filename)
     plt.close(fig)
