@@ -86,7 +86,7 @@ void init_thinning(py::module_& m) {
   py::class_<PyThinning>(m, "Thinning")
       .def(py::init<>())
       .def("thin", &PyThinning::thin, py::arg("free"), py::arg("keep"), py::arg("fixed_border"),
-           py::arg("full_scan"))
+           py::arg("method"))
       .def_property_readonly("sub_iterations",
                              [](const PyThinning& t) { return t.workspace().last_sub_iterations(); })
       .def_property_readonly("evaluations", [](const PyThinning& t) { return t.workspace().last_evaluations(); });

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command: install atstar and its test dependencies into a
-# virtual environment, build and run the C++ unit tests (ctest), then the
-# Python tests (pytest). Exits non-zero on any failure.
+# virtual environment, build and run the C++ unit tests (ctest), check the
+# typing (mypy.stubtest, mypy), then run the Python tests (pytest). Exits
+# non-zero on any failure.
 #
 #   bash tools/test.sh            # everything
 #   ATSTAR_VENV=/path bash tools/test.sh   # another environment folder
@@ -31,6 +32,10 @@ CTEST="$VENV/bin/ctest"
   -DPython_EXECUTABLE="$VPY" >/dev/null
 "$CMAKE" --build "$BUILD" -j 2
 "$CTEST" --test-dir "$BUILD" --output-on-failure
+
+echo "== typing: the stub of atstar._core against the module, and mypy on python/atstar"
+"$VPY" -m mypy.stubtest atstar._core --allowlist tools/stubtest-allowlist.txt
+"$VPY" -m mypy
 
 echo "== Python tests (pytest)"
 "$VPY" -m pytest "$@"

@@ -197,7 +197,7 @@ class _Replanning:
                  corner_cutting: bool) -> None:
         la = _real(lookahead, "lookahead", positive=True)
         th = _real(heading_threshold, "heading_threshold", nonnegative=True)
-        self._options = {
+        self._options: dict[str, Any] = {
             "lookahead": la,
             "heading_threshold": th,
             "diagonal": as_flag(diagonal, "diagonal"),

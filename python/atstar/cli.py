@@ -237,9 +237,11 @@ def _plan(args: argparse.Namespace) -> int:
     from ._thinning import thin
 
     grid, free = _load_for_cli(args)
+    start: tuple[int, ...]
+    goal: tuple[int, ...]
     if args.cells:
-        start = _pair(args.start, "--start", True)
-        goal = _pair(args.goal, "--goal", True)
+        start = tuple(int(v) for v in _pair(args.start, "--start", True))
+        goal = tuple(int(v) for v in _pair(args.goal, "--goal", True))
     else:
         start = tuple(int(v) for v in grid.world_to_cell(_pair(args.start, "--start", False)))
         goal = tuple(int(v) for v in grid.world_to_cell(_pair(args.goal, "--goal", False)))

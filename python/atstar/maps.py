@@ -146,8 +146,8 @@ def random_obstacles(
     rr, cc = np.mgrid[0:rows, 0:cols]
     for _ in range(discs):
         radius = rng.uniform(1.0, max_size / 2)
-        r, c = rng.uniform(0, rows), rng.uniform(0, cols)
-        free[(rr - r) ** 2 + (cc - c) ** 2 <= radius**2] = False
+        cy, cx = rng.uniform(0, rows), rng.uniform(0, cols)
+        free[(rr - cy) ** 2 + (cc - cx) ** 2 <= radius**2] = False
     return free
 
 

@@ -100,7 +100,7 @@ class RunResult:
     end_reason: str = "duration"
 
     def save_npz(self, path: str) -> None:
-        np.savez_compressed(path, **self.log)
+        np.savez_compressed(path, **self.log)  # type: ignore[arg-type]  # numpy's stub types **kwds oddly
 
     def save_csv(self, path: str) -> None:
         keys = [k for k, v in self.log.items() if v.ndim == 1]

@@ -1,0 +1,100 @@
+# Type stub of the compiled core atstar._core (private; the public API is the
+# atstar package). Checked against the module by mypy.stubtest in CI.
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Cells = npt.NDArray[np.int32]
+_Points = npt.NDArray[np.float64]
+_BoolGrid = npt.NDArray[np.bool_]
+
+def astar(
+    free: npt.NDArray[Any],
+    start_row: int,
+    start_col: int,
+    goal_row: int,
+    goal_col: int,
+    diagonal: bool,
+    corner_cutting: bool,
+    cost: Optional[npt.NDArray[np.float64]],
+) -> tuple[Optional[_Cells], float, int]: ...
+
+class AStar:
+    def __init__(self, diagonal: bool, corner_cutting: bool, jump_points: bool) -> None: ...
+    def search(
+        self,
+        free: npt.NDArray[Any],
+        start_row: int,
+        start_col: int,
+        goal_row: int,
+        goal_col: int,
+        cost: Optional[npt.NDArray[np.float64]],
+    ) -> tuple[Optional[_Cells], float, int]: ...
+    @property
+    def diagonal(self) -> bool: ...
+    @property
+    def corner_cutting(self) -> bool: ...
+    @property
+    def jump_points(self) -> bool: ...
+    @property
+    def queries(self) -> int: ...
+    @property
+    def total_expansions(self) -> int: ...
+    @property
+    def last_expansions(self) -> int: ...
+    @property
+    def last_cost(self) -> float: ...
+    @property
+    def last_found(self) -> bool: ...
+
+def path_length(path: npt.NDArray[np.int32]) -> float: ...
+def thin(free: npt.NDArray[Any], keep: Optional[_Cells], fixed_border: bool, method: int) -> _BoolGrid: ...
+
+class Thinning:
+    def __init__(self) -> None: ...
+    def thin(self, free: npt.NDArray[Any], keep: Optional[_Cells], fixed_border: bool, method: int) -> _BoolGrid: ...
+    @property
+    def sub_iterations(self) -> int: ...
+    @property
+    def evaluations(self) -> int: ...
+
+def modify_for_keep(free: npt.NDArray[Any], keep: Optional[_Cells]) -> tuple[_BoolGrid, _BoolGrid]: ...
+def keep_kind(row: int, col: int, rows: int, cols: int) -> str: ...
+def zhang_suen_table(sub: int) -> npt.NDArray[np.uint8]: ...
+def select_goal(
+    free: npt.NDArray[Any], robot_row: int, robot_col: int, target_row: float, target_col: float
+) -> Optional[tuple[int, int]]: ...
+def smooth(path: _Cells, free: Optional[npt.NDArray[Any]]) -> _Points: ...
+def los_point(points: _Points, origin_row: float, origin_col: float, lookahead: float) -> tuple[float, float]: ...
+def connection_candidates(skeleton: npt.NDArray[Any], robot_row: int, robot_col: int, lookahead: float) -> _Cells: ...
+
+class Replanner:
+    def __init__(
+        self, lookahead: float, heading_threshold: float, thinning: bool, diagonal: bool, corner_cutting: bool
+    ) -> None: ...
+    def plan(
+        self,
+        free: npt.NDArray[Any],
+        start_row: int,
+        start_col: int,
+        goal_row: int,
+        goal_col: int,
+        prev_heading: Optional[float],
+    ) -> dict[str, Any]: ...
+
+def vfh(
+    free: npt.NDArray[Any],
+    robot_row: int,
+    robot_col: int,
+    target_row: float,
+    target_col: float,
+    d_max: float,
+    sector_deg: float,
+    threshold: float,
+    smoothing: int,
+) -> tuple[Optional[float], npt.NDArray[np.float64]]: ...
+def inflate(free: npt.NDArray[Any], radius: float) -> _BoolGrid: ...
+def obstacle_distance(free: npt.NDArray[Any]) -> npt.NDArray[np.float64]: ...
