@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <climits>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -203,14 +204,14 @@ std::int32_t scan_line(const Words& word, std::int32_t line, std::int32_t start,
 void AStar::prepare(const View& grid) {
   const std::size_t n = static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
   if (nodes_.size() != n || rows_ != grid.rows) {
-    nodes_.assign(n, Node{0, -1, 0});
+    nodes_.reset(n);
     nodes4_.clear();  // reallocated by the next 4-connected search
     rows_ = grid.rows;
     cols_ = grid.cols;
     words_per_row_ = (grid.cols + 63) / 64;
     words_per_col_ = (grid.rows + 63) / 64;
-    row_words_.assign(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(words_per_row_), BitWord{0, 0});
-    col_words_.assign(static_cast<std::size_t>(grid.cols) * static_cast<std::size_t>(words_per_col_), BitWord{0, 0});
+    row_words_.reset(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(words_per_row_));
+    col_words_.reset(static_cast<std::size_t>(grid.cols) * static_cast<std::size_t>(words_per_col_));
     gen_ = 0;
   }
   ++gen_;
@@ -278,6 +279,18 @@ void AStar::build_path(std::int32_t goal, bool jump_segments) {
   std::reverse(path_.begin(), path_.end());
 }
 
+bool AStar::halt(SearchStats& stats) const {
+  if (stats.expansions >= limit_) {
+    stats.status = SearchStatus::kLimit;
+    return true;
+  }
+  if ((stats.expansions & 4095) == 0 && interrupt_ && interrupt_()) {
+    stats.status = SearchStatus::kInterrupted;
+    return true;
+  }
+  return false;
+}
+
 SearchStats AStar::finish(SearchStats stats) {
   ++queries_;
   total_expansions_ += stats.expansions;
@@ -292,6 +305,7 @@ SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOption
   const View view{free.data(), free.outerStride(), static_cast<std::int32_t>(free.rows()),
                   static_cast<std::int32_t>(free.cols())};
   prepare(view);
+  limit_ = options.max_expansions > 0 ? options.max_expansions : INT64_MAX;
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
   if (!options.diagonal) return finish(run_four(view, s, t));
@@ -307,6 +321,7 @@ SearchStats AStar::search(FreeRef free, CostRef cost, Cell start, Cell goal, con
   const View view{free.data(), free.outerStride(), static_cast<std::int32_t>(free.rows()),
                   static_cast<std::int32_t>(free.cols())};
   prepare(view);
+  limit_ = options.max_expansions > 0 ? options.max_expansions : INT64_MAX;
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
   return finish(run_weighted(view, cost, s, t, options.diagonal, options.corner_cutting));
@@ -335,6 +350,7 @@ SearchStats AStar::run_uniform(const View& grid, std::int32_t start, std::int32_
       build_path(goal, false);
       return stats;
     }
+    if (halt(stats)) return stats;
     const std::int32_t r = e.node / cols_, c = e.node % cols_;
     const std::uint64_t g = node.g;
     for (int k = 0; k < 8; ++k) {
@@ -361,7 +377,7 @@ SearchStats AStar::run_uniform(const View& grid, std::int32_t start, std::int32_
 // that keeps f has a smaller h than anything left in the bucket, so pushing
 // it on the back keeps the order.
 SearchStats AStar::run_four(const View& grid, std::int32_t start, std::int32_t goal) {
-  if (nodes4_.size() != nodes_.size()) nodes4_.assign(nodes_.size(), Node4{0, 0});
+  if (nodes4_.size() != nodes_.size()) nodes4_.reset(nodes_.size());
   const std::uint32_t open = (2 * gen_) << 2, closed = (2 * gen_ + 1) << 2;
   const std::int32_t gr = goal / cols_, gc = goal % cols_;
   auto key = [](std::uint64_t h, std::int32_t node) { return (h << 32) | static_cast<std::uint32_t>(node); };
@@ -391,6 +407,7 @@ SearchStats AStar::run_four(const View& grid, std::int32_t start, std::int32_t g
       build_path4(goal);
       return stats;
     }
+    if (halt(stats)) return stats;
     const std::int32_t r = n / cols_, c = n % cols_;
     const std::uint32_t gm = node.g + 1;
     // Neighbours in decreasing index order (S, E, W, N): pushed on the back of
@@ -479,6 +496,7 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
       build_path(goal, true);
       return stats;
     }
+    if (halt(stats)) return stats;
     const std::int32_t r = e.node / cols_, c = e.node % cols_;
     const std::uint64_t g = node.g;
     const int came = static_cast<int>(node.tag & 7u);  // index of the move direction from the parent
@@ -585,6 +603,7 @@ SearchStats AStar::run_weighted(const View& grid, const CostRef& cost, std::int3
       build_path(goal, false);
       return stats;
     }
+    if (halt(stats)) return stats;
     const std::int32_t r = e.node / cols_, c = e.node % cols_;
     for (int k = 0; k < directions; ++k) {
       const std::int32_t nr = r + kDr[k], nc = c + kDc[k];

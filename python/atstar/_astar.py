@@ -23,6 +23,7 @@ def astar(
     diagonal: bool = True,
     corner_cutting: bool = False,
     cost: Any = None,
+    max_expansions: Optional[int] = None,
 ) -> Optional[Path]:
     """Shortest grid path from ``start`` to ``goal``.
 
@@ -41,12 +42,17 @@ def astar(
     cost : array_like, shape (rows, cols), optional
         Per-cell cost multipliers, finite and >= 1: a move costs its step
         length times the multiplier of the cell it enters.
+    max_expansions : int, optional
+        Give up (return None) after this many expansions; ``AStar.status``
+        tells a limit from an unreachable goal.
 
     Returns
     -------
     ndarray of shape (k, 2), int32, or None
         The optimal path's cells ``(row, col)`` from start to goal inclusive,
-        or None when the goal is unreachable. ``start == goal`` gives one cell.
+        or None when the goal is unreachable (or the limit was reached).
+        ``start == goal`` gives one cell. Ctrl-C interrupts a long search
+        (``KeyboardInterrupt``) within milliseconds.
 
     Raises
     ------
@@ -63,9 +69,23 @@ def astar(
     gr, gc = as_cell(goal, "goal")
     costs = None if cost is None else as_cost(cost, grid.shape)
     path: Optional[Path] = _core.astar(
-        grid, sr, sc, gr, gc, as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), costs
+        grid, sr, sc, gr, gc, as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), costs,
+        _limit(max_expansions),
     )[0]
     return path
+
+
+STATUSES = ("found", "unreachable", "limit", "interrupted")
+
+
+def _limit(max_expansions: Any) -> int:
+    if max_expansions is None:
+        return 0
+    if isinstance(max_expansions, (bool, np.bool_)) or not isinstance(max_expansions, (int, np.integer)):
+        raise TypeError(f"max_expansions: expected an integer or None, got {max_expansions!r}")
+    if max_expansions < 1:
+        raise ValueError(f"max_expansions: expected >= 1 (or None for no limit), got {max_expansions}")
+    return int(max_expansions)
 
 
 class AStar:
@@ -88,13 +108,22 @@ class AStar:
         Use Jump Point Search where it applies (8-connected, no corner
         cutting, no cost grid). The cost is the same; False gives plain A*
         (useful to compare expansion counts).
+    max_expansions : int, optional
+        Stop a search after this many expansions (``status == "limit"``).
+
+    Memory: the workspace holds 16 bytes per grid cell (8 more once a
+    4-connected search runs), taken zeroed from the OS so that only the pages a
+    search touches become resident: a 20000 x 20000 grid needs 400 MB for the
+    grid itself and up to 6.4 GB of address space for the workspace.
     """
 
     __slots__ = ("_impl",)
 
-    def __init__(self, *, diagonal: bool = True, corner_cutting: bool = False, jump_points: bool = True) -> None:
+    def __init__(self, *, diagonal: bool = True, corner_cutting: bool = False, jump_points: bool = True,
+                 max_expansions: Optional[int] = None) -> None:
         self._impl = _core.AStar(
-            as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), as_flag(jump_points, "jump_points")
+            as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), as_flag(jump_points, "jump_points"),
+            _limit(max_expansions),
         )
 
     def search(self, free: Any, start: Any, goal: Any, *, cost: Any = None) -> Optional[Path]:
@@ -122,6 +151,16 @@ class AStar:
     def jump_points(self) -> bool:
         """True when Jump Point Search is used where it applies."""
         return bool(self._impl.jump_points)
+
+    @property
+    def status(self) -> Optional[str]:
+        """Outcome of the last search: "found", "unreachable" or "limit" (None before any)."""
+        return STATUSES[self._impl.last_status] if self.queries else None
+
+    @property
+    def max_expansions(self) -> Optional[int]:
+        """The expansion limit (None: no limit)."""
+        return int(self._impl.max_expansions) or None
 
     @property
     def queries(self) -> int:

@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 _INT32_MIN = -(2**31)
 _INT32_MAX = 2**31 - 1
+_MAX_CELLS = 2**31 - 1
 
 
 def as_free_grid(free: Any, name: str = "free") -> npt.NDArray[Any]:
@@ -42,6 +43,11 @@ def _convert_free(free: Any, name: str) -> npt.NDArray[Any]:
         raise ValueError(f"{name}: cannot read {type(free).__name__} as a 2-D grid: {exc}") from None
     if a.ndim != 2:
         raise ValueError(f"{name}: expected a 2-D grid (rows, cols), got an array of shape {a.shape}")
+    if a.size > _MAX_CELLS:
+        raise ValueError(
+            f"{name}: grid of shape {a.shape} has {a.size} cells, more than the 2^31 - 1 atstar indexes; "
+            "split the map or lower its resolution"
+        )
     if a.size == 0:
         raise ValueError(f"{name}: grid is empty (shape {a.shape}); it needs at least one row and one column")
     kind = a.dtype.kind

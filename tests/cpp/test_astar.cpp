@@ -301,6 +301,42 @@ TEST(random_grids_match_dijkstra) {
   CHECK(compared > 1500);
 }
 
+TEST(expansion_limit_and_interrupt) {
+  GridU8 g(200, 200);
+  g.setOnes();
+  for (int r = 0; r < 199; ++r) g(r, 100) = 0;  // a long wall: a long search
+  AStar a;
+  for (AStarOptions o : {AStarOptions{}, plain(), four()}) {
+    o.max_expansions = 3;  // fewer than any mode needs here (JPS: 6)
+    const auto st = a.search(g, {0, 0}, {0, 199}, o);
+    CHECK(st.status == SearchStatus::kLimit);
+    CHECK_EQ(st.expansions, 3);
+    CHECK(a.path().empty());
+    o.max_expansions = 0;
+    CHECK(a.search(g, {0, 0}, {0, 199}, o).status == SearchStatus::kFound);
+  }
+  int calls = 0;
+  a.set_interrupt([&calls] { return ++calls >= 2; });
+  const auto st = a.search(g, {0, 0}, {0, 199}, plain());
+  CHECK(st.status == SearchStatus::kInterrupted);
+  CHECK_EQ(st.expansions, 8192);  // checked every 4096 expansions; the second check stops it
+  a.set_interrupt(nullptr);
+  CHECK(a.search(g, {0, 0}, {0, 199}, plain()).status == SearchStatus::kFound);
+}
+
+TEST(huge_grid_mostly_blocked) {
+  // 20000 x 20000 cells: the node array is 6.4 GB of address space, but only
+  // the pages the search touches become resident.
+  GridU8 g = GridU8::Zero(20000, 20000);
+  for (int c = 0; c < 20000; ++c) g(19999, c) = 1;
+  for (int r = 19000; r < 20000; ++r) g(r, 0) = 1;
+  AStar a;
+  const auto st = a.search(g, {19000, 0}, {19999, 19999});
+  CHECK(st.status == SearchStatus::kFound);
+  CHECK_NEAR(st.cost, 999 + 19999, 1e-9);
+  CHECK_EQ(a.path().size(), 999u + 19999u + 1u);
+}
+
 TEST(reused_workspace_allocates_nothing) {
   std::mt19937 rng(7);
   const GridU8 g = test::random_grid(rng, 60, 80, 0.2);

@@ -25,9 +25,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "atstar/detail/monotone_queue.hpp"
+#include "atstar/detail/zeroed_array.hpp"
 #include "atstar/types.hpp"
 
 namespace atstar {
@@ -41,12 +43,16 @@ struct AStarOptions {
   /// Use Jump Point Search where it applies (8-connected, no corner cutting,
   /// no cost grid). Same optimal cost; off gives plain A* for comparison.
   bool jump_points = true;
+  /// Stop with SearchStatus::kLimit after this many expansions (0: no limit).
+  std::int64_t max_expansions = 0;
 };
 
 /// Outcome of a search: a failed search is a status, not an exception.
 enum class SearchStatus : int {
   kFound = 0,        ///< a path was found
   kUnreachable = 1,  ///< the goal is not reachable from the start
+  kLimit = 2,        ///< AStarOptions::max_expansions was reached first
+  kInterrupted = 3,  ///< the interrupt check (AStar::set_interrupt) asked to stop
 };
 
 /// Summary of one search (the path itself is in AStar::path()).
@@ -86,6 +92,10 @@ class AStar {
   ///         shape or with a NaN, infinite or < 1 value (the message names the cell).
   SearchStats search(FreeRef free, CostRef cost, Cell start, Cell goal, const AStarOptions& options = {});
 
+  /// A check called every 4096 expansions; returning true stops the search
+  /// with SearchStatus::kInterrupted (the Python bindings use it for Ctrl-C).
+  void set_interrupt(std::function<bool()> check) { interrupt_ = std::move(check); }
+
   /// The path of the last successful search, start..goal inclusive (empty if unreachable).
   const std::vector<Cell>& path() const { return path_; }
   /// Statistics of the last search.
@@ -109,6 +119,7 @@ class AStar {
   struct View;
 
   void prepare(const View& grid);
+  bool halt(SearchStats& stats) const;
   void build_path(std::int32_t goal, bool jump_segments);
   void build_path4(std::int32_t goal);
   SearchStats finish(SearchStats stats);
@@ -146,19 +157,21 @@ class AStar {
   std::uint64_t build_row_word(const View& grid, std::int32_t r, std::int32_t k, BitWord& w);
   std::uint64_t build_col_word(const View& grid, std::int32_t c, std::int32_t k, BitWord& w);
 
-  std::vector<Node> nodes_;
-  std::vector<Node4> nodes4_;  // allocated on the first 4-connected search
+  detail::ZeroedArray<Node> nodes_;
+  detail::ZeroedArray<Node4> nodes4_;  // allocated on the first 4-connected search
   detail::MonotoneQueue open_;
   std::vector<std::uint64_t> bucket_now_, bucket_next_;  // 4-connected bucket queue: (h << 32 | node)
   // JPS scans 64 cells at a time on bit words built lazily from the grid, at
   // most once per word and query (stamped with the generation, never cleared).
-  std::vector<BitWord> row_words_, col_words_;
+  detail::ZeroedArray<BitWord> row_words_, col_words_;
   std::int32_t words_per_row_ = 0, words_per_col_ = 0;
   std::vector<Cell> path_;
   std::int32_t rows_ = 0;
   std::int32_t cols_ = 0;
   std::uint32_t gen_ = 0;
   SearchStats last_;
+  std::int64_t limit_ = 0;
+  std::function<bool()> interrupt_;
   std::int64_t queries_ = 0;
   std::int64_t total_expansions_ = 0;
 };

@@ -180,12 +180,16 @@ def simulate(
     robot_cell = cfg.window.robot_cell
 
     keys = ["t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "goal_row", "goal_col",
-            "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance", "branch", "target_seen"]
+            "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance", "branch", "target_seen",
+            "sensor_faults"]
     log: dict[str, list[Any]] = {k: [] for k in keys}
     prev_world: Optional[float] = None
     target: Optional[npt.NDArray[np.float64]] = None  # robot frame, dead-reckoned while lost
     last_seen = 0.0
     velocity = np.zeros(2)  # the person's estimated velocity over ground, robot frame (m/s)
+    last_compass = theta  # the compass is read every cycle; this stands in only after a failed reading
+    faults = 0
+    errors = 0
     collisions = 0
     in_collision = False
     thinning = 0
@@ -196,8 +200,16 @@ def simulate(
         t = k * cfg.dt
         pose = (x, y, theta)
         ranges = cfg.laser.scan(world, pose, rng)
-        heading_est = cfg.compass.read(theta, rng)
+        ranges = np.where(np.isnan(ranges), np.inf, ranges)  # a failed beam is no return
+        compass = cfg.compass.read(theta, rng)
+        if math.isfinite(compass):
+            heading_est = last_compass = compass
+        else:  # a failed compass reading: keep the last good one
+            heading_est = last_compass
+            faults += 1
         observation = cfg.camera.observe(world, pose, rng)
+        if observation is not None and not all(math.isfinite(v) for v in observation):
+            observation, faults = None, faults + 1
         seen = Perception.target_from(observation, ranges, angles, world.person.radius)
         if target is not None:
             # Carry last cycle's estimate (and velocity) into this robot frame with the commanded
@@ -223,7 +235,11 @@ def simulate(
             if goal is not None:
                 prev_window = None if prev_world is None else float(wrap(prev_world - heading_est))
                 t0 = time.perf_counter()
-                plan = plan_obj.plan(free, robot_cell, goal, prev_heading=prev_window)
+                try:
+                    plan = plan_obj.plan(free, robot_cell, goal, prev_heading=prev_window)
+                except (ValueError, IndexError, TypeError, RuntimeError) as exc:  # never let the loop die
+                    plan, errors = None, errors + 1
+                    end_reason = f"planner error at t = {t:.1f} s: {exc}"
                 ms = (time.perf_counter() - t0) * 1e3
         window_heading = plan.heading if plan is not None and plan.heading is not None else None
         if plan is not None and plan.skeleton is not None:
@@ -231,6 +247,8 @@ def simulate(
         # Control: steer toward the LOS heading; stop within the following distance.
         dist_est = math.hypot(*target) if target is not None else math.inf
         lost_for = t - last_seen if target is not None else t
+        if plan is not None and plan.branch == "no_path" and goal is not None:
+            end_reason = f"no path at t = {t:.1f} s (boxed in or blocked window)"
         if target is None or lost_for > cfg.lost_timeout:
             v = omega = 0.0  # nothing to follow: stop
             if target is None and t > cfg.lost_timeout:
@@ -261,6 +279,7 @@ def simulate(
             "window_heading": math.nan if window_heading is None else window_heading, "v": v, "omega": omega,
             "planner_ms": ms, "clearance": clearance, "branch": plan.branch if plan else "no_target",
             "target_seen": seen is not None,
+            "sensor_faults": faults,
         }
         for key, val in row.items():
             log[key].append(val)

@@ -107,6 +107,7 @@ class Camera:
     fov_deg: float = 60.0
     noise_deg: float = 0.5
     range_noise: float = 0.05
+    max_range: float = 10.0  # detection range (m)
 
     def observe(self, world: World, pose: tuple[float, float, float],
                 rng: np.random.Generator) -> Optional[tuple[float, float]]:
@@ -115,7 +116,7 @@ class Camera:
         dx, dy = p.x - pose[0], p.y - pose[1]
         dist = math.hypot(dx, dy)
         b = float(wrap(math.atan2(dy, dx) - pose[2]))
-        if abs(b) > math.radians(self.fov_deg) / 2 or dist < 1e-9:
+        if abs(b) > math.radians(self.fov_deg) / 2 or dist < 1e-9 or dist > self.max_range:
             return None
         blocked = cast_rays((pose[0], pose[1]), np.array([math.atan2(dy, dx)]), world.segments(tall_only=True),
                             world.circles(tall_only=True), dist - p.radius)
