@@ -22,6 +22,15 @@ else()
   option(ATSTAR_BUILD_TESTS "Build the C++ unit tests (ctest)" ON)
 endif()
 option(ATSTAR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
+option(ATSTAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ATSTAR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+if(ATSTAR_SANITIZE)
+  # Applied to every target of this build: the core, the tests and (if built) the extension.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(ATSTAR_SANITIZED=1)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -39,4 +48,8 @@ endif()
 
 if(ATSTAR_BUILD_PYTHON)
   add_subdirectory(bindings)
+endif()
+
+if(ATSTAR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

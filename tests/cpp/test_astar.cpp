@@ -326,7 +326,11 @@ TEST(expansion_limit_and_interrupt) {
 
 TEST(huge_grid_mostly_blocked) {
   // 20000 x 20000 cells: the node array is 6.4 GB of address space, but only
-  // the pages the search touches become resident.
+  // the pages the search touches become resident. (Not under the sanitizers,
+  // whose allocator would have to shadow all of it.)
+#ifdef ATSTAR_SANITIZED
+  return;
+#endif
   GridU8 g = GridU8::Zero(20000, 20000);
   for (int c = 0; c < 20000; ++c) g(19999, c) = 1;
   for (int r = 19000; r < 20000; ++r) g(r, 0) = 1;

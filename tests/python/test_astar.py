@@ -95,9 +95,9 @@ def test_contiguous_bool_and_uint8_are_not_copied():
         assert as_free_grid(a) is a
     # the binding itself refuses what it would have to copy
     with pytest.raises(TypeError, match="bool or uint8"):
-        _core.astar(np.ones((3, 3), dtype=np.int64), 0, 0, 1, 1, True, False, None)
+        _core.astar(np.ones((3, 3), dtype=np.int64), 0, 0, 1, 1, True, False, None, 0)
     with pytest.raises(TypeError, match="contiguous"):
-        _core.astar(np.ones((3, 6), dtype=bool)[:, ::2], 0, 0, 1, 1, True, False, None)
+        _core.astar(np.ones((3, 6), dtype=bool)[:, ::2], 0, 0, 1, 1, True, False, None, 0)
 
 
 @pytest.mark.parametrize(
