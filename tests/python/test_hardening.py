@@ -220,9 +220,30 @@ def test_fuzz_planners(free, start, goal, prev, lookahead, threshold):
             assert plan.branch in ("astar", "connection", "fallback")
 
 
+paths = st.one_of(
+    st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3)), max_size=6),
+    st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), max_size=4),
+    st.just(None), st.just([[1, 2, 3]]), st.just("path"),
+)
+
+
+@FUZZ
+@given(grids(), paths, coords, reals, st.sampled_from(["contour", "bitwise", "full-scan", "?"]))
+def test_fuzz_the_rest(free, path, cell, lookahead, method):
+    call(atstar.path_length, path)
+    call(atstar.keep_modification, free, [cell])
+    call(atstar.obstacle_distance, free)
+    call(atstar.los_heading, path, cell, lookahead)
+    call(atstar.Thinning().thin, free, None, method=method)
+    a, _ = call(atstar.AStar, max_expansions=lookahead if isinstance(lookahead, int) else None)
+    if a is not None:
+        call(a.search, free, cell, cell)
+    call(atstar.maps.occupancy_to_free, free)
+
+
 def test_fuzz_case_count():
     # run last in this module: the fuzz tests above ran this many calls
-    assert CASES["count"] >= 4 * 150
+    assert CASES["count"] >= 5 * 150
     print(f"\nfuzzed calls: {CASES['count']}")
 
 
