@@ -18,6 +18,7 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
 
 from . import maps
 from ._astar import AStar, astar, inflate, obstacle_distance, path_length
+from ._baselines import BiasedAStarPlanner, HysteresisPlanner
 from ._planning import (
     AStarPlanner,
     ATStarPlanner,
@@ -37,6 +38,8 @@ __all__ = [
     "AStar",
     "AStarPlanner",
     "ATStarPlanner",
+    "BiasedAStarPlanner",
+    "HysteresisPlanner",
     "Plan",
     "VFHPlanner",
     "connection_candidates",

@@ -3,13 +3,14 @@
 and scenarios."""
 
 from .perception import Perception
-from .runner import METRIC_KEYS, Robot, RunResult, SimConfig, make_planner, simulate
+from .runner import METRIC_KEYS, PLANNERS, Robot, RunResult, SimConfig, make_planner, simulate
 from .scenarios import SCENARIOS, build_world, load_scenario, scenario
 from .sensors import Camera, Compass, Laser, cast_rays
 from .world import Disc, Person, Polygon, World
 
 __all__ = [
     "METRIC_KEYS",
+    "PLANNERS",
     "SCENARIOS",
     "Camera",
     "Compass",

@@ -12,13 +12,14 @@ from typing import Any, Callable, Optional, Union
 import numpy as np
 import numpy.typing as npt
 
+from .._baselines import BiasedAStarPlanner, HysteresisPlanner
 from .._planning import AStarPlanner, ATStarPlanner, Plan, VFHPlanner, select_goal
 from ..frames import Window, robot_to_world, wrap
 from .perception import Perception
 from .scenarios import build_world, scenario
 from .sensors import Camera, Compass, Laser
 
-__all__ = ["METRIC_KEYS", "Robot", "RunResult", "SimConfig", "make_planner", "simulate"]
+__all__ = ["METRIC_KEYS", "PLANNERS", "Robot", "RunResult", "SimConfig", "make_planner", "simulate"]
 
 METRIC_KEYS = (
     "max_heading_change_deg",
@@ -37,7 +38,8 @@ METRIC_KEYS = (
     "cycles",
 )
 
-Planner = Union[AStarPlanner, ATStarPlanner, VFHPlanner]
+Planner = Union[AStarPlanner, ATStarPlanner, VFHPlanner, HysteresisPlanner, BiasedAStarPlanner]
+PLANNERS = ("atstar", "astar", "vfh", "hysteresis", "biased")
 
 
 @dataclass
@@ -66,6 +68,11 @@ class SimConfig:
     steer_gain: float = 2.0
     lost_timeout: float = 5.0
     shadows_blocked: bool = False
+    #: Wheel odometry for the planners that carry a path between cycles
+    #: (HysteresisPlanner, BiasedAStarPlanner): relative noise on the distance
+    #: travelled, and noise on the turn (rad per s of travel time).
+    odometry_noise: float = 0.02
+    odometry_turn_noise: float = 0.02
 
     def __post_init__(self) -> None:
         for name in ("dt", "follow_distance", "lookahead", "steer_gain", "lost_timeout"):
@@ -83,7 +90,11 @@ def make_planner(name: str, config: Optional[SimConfig] = None) -> Planner:
         return AStarPlanner(lookahead=cfg.lookahead)
     if name == "vfh":
         return VFHPlanner()
-    raise ValueError(f"planner: expected 'atstar', 'astar' or 'vfh', got {name!r}")
+    if name == "hysteresis":
+        return HysteresisPlanner(lookahead=cfg.lookahead, window=cfg.window)
+    if name == "biased":
+        return BiasedAStarPlanner(lookahead=cfg.lookahead, window=cfg.window)
+    raise ValueError(f"planner: expected one of {PLANNERS}, got {name!r}")
 
 
 @dataclass
@@ -170,6 +181,7 @@ def simulate(
     else:
         pname, plan_obj = type(planner).__name__, planner
     rng = np.random.default_rng(seed)
+    odo_rng = np.random.default_rng([seed, 2])  # its own stream: odometry leaves the other sensors' draws alone
     world.person.reset(seed + 1)
     perception = Perception(cfg.window, inflation=cfg.robot.radius + cfg.safety_margin,
                             person_clear=world.person.radius + 0.15, shadows_blocked=cfg.shadows_blocked)
@@ -187,6 +199,9 @@ def simulate(
     target: Optional[npt.NDArray[np.float64]] = None  # robot frame, dead-reckoned while lost
     last_seen = 0.0
     velocity = np.zeros(2)  # the person's estimated velocity over ground, robot frame (m/s)
+    odometry: Optional[tuple[float, float, float]] = None
+    if hasattr(plan_obj, "reset"):
+        plan_obj.reset()
     last_compass = theta  # the compass is read every cycle; this stands in only after a failed reading
     faults = 0
     errors = 0
@@ -236,7 +251,11 @@ def simulate(
                 prev_window = None if prev_world is None else float(wrap(prev_world - heading_est))
                 t0 = time.perf_counter()
                 try:
-                    plan = plan_obj.plan(free, robot_cell, goal, prev_heading=prev_window)
+                    if getattr(plan_obj, "uses_odometry", False):
+                        plan = plan_obj.plan(free, robot_cell, goal, prev_heading=prev_window,  # type: ignore[call-arg]
+                                             motion=odometry)
+                    else:
+                        plan = plan_obj.plan(free, robot_cell, goal, prev_heading=prev_window)
                 except (ValueError, IndexError, TypeError, RuntimeError) as exc:  # never let the loop die
                     plan, errors = None, errors + 1
                     end_reason = f"planner error at t = {t:.1f} s: {exc}"
@@ -287,6 +306,10 @@ def simulate(
             snapshots.append({"t": t, "cycle": k, "pose": pose, "free": free, "plan": plan, "goal": goal,
                               "target": None if target is None else target.copy(), "prev_window":
                               None if prev_world is None else float(wrap(prev_world - heading_est))})
+        # Wheel odometry of this step, as the next cycle's planners see it (robot frame, noisy).
+        travel = v * cfg.dt * (1.0 + cfg.odometry_noise * float(odo_rng.normal()))
+        turn = omega * cfg.dt + cfg.odometry_turn_noise * math.sqrt(cfg.dt) * float(odo_rng.normal()) * (v > 0 or omega != 0)
+        odometry = (travel * math.cos(turn / 2), travel * math.sin(turn / 2), turn)
         # Move (unicycle, exact arc) and advance the world.
         if abs(omega) > 1e-9:
             x += v / omega * (math.sin(theta + omega * cfg.dt) - math.sin(theta))
