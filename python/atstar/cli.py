@@ -205,6 +205,64 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    """Seeded random scenarios x planners x a parameter grid."""
+    from . import plot
+    from .sweep import COLUMNS, SweepSpec, run_sweep, summarize
+
+    grid: dict[str, list[float]] = {}
+    for item in args.grid or []:
+        name, sep, values = item.partition("=")
+        if not sep:
+            raise ValueError(f"--grid: expected NAME=V1,V2,..., got {item!r}")
+        try:
+            grid[name] = [float(v) for v in values.split(",") if v]
+        except ValueError:
+            raise ValueError(f"--grid {name}: values must be numbers, got {values!r}") from None
+    spec = SweepSpec(scenarios=args.scenarios, planners=[p for p in args.planners.split(",") if p], grid=grid,
+                     duration=args.duration)  # validated here, before any work starts
+    os.makedirs(args.out, exist_ok=True)
+    csv_path = os.path.join(args.out, "rows.csv")
+    n_tasks = args.scenarios * len(spec.combos()) * len(spec.planners)
+    bar = Progress(n_tasks, "sweep", quiet=args.json)
+    progress_state = {"last": 0}
+
+    def advance(done: int, total: int) -> None:
+        bar.advance(done - progress_state["last"])
+        progress_state["last"] = done
+
+    rows = run_sweep(spec, csv_path, workers=args.workers, dask=args.dask, resume=args.resume, progress=advance)
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        pq.write_table(pa.Table.from_pylist(rows), os.path.join(args.out, "rows.parquet"))
+    except ImportError:
+        pass
+    by = ["planner"] + [k for k, v in grid.items() if len(v) > 1]
+    summary = summarize(rows, by=by)
+    with open(os.path.join(args.out, "summary.csv"), "w", newline="") as fh:
+        import csv as _csv
+
+        writer = _csv.DictWriter(fh, fieldnames=list(summary[0]))
+        writer.writeheader()
+        writer.writerows(summary)
+    plot.save_sweep_plots(args.out, rows)
+    if args.json:
+        print(json.dumps({"tasks": len(rows), "summary": summary}, indent=2))
+        return 0
+    head = f"{'group':<28}{'runs':>6}{'max|Δγ|°':>11}{'±95%':>7}{'>thr':>7}{'coll.rate':>10}{'follow m':>9}{'path m':>8}"
+    print(head)
+    print("-" * len(head))
+    for s in summary:
+        group = " ".join(str(s[b]) for b in by)
+        print(f"{group:<28}{s['runs']:>6}{s['max_heading_change_deg']:>11.1f}{s['max_heading_change_deg_ci95'] or 0:>7.1f}"
+              f"{s['heading_changes_over_threshold']:>7.2f}{s['collision_rate']:>10.3f}{s['mean_follow_distance_m']:>9.2f}"
+              f"{s['path_length_m']:>8.2f}")
+    print(f"\nwrote rows.csv ({len(COLUMNS)} columns), summary.csv and plots to {args.out}/")
+    return 0
+
+
 def _pair(text: str, name: str, integer: bool) -> tuple[float, float]:
     parts = text.replace(" ", "").split(",")
     try:
@@ -393,6 +451,27 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--seeds", type=int, default=5, help="number of seeds, 0..N-1 (default: 5)")
     compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
     compare.set_defaults(func=_compare)
+
+    sweep = sub.add_parser(
+        "sweep",
+        help="an evaluation sweep: seeded random scenarios x planners x a parameter grid",
+        description="Run N seeded random following scenarios with every planner and every combination of the "
+        "--grid values; write one row per run to rows.csv (and rows.parquet with pyarrow), a summary (mean and 95 %% "
+        "CI per planner and varied parameter) and plots. Each task is seeded by its index: the rows are the same "
+        "for any --workers and on Dask. Parameters: heading_threshold_deg, lookahead, laser_noise, person_speed, "
+        "obstacle_density.",
+    )
+    sweep.add_argument("--scenarios", type=int, default=20, help="random scenarios (default: 20)")
+    sweep.add_argument("--planners", default="atstar,astar,vfh,hysteresis,biased", help="comma list")
+    sweep.add_argument("--grid", action="append", metavar="NAME=V1,V2",
+                       help="vary a parameter, e.g. --grid heading_threshold_deg=20,30,45 (repeatable)")
+    sweep.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default: 25)")
+    sweep.add_argument("--workers", type=int, default=1, help="local worker processes (default: 1)")
+    sweep.add_argument("--dask", default=None, metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786")
+    sweep.add_argument("--out", default="atstar-sweep", help="output folder (default: ./atstar-sweep)")
+    sweep.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")
+    sweep.add_argument("--json", action="store_true", help="print the summary as JSON")
+    sweep.set_defaults(func=_sweep)
 
     def map_options(p: argparse.ArgumentParser) -> None:
         p.add_argument("map", help="map file: ROS map_server .yaml, MovingAI .map, .png/.pgm image or .npy")

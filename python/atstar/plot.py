@@ -88,7 +88,8 @@ def _draw_world(ax: Any, world: Any) -> None:
         ax.add_patch(Circle(d.center(0.0), d.r, color="0.35"))
 
 
-PLANNER_COLORS = {"atstar": "tab:blue", "astar": "tab:orange", "vfh": "tab:green"}
+PLANNER_COLORS = {"atstar": "tab:blue", "astar": "tab:orange", "vfh": "tab:green", "hysteresis": "tab:purple",
+                  "biased": "tab:brown"}
 
 
 def save_trajectories(filename: str, runs: Sequence[Any], *, title: str = "") -> None:
@@ -217,3 +218,52 @@ def save_animation(filename: str, run: Any, *, every: int = 2, fps: int = 10) ->
     anim = FuncAnimation(fig, frame, frames=len(snaps))
     anim.save(filename, writer=PillowWriter(fps=fps))
     plt.close(fig)
+
+
+def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
+    """Box plots of max |Δγ| per planner, collision rate bars, and the CDF of |Δγ| per cycle."""
+    import os
+
+    plt = _pyplot()
+    planners = sorted({r["planner"] for r in rows}, key=lambda p: list(PLANNER_COLORS).index(p)
+                      if p in PLANNER_COLORS else 99)
+    written = []
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    data = [[r["max_heading_change_deg"] for r in rows if r["planner"] == p and r["max_heading_change_deg"] is not None]
+            for p in planners]
+    ax.boxplot(data, tick_labels=planners, showfliers=True)
+    ax.set_ylabel("max |Δγ| per run (deg)")
+    ax.set_title(f"largest heading change per run ({len(rows) // max(len(planners), 1)} runs per planner)")
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    written.append(os.path.join(out_dir, "box_max_heading.png"))
+    fig.savefig(written[-1])
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 3.6), dpi=120)
+    rates = [np.mean([(r["collisions"] or 0) > 0 for r in rows if r["planner"] == p]) for p in planners]
+    ax.bar(planners, rates, color=[PLANNER_COLORS.get(p, "0.5") for p in planners])
+    ax.set_ylabel("runs with a collision")
+    ax.set_ylim(0, max(0.05, max(rates) * 1.2))
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    written.append(os.path.join(out_dir, "collision_rate.png"))
+    fig.savefig(written[-1])
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    edges = np.arange(0.0, 182.0, 2.0)
+    for p in planners:
+        hist = np.sum([np.array(r["dgamma_hist"].split(), dtype=float) for r in rows if r["planner"] == p], axis=0)
+        cdf = np.cumsum(hist) / max(hist.sum(), 1)
+        ax.step(edges[1:], cdf, where="post", label=p, color=PLANNER_COLORS.get(p))
+    ax.set_xscale("symlog", linthresh=10)
+    ax.set_xlabel("|Δγ| per cycle (deg)")
+    ax.set_ylabel("fraction of cycles ≤")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    written.append(os.path.join(out_dir, "cdf_dgamma.png"))
+    fig.savefig(written[-1])
+    plt.close(fig)
+    return written

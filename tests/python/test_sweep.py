@@ -1,0 +1,92 @@
+"""Sweeps: identical rows however they run, the CSV schema, early errors, resume."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+
+from atstar import cli
+from atstar.sweep import COLUMNS, SweepSpec, run_sweep, summarize, tasks
+
+SPEC = SweepSpec(scenarios=2, planners=["atstar", "hysteresis"], grid={"heading_threshold_deg": [20, 40]}, duration=6.0)
+
+
+def strip(rows):
+    # wall-clock timings are the only columns that may differ between runs
+    return [{k: v for k, v in r.items() if k not in ("planner_ms_mean", "planner_ms_p99")} for r in rows]
+
+
+def test_same_rows_for_1_and_2_workers_and_dask(tmp_path):
+    one = run_sweep(SPEC, str(tmp_path / "one.csv"), workers=1)
+    two = run_sweep(SPEC, str(tmp_path / "two.csv"), workers=2)
+    assert len(one) == len(tasks(SPEC)) == 8
+    assert strip(one) == strip(two)
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        on_dask = run_sweep(SPEC, str(tmp_path / "dask.csv"), client=client)
+    assert strip(on_dask) == strip(one)
+
+
+def test_csv_schema(tmp_path):
+    run_sweep(SPEC, str(tmp_path / "rows.csv"))
+    with open(tmp_path / "rows.csv", newline="") as fh:
+        reader = csv.DictReader(fh)
+        rows = list(reader)
+    assert reader.fieldnames == COLUMNS
+    assert {r["planner"] for r in rows} == {"atstar", "hysteresis"}
+    assert {float(r["heading_threshold_deg"]) for r in rows} == {20.0, 40.0}
+    assert all(len(r["dgamma_hist"].split()) == 90 for r in rows)
+    summary = summarize(run_sweep(SPEC, str(tmp_path / "rows.csv"), resume=True), by=["planner"])
+    assert {s["planner"] for s in summary} == {"atstar", "hysteresis"} and all(s["runs"] == 4 for s in summary)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"grid": {"speed": [1.0]}}, "unknown parameter 'speed'"),
+        ({"grid": {"lookahead": []}}, "non-empty list"),
+        ({"grid": {"lookahead": [0.0]}}, r"value 0.0 is not a number in \[1.0, 20.0\]"),
+        ({"grid": {"laser_noise": [float("nan")]}}, "is not a number"),
+        ({"planners": ["rrt"]}, "planners"),
+        ({"scenarios": 0}, "scenarios"),
+    ],
+)
+def test_bad_grid_fails_before_any_work(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        SweepSpec(**kwargs)
+
+
+def test_interrupted_sweep_keeps_rows_and_resumes(tmp_path):
+    path = str(tmp_path / "rows.csv")
+
+    def stop_after_three(done, total):
+        if done == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(SPEC, path, progress=stop_after_three)
+    with open(path) as fh:
+        assert len(fh.read().strip().splitlines()) == 1 + 3  # header and the rows written so far
+    with pytest.raises(ValueError, match="exists"):
+        run_sweep(SPEC, path)
+    resumed = run_sweep(SPEC, path, resume=True)
+    full = run_sweep(SPEC, str(tmp_path / "full.csv"))
+    assert strip(resumed) == strip(full)
+
+
+def test_sweep_command(tmp_path, capsys):
+    out = tmp_path / "sw"
+    assert cli.main(["sweep", "--scenarios", "1", "--planners", "atstar,astar", "--duration", "5", "--out", str(out),
+                     "--json"]) == 0
+    import json
+
+    data = json.loads(capsys.readouterr().out)
+    assert data["tasks"] == 2 and {s["planner"] for s in data["summary"]} == {"atstar", "astar"}
+    for name in ("rows.csv", "summary.csv", "box_max_heading.png", "collision_rate.png", "cdf_dgamma.png"):
+        assert (out / name).exists(), name
+    assert cli.main(["sweep", "--grid", "lookahead=0", "--out", str(tmp_path / "bad")]) == 2
+    assert "lookahead" in capsys.readouterr().err
+    assert not (tmp_path / "bad" / "rows.csv").exists()  # nothing ran
