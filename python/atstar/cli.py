@@ -466,7 +466,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--grid", action="append", metavar="NAME=V1,V2",
                        help="vary a parameter, e.g. --grid heading_threshold_deg=20,30,45 (repeatable)")
     sweep.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default: 25)")
-    sweep.add_argument("--workers", type=int, default=1, help="local worker processes (default: 1)")
+    sweep.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                       help="local worker processes (default: one per CPU core)")
     sweep.add_argument("--dask", default=None, metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786")
     sweep.add_argument("--out", default="atstar-sweep", help="output folder (default: ./atstar-sweep)")
     sweep.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")

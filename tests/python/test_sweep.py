@@ -22,11 +22,10 @@ def test_same_rows_for_1_and_2_workers_and_dask(tmp_path):
     two = run_sweep(SPEC, str(tmp_path / "two.csv"), workers=2)
     assert len(one) == len(tasks(SPEC)) == 8
     assert strip(one) == strip(two)
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        on_dask = run_sweep(SPEC, str(tmp_path / "dask.csv"), client=client)
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster:
+        on_dask = run_sweep(SPEC, str(tmp_path / "dask.csv"), dask=cluster.scheduler_address)  # as --dask does
     assert strip(on_dask) == strip(one)
 
 
