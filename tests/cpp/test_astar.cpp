@@ -15,18 +15,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "alloc_counter.hpp"
 #include "check.hpp"
 #include "grid_helpers.hpp"
 
-// Count heap allocations, to prove that a reused workspace allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using atstar::AStar;
 using atstar::AStarOptions;

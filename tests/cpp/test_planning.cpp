@@ -13,20 +13,12 @@
 #include "atstar/planner.hpp"
 #include "atstar/smoothing.hpp"
 #include "atstar/vfh.hpp"
+#include "alloc_counter.hpp"
 #include "check.hpp"
 #include "grid_helpers.hpp"
 
 using namespace atstar;
 
-// Count heap allocations, to prove that a reused planner allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 GridU8 open_grid(int rows, int cols) {
