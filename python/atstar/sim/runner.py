@@ -14,7 +14,7 @@ import numpy.typing as npt
 
 from .._baselines import BiasedAStarPlanner, HysteresisPlanner
 from .._planning import AStarPlanner, ATStarPlanner, Plan, VFHPlanner, select_goal
-from ..frames import Window, robot_to_world, wrap
+from ..frames import Window, wrap
 from .perception import Perception
 from .scenarios import build_world, scenario
 from .sensors import Camera, Compass, Laser
@@ -325,5 +325,3 @@ def simulate(
     metrics = _metrics(arrays, cfg.heading_threshold_deg, cfg.follow_distance, steps, collisions, thinning)
     return RunResult(name, pname, seed, arrays, metrics, snapshots, world, end_reason)
 
-
-__all__ += ["robot_to_world"]
