@@ -60,9 +60,10 @@ for target in astar thinning; do
   rm -rf "$fresh"
 done
 
-echo "== typing: the stub of atstar._core against the module, and mypy on python/atstar"
+echo "== typing and lint: the stub of atstar._core against the module, mypy on python/atstar, ruff"
 "$VPY" -m mypy.stubtest atstar._core --allowlist tools/stubtest-allowlist.txt
 "$VPY" -m mypy
+"$VENV/bin/ruff" check python tests benchmarks
 
 echo "== Python tests (pytest)"
 "$VPY" -m pytest "$@"

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -23,8 +23,8 @@ def astar(
     diagonal: bool = True,
     corner_cutting: bool = False,
     cost: Any = None,
-    max_expansions: Optional[int] = None,
-) -> Optional[Path]:
+    max_expansions: int | None = None,
+) -> Path | None:
     """Shortest grid path from ``start`` to ``goal``.
 
     Parameters
@@ -68,7 +68,7 @@ def astar(
     sr, sc = as_cell(start, "start")
     gr, gc = as_cell(goal, "goal")
     costs = None if cost is None else as_cost(cost, grid.shape)
-    path: Optional[Path] = _core.astar(
+    path: Path | None = _core.astar(
         grid, sr, sc, gr, gc, as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), costs,
         _limit(max_expansions),
     )[0]
@@ -120,19 +120,19 @@ class AStar:
     __slots__ = ("_impl",)
 
     def __init__(self, *, diagonal: bool = True, corner_cutting: bool = False, jump_points: bool = True,
-                 max_expansions: Optional[int] = None) -> None:
+                 max_expansions: int | None = None) -> None:
         self._impl = _core.AStar(
             as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), as_flag(jump_points, "jump_points"),
             _limit(max_expansions),
         )
 
-    def search(self, free: Any, start: Any, goal: Any, *, cost: Any = None) -> Optional[Path]:
+    def search(self, free: Any, start: Any, goal: Any, *, cost: Any = None) -> Path | None:
         """Shortest path from ``start`` to ``goal``; see :func:`astar`."""
         grid = as_free_grid(free)
         sr, sc = as_cell(start, "start")
         gr, gc = as_cell(goal, "goal")
         costs = None if cost is None else as_cost(cost, grid.shape)
-        path: Optional[Path] = self._impl.search(grid, sr, sc, gr, gc, costs)[0]
+        path: Path | None = self._impl.search(grid, sr, sc, gr, gc, costs)[0]
         return path
 
     __call__ = search
@@ -153,12 +153,12 @@ class AStar:
         return bool(self._impl.jump_points)
 
     @property
-    def status(self) -> Optional[str]:
+    def status(self) -> str | None:
         """Outcome of the last search: "found", "unreachable" or "limit" (None before any)."""
         return STATUSES[self._impl.last_status] if self.queries else None
 
     @property
-    def max_expansions(self) -> Optional[int]:
+    def max_expansions(self) -> int | None:
         """The expansion limit (None: no limit)."""
         return int(self._impl.max_expansions) or None
 
@@ -178,7 +178,7 @@ class AStar:
         return int(self._impl.total_expansions)
 
     @property
-    def cost(self) -> Optional[float]:
+    def cost(self) -> float | None:
         """Cost of the last path found, in cells; None if the last search found none."""
         return float(self._impl.last_cost) if self._impl.last_found else None
 

@@ -16,7 +16,7 @@ window.
 from __future__ import annotations
 
 import math
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -40,7 +40,7 @@ def carry_points(points: Points, motion: Any, window: Window) -> Points:
     return window.to_cells(moved)
 
 
-def _motion(motion: Any) -> Optional[tuple[float, float, float]]:
+def _motion(motion: Any) -> tuple[float, float, float] | None:
     if motion is None:
         return None
     try:
@@ -55,17 +55,17 @@ def _motion(motion: Any) -> Optional[tuple[float, float, float]]:
 class _Carrying:
     uses_odometry = True
 
-    def __init__(self, lookahead: float, window: Optional[Window]) -> None:
+    def __init__(self, lookahead: float, window: Window | None) -> None:
         self.lookahead = _real(lookahead, "lookahead", positive=True)
         self.window = window or Window()
-        self._points: Optional[Points] = None
-        self._goal: Optional[Points] = None
+        self._points: Points | None = None
+        self._goal: Points | None = None
 
     def reset(self) -> None:
         """Forget the previous path (a new run)."""
         self._points = self._goal = None
 
-    def _carried(self, motion: Optional[tuple[float, float, float]]) -> Optional[tuple[Points, Points]]:
+    def _carried(self, motion: tuple[float, float, float] | None) -> tuple[Points, Points] | None:
         if self._points is None or self._goal is None or motion is None:
             return None
         return carry_points(self._points, motion, self.window), carry_points(self._goal[None, :], motion, self.window)[0]
@@ -89,11 +89,11 @@ class HysteresisPlanner(_Carrying):
     the plan's branch is then "hold" (its ``path`` is None: only points).
     """
 
-    def __init__(self, *, lookahead: float = 4.0, goal_tolerance: float = 3.0, window: Optional[Window] = None) -> None:
+    def __init__(self, *, lookahead: float = 4.0, goal_tolerance: float = 3.0, window: Window | None = None) -> None:
         super().__init__(lookahead, window)
         self.goal_tolerance = _real(goal_tolerance, "goal_tolerance", nonnegative=True)
 
-    def plan(self, free: Any, start: Any, goal: Any, prev_heading: Optional[float] = None, *,
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
              motion: Any = None) -> Plan:
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")
@@ -120,12 +120,12 @@ class BiasedAStarPlanner(_Carrying):
     ``d`` its distance in cells from the previous path (carried by odometry)."""
 
     def __init__(self, *, lookahead: float = 4.0, bias: float = 1.0, radius: float = 6.0,
-                 window: Optional[Window] = None) -> None:
+                 window: Window | None = None) -> None:
         super().__init__(lookahead, window)
         self.bias = _real(bias, "bias", nonnegative=True)
         self.radius = _real(radius, "radius", positive=True)
 
-    def plan(self, free: Any, start: Any, goal: Any, prev_heading: Optional[float] = None, *,
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
              motion: Any = None) -> Plan:
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")

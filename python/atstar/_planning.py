@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -75,7 +75,7 @@ def _points(value: Any, name: str) -> npt.NDArray[np.float64]:
     return np.ascontiguousarray(a)
 
 
-def select_goal(free: Any, robot: Any, target: Any) -> Optional[tuple[int, int]]:
+def select_goal(free: Any, robot: Any, target: Any) -> tuple[int, int] | None:
     """The goal cell for a target at ``target`` (cell units; may lie outside the window).
 
     Inside the window: the target's cell, or the walkable cell nearest it.
@@ -86,7 +86,7 @@ def select_goal(free: Any, robot: Any, target: Any) -> Optional[tuple[int, int]]
     grid = as_free_grid(free)
     r, c = as_cell(robot, "robot")
     tr, tc = _point(target, "target")
-    goal: Optional[tuple[int, int]] = _core.select_goal(grid, r, c, tr, tc)
+    goal: tuple[int, int] | None = _core.select_goal(grid, r, c, tr, tc)
     return goal
 
 
@@ -166,17 +166,17 @@ class Plan:
         connection, total.
     """
 
-    path: Optional[npt.NDArray[np.int32]]
-    smoothed: Optional[npt.NDArray[np.float64]]
-    heading: Optional[float]
-    astar_heading: Optional[float]
+    path: npt.NDArray[np.int32] | None
+    smoothed: npt.NDArray[np.float64] | None
+    heading: float | None
+    astar_heading: float | None
     branch: str
-    connection_point: Optional[tuple[int, int]] = None
+    connection_point: tuple[int, int] | None = None
     candidates: npt.NDArray[np.int32] = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int32))
-    skeleton: Optional[npt.NDArray[np.bool_]] = None
-    astar_path: Optional[npt.NDArray[np.int32]] = None
+    skeleton: npt.NDArray[np.bool_] | None = None
+    astar_path: npt.NDArray[np.int32] | None = None
     timings: dict[str, float] = field(default_factory=dict)
-    histogram: Optional[npt.NDArray[np.float64]] = None
+    histogram: npt.NDArray[np.float64] | None = None
 
     @property
     def found(self) -> bool:
@@ -184,7 +184,7 @@ class Plan:
         return self.branch != "no_path"
 
 
-def _prev(prev_heading: Any) -> Optional[float]:
+def _prev(prev_heading: Any) -> float | None:
     return None if prev_heading is None else _real(prev_heading, "prev_heading")
 
 
@@ -205,7 +205,7 @@ class _Replanning:
         }
         self._impl = _core.Replanner(la, th, thinning, self._options["diagonal"], self._options["corner_cutting"])
 
-    def plan(self, free: Any, start: Any, goal: Any, prev_heading: Optional[float] = None) -> Plan:
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None) -> Plan:
         """Plan from ``start`` to ``goal`` on the window ``free``.
 
         ``prev_heading`` is the heading accepted in the previous cycle, already
@@ -286,7 +286,7 @@ class VFHPlanner:
             raise ValueError(f"smoothing: {smoothing} must be 0..17 sectors")
         self.smoothing = int(smoothing)
 
-    def plan(self, free: Any, start: Any, goal: Any, prev_heading: Optional[float] = None) -> Plan:
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None) -> Plan:
         """Heading from ``start`` toward ``goal``; ``prev_heading`` is accepted and unused."""
         grid = as_free_grid(free)
         sr, sc = as_cell(start, "start")

@@ -3,7 +3,7 @@ improved variant that keeps chosen cells (robot, goal) on the skeleton."""
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -27,7 +27,7 @@ def _options(border: str, method: str) -> tuple[bool, int]:
     return border == "fixed", _METHODS.index(method)
 
 
-def _keep(keep: Any) -> Optional[npt.NDArray[np.int32]]:
+def _keep(keep: Any) -> npt.NDArray[np.int32] | None:
     if keep is None:
         return None
     cells = as_cells(keep, "keep")

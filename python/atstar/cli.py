@@ -19,7 +19,7 @@ import os
 import sys
 import time
 from collections.abc import Sequence
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -291,7 +291,7 @@ def _load_for_cli(args: argparse.Namespace) -> Any:
 def _plan(args: argparse.Namespace) -> int:
     """Plan on a map file and draw it."""
     from . import plot
-    from ._planning import ATStarPlanner, AStarPlanner
+    from ._planning import AStarPlanner, ATStarPlanner
     from ._thinning import thin
 
     grid, free = _load_for_cli(args)
@@ -519,7 +519,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

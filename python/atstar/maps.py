@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from typing import NamedTuple, Optional, Union
+from typing import NamedTuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -222,7 +222,7 @@ class GridMap:
     free: npt.NDArray[np.bool_]
     resolution: float = 1.0
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    occupancy: Optional[npt.NDArray[np.int8]] = None
+    occupancy: npt.NDArray[np.int8] | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -421,7 +421,7 @@ def load_ros_map(path: PathLike, *, unknown: str = "obstacle") -> GridMap:
     return GridMap(free=free, resolution=resolution, origin=(origin[0], origin[1], origin[2]), occupancy=occupancy)
 
 
-def save_ros_map(path: PathLike, grid: Union[GridMap, npt.ArrayLike], *, resolution: float = 0.05,
+def save_ros_map(path: PathLike, grid: GridMap | npt.ArrayLike, *, resolution: float = 0.05,
                  origin: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
     """Write a map_server map: ``path`` (YAML) and a PGM beside it, as map_saver does
     (free 254, occupied 0, unknown 205; trinary thresholds 0.65 / 0.196)."""

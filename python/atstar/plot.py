@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
 
-def draw_grid(ax: Any, free: Any, *, title: Optional[str] = None) -> None:
+def draw_grid(ax: Any, free: Any, *, title: str | None = None) -> None:
     """Draw walkable cells white and obstacles dark grey on ``ax``."""
     grid = np.asarray(free, dtype=bool)
     ax.imshow(~grid, cmap="Greys", vmin=0, vmax=1.4, interpolation="nearest", origin="upper")
@@ -23,7 +23,7 @@ def draw_grid(ax: Any, free: Any, *, title: Optional[str] = None) -> None:
         ax.set_title(title)
 
 
-def draw_path(ax: Any, path: Any, *, label: Optional[str] = None, color: Optional[str] = None, **kw: Any) -> None:
+def draw_path(ax: Any, path: Any, *, label: str | None = None, color: str | None = None, **kw: Any) -> None:
     """Draw a (k, 2) path of (row, col) points (cells or float points) on ``ax``."""
     p = np.asarray(path, dtype=float)
     if p.size == 0:
@@ -36,9 +36,9 @@ def save_paths_figure(
     free: Any,
     paths: Sequence[tuple[str, Any]],
     *,
-    start: Optional[Sequence[int]] = None,
-    goal: Optional[Sequence[int]] = None,
-    title: Optional[str] = None,
+    start: Sequence[int] | None = None,
+    goal: Sequence[int] | None = None,
+    title: str | None = None,
     skeleton: Any = None,
 ) -> None:
     """Write a PNG of ``free`` with labelled paths, start (green), goal (red) and an optional skeleton."""

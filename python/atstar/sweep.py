@@ -14,7 +14,7 @@ import math
 import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 import numpy as np
 
@@ -122,8 +122,8 @@ def _done(path: str) -> set[int]:
         return {int(r["task"]) for r in reader}
 
 
-def run_sweep(spec: SweepSpec, out_csv: str, *, workers: int = 1, dask: Optional[str] = None, resume: bool = False,
-              progress: Optional[Callable[[int, int], None]] = None, client: Any = None) -> list[dict[str, Any]]:
+def run_sweep(spec: SweepSpec, out_csv: str, *, workers: int = 1, dask: str | None = None, resume: bool = False,
+              progress: Callable[[int, int], None] | None = None, client: Any = None) -> list[dict[str, Any]]:
     """Run a sweep, appending rows to ``out_csv``; returns all rows sorted by task.
 
     ``workers`` > 1 uses a local process pool; ``dask`` (an address such as
@@ -154,7 +154,7 @@ def run_sweep(spec: SweepSpec, out_csv: str, *, workers: int = 1, dask: Optional
     return read_rows(out_csv)
 
 
-def _execute(todo: list[dict[str, Any]], duration: float, workers: int, dask: Optional[str],
+def _execute(todo: list[dict[str, Any]], duration: float, workers: int, dask: str | None,
              client: Any) -> Iterable[dict[str, Any]]:
     if client is not None or dask:
         from dask.distributed import Client, as_completed
@@ -173,7 +173,8 @@ def _execute(todo: list[dict[str, Any]], duration: float, workers: int, dask: Op
         for t in todo:
             yield run_task(t, duration)
         return
-    from concurrent.futures import ProcessPoolExecutor, as_completed as done_first
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures import as_completed as done_first
 
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futs = [pool.submit(run_task, t, duration) for t in todo]

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -42,7 +41,7 @@ class Perception:
         keep = np.hypot(dr, dc) * self.window.cell <= self.inflation + 1e-9
         self._offsets = np.stack([dr[keep], dc[keep]], axis=1)
 
-    def build(self, ranges: Array, angles: Array, target_xy: Optional[Array]) -> npt.NDArray[np.bool_]:
+    def build(self, ranges: Array, angles: Array, target_xy: Array | None) -> npt.NDArray[np.bool_]:
         """The window (True = walkable) from a scan in the robot frame."""
         n = self.window.cells
         hit = np.isfinite(ranges)
@@ -67,8 +66,8 @@ class Perception:
         return free
 
     @staticmethod
-    def target_from(observation: Optional[tuple[float, float]], ranges: Array, angles: Array,
-                    person_radius: float, gate: float = 0.6) -> Optional[Array]:
+    def target_from(observation: tuple[float, float] | None, ranges: Array, angles: Array,
+                    person_radius: float, gate: float = 0.6) -> Array | None:
         """Target (robot frame, m): the camera bearing, at the laser's range along it.
 
         The laser's return (plus the person's radius) is used when it agrees

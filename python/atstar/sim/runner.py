@@ -7,7 +7,7 @@ import csv
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Optional, Union
+from typing import Any, Callable, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -81,7 +81,7 @@ class SimConfig:
                 raise ValueError(f"{name}: expected a finite value > 0, got {v!r}")
 
 
-def make_planner(name: str, config: Optional[SimConfig] = None) -> Planner:
+def make_planner(name: str, config: SimConfig | None = None) -> Planner:
     """A planner by name: "atstar", "astar" or "vfh"."""
     cfg = config or SimConfig()
     if name == "atstar":
@@ -135,7 +135,7 @@ def _metrics(log: dict[str, npt.NDArray[Any]], threshold_deg: float, follow: flo
     reach = np.nonzero(dist <= follow + 0.3)[0]
     ms = log["planner_ms"][np.isfinite(log["planner_ms"])]
 
-    def f(v: Any) -> Optional[float]:
+    def f(v: Any) -> float | None:
         return None if v is None or not np.isfinite(v) else round(float(v), 4)
 
     return {
@@ -157,13 +157,13 @@ def _metrics(log: dict[str, npt.NDArray[Any]], threshold_deg: float, follow: flo
 
 
 def simulate(
-    spec: Union[str, dict[str, Any]],
-    planner: Union[str, Planner] = "atstar",
+    spec: str | dict[str, Any],
+    planner: str | Planner = "atstar",
     *,
     seed: int = 0,
-    config: Optional[SimConfig] = None,
+    config: SimConfig | None = None,
     snapshot_every: int = 0,
-    progress: Optional[Callable[[int, int], None]] = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> RunResult:
     """Run one scenario with one planner; seeded and deterministic.
 
@@ -195,11 +195,11 @@ def simulate(
             "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance", "branch", "target_seen",
             "sensor_faults"]
     log: dict[str, list[Any]] = {k: [] for k in keys}
-    prev_world: Optional[float] = None
-    target: Optional[npt.NDArray[np.float64]] = None  # robot frame, dead-reckoned while lost
+    prev_world: float | None = None
+    target: npt.NDArray[np.float64] | None = None  # robot frame, dead-reckoned while lost
     last_seen = 0.0
     velocity = np.zeros(2)  # the person's estimated velocity over ground, robot frame (m/s)
-    odometry: Optional[tuple[float, float, float]] = None
+    odometry: tuple[float, float, float] | None = None
     if hasattr(plan_obj, "reset"):
         plan_obj.reset()
     last_compass = theta  # the compass is read every cycle; this stands in only after a failed reading
@@ -241,7 +241,7 @@ def simulate(
         elif target is not None:  # lost: predict with the last velocity (for at most lost_timeout)
             target = carried + velocity * cfg.dt
         free = perception.build(ranges, angles, target)
-        plan: Optional[Plan] = None
+        plan: Plan | None = None
         goal = None
         ms = math.nan
         if target is not None and np.all(np.isfinite(target)):

@@ -20,7 +20,7 @@ import copy
 import json
 import math
 import os
-from typing import Any, Union
+from typing import Any
 
 import numpy as np
 
@@ -90,7 +90,7 @@ def scenario(name: str) -> dict[str, Any]:
     return copy.deepcopy(SCENARIOS[name])
 
 
-def load_scenario(path: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
+def load_scenario(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Read a scenario from a YAML or JSON file (the dict shape above)."""
     with open(path, encoding="utf-8") as fh:
         text = fh.read()

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -110,7 +109,7 @@ class Camera:
     max_range: float = 10.0  # detection range (m)
 
     def observe(self, world: World, pose: tuple[float, float, float],
-                rng: np.random.Generator) -> Optional[tuple[float, float]]:
+                rng: np.random.Generator) -> tuple[float, float] | None:
         """(bearing, coarse range) of the person, or None when out of view or occluded."""
         p = world.person
         dx, dy = p.x - pose[0], p.y - pose[1]

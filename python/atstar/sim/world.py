@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -67,7 +67,7 @@ class Person:
     y: float = 0.0
     radius: float = 0.3
     velocity: tuple[float, float] = (0.0, 0.0)
-    points: Optional[Array] = None
+    points: Array | None = None
     speed: float = 0.4
     turn_sigma: float = 0.8
     heading: float = 0.0
