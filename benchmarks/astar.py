@@ -24,7 +24,6 @@ import argparse
 import math
 import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -32,22 +31,16 @@ import numpy as np
 import atstar
 from atstar import maps
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import best_per_call_us  # noqa: E402
+
 DEFAULT_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchdata" / "movingai"
 DEFAULT_MAPS = ["arena", "brc202d", "ost100d", "maze512-1-0", "random512-10-0"]
 
 
 def time_queries(fn, queries, repeat):
-    """Median per-query time in microseconds (best of `repeat` passes per query)."""
-    for q in queries:  # warm-up
-        fn(*q)
-    per_query = []
-    for q in queries:
-        best = math.inf
-        for _ in range(repeat):
-            t0 = time.perf_counter_ns()
-            fn(*q)
-            best = min(best, time.perf_counter_ns() - t0)
-        per_query.append(best / 1000.0)
+    """Median and total per-query time in µs (best of ``repeat`` runs per query)."""
+    per_query = best_per_call_us(fn, queries, repeat)
     return statistics.median(per_query), sum(per_query)
 
 

@@ -15,11 +15,15 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
-import time
+import sys
+from pathlib import Path
 
 import numpy as np
 
 import atstar
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import best_per_call_us  # noqa: E402
 
 
 def connection_cases(n, seed=0):
@@ -46,16 +50,8 @@ def connection_cases(n, seed=0):
 
 
 def time_calls(fn, cases, repeat):
-    per_call = []
-    for case in cases:
-        fn(*case)  # warm-up
-        best = math.inf
-        for _ in range(repeat):
-            t0 = time.perf_counter_ns()
-            fn(*case)
-            best = min(best, time.perf_counter_ns() - t0)
-        per_call.append(best / 1000.0)
-    per_call.sort()
+    """Median and p99 per-call time in µs (best of ``repeat`` runs per case)."""
+    per_call = best_per_call_us(fn, cases, repeat)
     return statistics.median(per_call), per_call[min(len(per_call) - 1, int(0.99 * len(per_call)))]
 
 

@@ -6,8 +6,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <atomic>
+#include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "atstar/types.hpp"
 
@@ -57,6 +61,47 @@ inline CostMap cost_view(const py::array& a, const char* name = "cost") {
   const py::ssize_t outer = a.shape(0) <= 1 ? a.shape(1) : a.strides(0) / 8;
   return CostMap(static_cast<const double*>(a.data()), a.shape(0), a.shape(1), Eigen::OuterStride<>(outer));
 }
+
+// A (row, col) from Python ints, which are unbounded: refuse what does not fit before narrowing.
+inline atstar::Cell to_cell(std::int64_t row, std::int64_t col, const char* name) {
+  if (row < INT32_MIN || row > INT32_MAX || col < INT32_MIN || col > INT32_MAX) {
+    throw py::index_error(std::string(name) + " (" + std::to_string(row) + ", " + std::to_string(col) +
+                          ") is outside the grid");
+  }
+  return atstar::Cell{static_cast<std::int32_t>(row), static_cast<std::int32_t>(col)};
+}
+
+// A C-contiguous (k, 2) int32 array of (row, col) cells, viewed as Cells (no copy).
+inline std::pair<const atstar::Cell*, std::size_t> cells_view(const py::array& a, const char* name) {
+  const py::dtype dt = a.dtype();
+  if (!(dt.kind() == 'i' && dt.itemsize() == 4) || a.ndim() != 2 || a.shape(1) != 2 ||
+      !(a.flags() & py::array::c_style)) {
+    throw py::type_error(std::string(name) + ": expected a C-contiguous (k, 2) int32 array of cells");
+  }
+  return {static_cast<const atstar::Cell*>(a.data()), static_cast<std::size_t>(a.shape(0))};
+}
+
+// As cells_view, with None giving no cells.
+inline std::pair<const atstar::Cell*, std::size_t> optional_cells_view(const py::object& cells, const char* name) {
+  if (cells.is_none()) return {nullptr, 0};
+  return cells_view(cells.cast<py::array>(), name);
+}
+
+// Raises if an object is entered from two threads at once instead of racing.
+class BusyGuard {
+ public:
+  BusyGuard(std::atomic<bool>& flag, const char* what) : flag_(flag) {
+    if (flag_.exchange(true)) {
+      throw std::runtime_error(std::string(what) + " is in use by another thread; create one object per thread");
+    }
+  }
+  ~BusyGuard() { flag_.store(false); }
+  BusyGuard(const BusyGuard&) = delete;
+  BusyGuard& operator=(const BusyGuard&) = delete;
+
+ private:
+  std::atomic<bool>& flag_;
+};
 
 // Cells are written as a C-contiguous (n, 2) int32 array of (row, col).
 inline py::array_t<std::int32_t> cells_array(const atstar::Cell* cells, std::size_t n) {

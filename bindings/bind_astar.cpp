@@ -15,23 +15,6 @@ namespace atstar_bind {
 
 namespace {
 
-// Raises if an object is entered from two threads at once instead of racing.
-class BusyGuard {
- public:
-  BusyGuard(std::atomic<bool>& flag, const char* what) : flag_(flag) {
-    if (flag_.exchange(true)) {
-      throw std::runtime_error(std::string(what) +
-                               " is in use by another thread; create one object per thread");
-    }
-  }
-  ~BusyGuard() { flag_.store(false); }
-  BusyGuard(const BusyGuard&) = delete;
-  BusyGuard& operator=(const BusyGuard&) = delete;
-
- private:
-  std::atomic<bool>& flag_;
-};
-
 // Ctrl-C: checked every 4096 expansions with the GIL briefly re-acquired.
 bool python_signal_pending() {
   py::gil_scoped_acquire acquire;
@@ -74,15 +57,6 @@ class PyAStar {
   std::atomic<bool> busy_{false};
 };
 
-atstar::Cell cell(std::int64_t row, std::int64_t col, const char* name) {
-  // Python ints are unbounded: refuse what does not fit before narrowing.
-  if (row < INT32_MIN || row > INT32_MAX || col < INT32_MIN || col > INT32_MAX) {
-    throw py::index_error(std::string(name) + " (" + std::to_string(row) + ", " + std::to_string(col) +
-                          ") is outside the grid");
-  }
-  return atstar::Cell{static_cast<std::int32_t>(row), static_cast<std::int32_t>(col)};
-}
-
 }  // namespace
 
 void init_astar(py::module_& m) {
@@ -96,7 +70,7 @@ void init_astar(py::module_& m) {
         options.diagonal = diagonal;
         options.corner_cutting = corner_cutting;
         options.max_expansions = max_expansions;
-        return run(workspace, free, cell(sr, sc, "start"), cell(gr, gc, "goal"), options, cost);
+        return run(workspace, free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), options, cost);
       },
       py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
       py::arg("diagonal"), py::arg("corner_cutting"), py::arg("cost"), py::arg("max_expansions"),
@@ -116,7 +90,7 @@ void init_astar(py::module_& m) {
           "search",
           [](PyAStar& self, const py::array& free, std::int64_t sr, std::int64_t sc, std::int64_t gr, std::int64_t gc,
              const py::object& cost) {
-            return self.search(free, cell(sr, sc, "start"), cell(gr, gc, "goal"), cost);
+            return self.search(free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), cost);
           },
           py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
           py::arg("cost"))
@@ -136,13 +110,8 @@ void init_astar(py::module_& m) {
   m.def(
       "path_length",
       [](const py::array& path) {
-        const py::dtype dt = path.dtype();
-        if (!(dt.kind() == 'i' && dt.itemsize() == 4) || path.ndim() != 2 || path.shape(1) != 2 ||
-            !(path.flags() & py::array::c_style)) {
-          throw py::type_error("path: expected a C-contiguous (k, 2) int32 array");
-        }
-        const auto* cells = static_cast<const atstar::Cell*>(path.data());
-        return atstar::path_length(cells, static_cast<std::size_t>(path.shape(0)));
+        const auto cells = cells_view(path, "path");
+        return atstar::path_length(cells.first, cells.second);
       },
       py::arg("path"), "Octile length of a (k, 2) int32 cell path, in cells.");
 }

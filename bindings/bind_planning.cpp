@@ -24,23 +24,6 @@ namespace {
 
 static_assert(sizeof(atstar::Point) == 2 * sizeof(double), "Point must be two packed doubles");
 
-atstar::Cell to_cell(std::int64_t row, std::int64_t col, const char* name) {
-  if (row < INT32_MIN || row > INT32_MAX || col < INT32_MIN || col > INT32_MAX) {
-    throw py::index_error(std::string(name) + " (" + std::to_string(row) + ", " + std::to_string(col) +
-                          ") is outside the grid");
-  }
-  return atstar::Cell{static_cast<std::int32_t>(row), static_cast<std::int32_t>(col)};
-}
-
-std::pair<const atstar::Cell*, std::size_t> cells_of(const py::array& a, const char* name) {
-  const py::dtype dt = a.dtype();
-  if (!(dt.kind() == 'i' && dt.itemsize() == 4) || a.ndim() != 2 || a.shape(1) != 2 ||
-      !(a.flags() & py::array::c_style)) {
-    throw py::type_error(std::string(name) + ": expected a C-contiguous (k, 2) int32 array of cells");
-  }
-  return {static_cast<const atstar::Cell*>(a.data()), static_cast<std::size_t>(a.shape(0))};
-}
-
 std::pair<const atstar::Point*, std::size_t> points_of(const py::array& a, const char* name) {
   const py::dtype dt = a.dtype();
   if (!(dt.kind() == 'f' && dt.itemsize() == 8) || a.ndim() != 2 || a.shape(1) != 2 ||
@@ -68,13 +51,7 @@ class PyReplanner {
   explicit PyReplanner(const atstar::PlannerOptions& o) : planner_(o) {}
 
   py::dict plan(const py::array& free, atstar::Cell start, atstar::Cell goal, std::optional<double> prev) {
-    if (busy_.exchange(true)) {
-      throw std::runtime_error("this planner is in use by another thread; create one planner per thread");
-    }
-    struct Release {
-      std::atomic<bool>& flag;
-      ~Release() { flag.store(false); }
-    } release_flag{busy_};
+    BusyGuard guard(busy_, "this planner");
     const FreeMap grid = free_view(free);
     atstar::Branch branch;
     {
@@ -130,7 +107,7 @@ void init_planning(py::module_& m) {
   m.def(
       "smooth",
       [](const py::array& path, const py::object& free) {
-        const auto cells = cells_of(path, "path");
+        const auto cells = cells_view(path, "path");
         std::vector<atstar::Point> out;
         if (free.is_none()) {
           atstar::smooth_path(cells.first, cells.second, nullptr, out);

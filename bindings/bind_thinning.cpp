@@ -16,18 +16,6 @@ namespace {
 
 using OutMap = Eigen::Map<atstar::GridU8, 0, Eigen::OuterStride<>>;
 
-// A C-contiguous (k, 2) int32 array of (row, col) cells, or None.
-std::pair<const atstar::Cell*, std::size_t> cells_view(const py::object& cells, const char* name) {
-  if (cells.is_none()) return {nullptr, 0};
-  const auto a = cells.cast<py::array>();
-  const py::dtype dt = a.dtype();
-  if (!(dt.kind() == 'i' && dt.itemsize() == 4) || a.ndim() != 2 || a.shape(1) != 2 ||
-      !(a.flags() & py::array::c_style)) {
-    throw py::type_error(std::string(name) + ": expected a C-contiguous (k, 2) int32 array of cells");
-  }
-  return {static_cast<const atstar::Cell*>(a.data()), static_cast<std::size_t>(a.shape(0))};
-}
-
 py::array_t<bool> bool_grid(py::ssize_t rows, py::ssize_t cols) { return py::array_t<bool>({rows, cols}); }
 
 OutMap out_view(py::array_t<bool>& a) {
@@ -38,19 +26,13 @@ OutMap out_view(py::array_t<bool>& a) {
 class PyThinning {
  public:
   py::array_t<bool> thin(const py::array& free, const py::object& keep, bool fixed_border, int method) {
-    if (busy_.exchange(true)) {
-      throw std::runtime_error("this Thinning object is in use by another thread; create one object per thread");
-    }
-    struct Release {
-      std::atomic<bool>& flag;
-      ~Release() { flag.store(false); }
-    } release_flag{busy_};
+    BusyGuard guard(busy_, "this Thinning object");
     return run(workspace_, free, keep, fixed_border, method);
   }
   static py::array_t<bool> run(atstar::Thinning& workspace, const py::array& free, const py::object& keep,
                                bool fixed_border, int method) {
     const FreeMap grid = free_view(free);
-    const auto cells = cells_view(keep, "keep");
+    const auto cells = optional_cells_view(keep, "keep");
     atstar::check_grid_shape(grid.rows(), grid.cols(), "free");
     py::array_t<bool> out = bool_grid(grid.rows(), grid.cols());
     OutMap dst = out_view(out);
@@ -95,7 +77,7 @@ void init_thinning(py::module_& m) {
       "modify_for_keep",
       [](const py::array& free, const py::object& keep) {
         const FreeMap grid = free_view(free);
-        const auto cells = cells_view(keep, "keep");
+        const auto cells = optional_cells_view(keep, "keep");
         atstar::check_grid_shape(grid.rows(), grid.cols(), "free");
         py::array_t<bool> modified = bool_grid(grid.rows(), grid.cols());
         py::array_t<bool> protect = bool_grid(grid.rows(), grid.cols());

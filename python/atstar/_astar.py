@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid
+from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid, as_real
 
 __all__ = ["AStar", "astar", "inflate", "obstacle_distance", "path_length"]
 
@@ -205,7 +205,7 @@ def inflate(free: Any, radius: float) -> npt.NDArray[np.bool_]:
     not obstacles.
     """
     grid = as_free_grid(free)
-    r = _radius(radius)
+    r = as_real(radius, "radius", nonnegative=True)
     out: npt.NDArray[np.bool_] = _core.inflate(grid, r)
     return out
 
@@ -215,12 +215,3 @@ def obstacle_distance(free: Any) -> npt.NDArray[np.float64]:
     grid = as_free_grid(free)
     out: npt.NDArray[np.float64] = _core.obstacle_distance(grid)
     return out
-
-
-def _radius(radius: Any) -> float:
-    if isinstance(radius, (bool, np.bool_)) or not isinstance(radius, (int, float, np.integer, np.floating)):
-        raise TypeError(f"radius: expected a number of cells, got {radius!r}")
-    r = float(radius)
-    if not (np.isfinite(r) and r >= 0):
-        raise ValueError(f"radius: {r} must be a finite number of cells >= 0")
-    return r

@@ -22,8 +22,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ._astar import astar, obstacle_distance
-from ._convert import as_cell, as_free_grid
-from ._planning import Plan, _real, los_heading, smooth
+from ._convert import as_cell, as_free_grid, as_real
+from ._planning import Plan, los_heading, smooth
 from .frames import Window
 
 __all__ = ["BiasedAStarPlanner", "HysteresisPlanner", "carry_points"]
@@ -56,7 +56,7 @@ class _Carrying:
     uses_odometry = True
 
     def __init__(self, lookahead: float, window: Window | None) -> None:
-        self.lookahead = _real(lookahead, "lookahead", positive=True)
+        self.lookahead = as_real(lookahead, "lookahead", positive=True)
         self.window = window or Window()
         self._points: Points | None = None
         self._goal: Points | None = None
@@ -91,7 +91,7 @@ class HysteresisPlanner(_Carrying):
 
     def __init__(self, *, lookahead: float = 4.0, goal_tolerance: float = 3.0, window: Window | None = None) -> None:
         super().__init__(lookahead, window)
-        self.goal_tolerance = _real(goal_tolerance, "goal_tolerance", nonnegative=True)
+        self.goal_tolerance = as_real(goal_tolerance, "goal_tolerance", nonnegative=True)
 
     def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
              motion: Any = None) -> Plan:
@@ -122,8 +122,8 @@ class BiasedAStarPlanner(_Carrying):
     def __init__(self, *, lookahead: float = 4.0, bias: float = 1.0, radius: float = 6.0,
                  window: Window | None = None) -> None:
         super().__init__(lookahead, window)
-        self.bias = _real(bias, "bias", nonnegative=True)
-        self.radius = _real(radius, "radius", positive=True)
+        self.bias = as_real(bias, "bias", nonnegative=True)
+        self.radius = as_real(radius, "radius", positive=True)
 
     def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
              motion: Any = None) -> Plan:

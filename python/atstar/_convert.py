@@ -8,6 +8,7 @@ clear exception naming the argument: ``ValueError`` for a bad value or shape,
 
 from __future__ import annotations
 
+import math
 import operator
 from typing import Any
 
@@ -150,3 +151,17 @@ def as_cells(path: Any, name: str = "path") -> npt.NDArray[np.int32]:
     if a.min() < _INT32_MIN or a.max() > _INT32_MAX:
         raise ValueError(f"{name}: cell indices must fit in 32 bits")
     return np.ascontiguousarray(a, dtype=np.int32)
+
+
+def as_real(value: Any, name: str, *, positive: bool = False, nonnegative: bool = False) -> float:
+    """Return a finite real ``value`` as a float (optionally > 0 or >= 0)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a real number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: {v} is not finite")
+    if positive and v <= 0:
+        raise ValueError(f"{name}: {v} must be > 0")
+    if nonnegative and v < 0:
+        raise ValueError(f"{name}: {v} must be >= 0")
+    return v

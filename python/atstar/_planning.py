@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._convert import as_cell, as_cells, as_flag, as_free_grid
+from ._convert import as_cell, as_cells, as_flag, as_free_grid, as_real
 
 __all__ = [
     "BRANCHES",
@@ -34,19 +34,6 @@ __all__ = [
 
 #: Branch names of a :class:`Plan`, by the core's branch codes; VFH adds "vfh".
 BRANCHES = ("astar", "connection", "fallback", "no_path")
-
-
-def _real(value: Any, name: str, *, positive: bool = False, nonnegative: bool = False) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name}: expected a real number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name}: {v} is not finite")
-    if positive and v <= 0:
-        raise ValueError(f"{name}: {v} must be > 0")
-    if nonnegative and v < 0:
-        raise ValueError(f"{name}: {v} must be >= 0")
-    return v
 
 
 def _point(value: Any, name: str) -> tuple[float, float]:
@@ -113,7 +100,7 @@ def los_point(points: Any, origin: Any, lookahead: float) -> tuple[float, float]
     """
     pts = _points(points, "points")
     orow, ocol = _point(origin, "origin")
-    la = _real(lookahead, "lookahead", positive=True)
+    la = as_real(lookahead, "lookahead", positive=True)
     row, col = _core.los_point(pts, orow, ocol, la)
     return float(row), float(col)
 
@@ -132,7 +119,7 @@ def connection_candidates(skeleton: Any, robot: Any, lookahead: float) -> npt.ND
     """
     grid = as_free_grid(skeleton, "skeleton")
     r, c = as_cell(robot, "robot")
-    la = _real(lookahead, "lookahead", positive=True)
+    la = as_real(lookahead, "lookahead", positive=True)
     cells: npt.NDArray[np.int32] = _core.connection_candidates(grid, r, c, la)
     return cells
 
@@ -185,7 +172,7 @@ class Plan:
 
 
 def _prev(prev_heading: Any) -> float | None:
-    return None if prev_heading is None else _real(prev_heading, "prev_heading")
+    return None if prev_heading is None else as_real(prev_heading, "prev_heading")
 
 
 class _Replanning:
@@ -195,8 +182,8 @@ class _Replanning:
 
     def __init__(self, *, thinning: bool, lookahead: float, heading_threshold: float, diagonal: bool,
                  corner_cutting: bool) -> None:
-        la = _real(lookahead, "lookahead", positive=True)
-        th = _real(heading_threshold, "heading_threshold", nonnegative=True)
+        la = as_real(lookahead, "lookahead", positive=True)
+        th = as_real(heading_threshold, "heading_threshold", nonnegative=True)
         self._options: dict[str, Any] = {
             "lookahead": la,
             "heading_threshold": th,
@@ -274,12 +261,12 @@ class VFHPlanner:
 
     def __init__(self, *, d_max: float = 20.0, sector_deg: float = 10.0, threshold: float = 5.0,
                  smoothing: int = 2) -> None:
-        self.d_max = _real(d_max, "d_max", positive=True)
-        self.sector_deg = _real(sector_deg, "sector_deg", positive=True)
+        self.d_max = as_real(d_max, "d_max", positive=True)
+        self.sector_deg = as_real(sector_deg, "sector_deg", positive=True)
         n = 360.0 / self.sector_deg
         if abs(n - round(n)) > 1e-9:
             raise ValueError(f"sector_deg: {self.sector_deg} must divide 360 into a whole number of sectors")
-        self.threshold = _real(threshold, "threshold", nonnegative=True)
+        self.threshold = as_real(threshold, "threshold", nonnegative=True)
         if isinstance(smoothing, (bool, np.bool_)) or not isinstance(smoothing, (int, np.integer)):
             raise TypeError(f"smoothing: expected an integer number of sectors, got {smoothing!r}")
         if not 0 <= int(smoothing) <= 17:

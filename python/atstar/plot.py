@@ -13,6 +13,16 @@ from typing import Any
 import numpy as np
 
 
+def _finish(fig: Any, filename: str) -> str:
+    """Lay out, write and close a figure; returns the file name."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(filename)
+    plt.close(fig)
+    return filename
+
+
 def draw_grid(ax: Any, free: Any, *, title: str | None = None) -> None:
     """Draw walkable cells white and obstacles dark grey on ``ax``."""
     grid = np.asarray(free, dtype=bool)
@@ -64,9 +74,7 @@ def save_paths_figure(
         ax.plot(goal[1], goal[0], marker="*", color="tab:red", markersize=12, label="goal")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
-    fig.tight_layout()
-    fig.savefig(filename)
-    plt.close(fig)
+    _finish(fig, filename)
 
 
 def _pyplot() -> Any:
@@ -111,9 +119,7 @@ def save_trajectories(filename: str, runs: Sequence[Any], *, title: str = "") ->
     ax.set_title(title)
     ax.legend(fontsize=7, loc="best")
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(filename)
-    plt.close(fig)
+    _finish(fig, filename)
 
 
 def save_headings(filename: str, runs: Sequence[Any], *, threshold_deg: float = 30.0, title: str = "") -> None:
@@ -135,9 +141,7 @@ def save_headings(filename: str, runs: Sequence[Any], *, threshold_deg: float = 
     a2.legend(fontsize=8)
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(filename)
-    plt.close(fig)
+    _finish(fig, filename)
 
 
 def draw_window(ax: Any, snapshot: dict[str, Any], *, title: str = "") -> None:
@@ -180,9 +184,7 @@ def save_window(filename: str, snapshot: dict[str, Any], *, title: str = "") -> 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.6, 5.6), dpi=120)
     draw_window(ax, snapshot, title=title)
-    fig.tight_layout()
-    fig.savefig(filename)
-    plt.close(fig)
+    _finish(fig, filename)
 
 
 def save_animation(filename: str, run: Any, *, every: int = 2, fps: int = 10) -> None:
@@ -235,10 +237,7 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     ax.set_ylabel("max |Δγ| per run (deg)")
     ax.set_title(f"largest heading change per run ({len(rows) // max(len(planners), 1)} runs per planner)")
     ax.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    written.append(os.path.join(out_dir, "box_max_heading.png"))
-    fig.savefig(written[-1])
-    plt.close(fig)
+    written.append(_finish(fig, os.path.join(out_dir, "box_max_heading.png")))
 
     fig, ax = plt.subplots(figsize=(7, 3.6), dpi=120)
     rates = [np.mean([(r["collisions"] or 0) > 0 for r in rows if r["planner"] == p]) for p in planners]
@@ -246,10 +245,7 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     ax.set_ylabel("runs with a collision")
     ax.set_ylim(0, max(0.05, max(rates) * 1.2))
     ax.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    written.append(os.path.join(out_dir, "collision_rate.png"))
-    fig.savefig(written[-1])
-    plt.close(fig)
+    written.append(_finish(fig, os.path.join(out_dir, "collision_rate.png")))
 
     fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
     edges = np.arange(0.0, 182.0, 2.0)
@@ -262,8 +258,5 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     ax.set_ylabel("fraction of cycles ≤")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    written.append(os.path.join(out_dir, "cdf_dgamma.png"))
-    fig.savefig(written[-1])
-    plt.close(fig)
+    written.append(_finish(fig, os.path.join(out_dir, "cdf_dgamma.png")))
     return written
