@@ -117,90 +117,6 @@ struct AStar::View {
   }
 };
 
-namespace {
-
-// Bit i set when byte i of p[0..n) is nonzero (n <= 64).
-inline std::uint64_t pack_bytes(const std::uint8_t* p, int n) {
-#if defined(__SSE2__)
-  if (n == 64) {
-    std::uint64_t bits = 0;
-    const __m128i zero = _mm_setzero_si128();
-    for (int j = 0; j < 4; ++j) {
-      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * j));
-      const unsigned zeros = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
-      bits |= static_cast<std::uint64_t>(~zeros & 0xffffu) << (16 * j);
-    }
-    return bits;
-  }
-#endif
-  std::uint64_t bits = 0;
-  for (int i = 0; i < n; ++i) bits |= static_cast<std::uint64_t>(p[i] != 0) << i;
-  return bits;
-}
-
-inline int lowest_bit(std::uint64_t v) { return __builtin_ctzll(v); }
-inline int highest_bit(std::uint64_t v) { return 63 - __builtin_clzll(v); }
-
-// Straight-line scan for JPS over 64-bit words of a line of cells (`line`)
-// and of the two lines beside it (line - 1 and line + 1); word(line, k) gives
-// cells 64k..64k+63 of a line. Returns the first position from
-// `start` in direction `step` (+1 / -1) that is blocked (-1 is returned), the
-// goal (`goal_pos`, or -1 for none) or has a forced neighbour: a side cell
-// walkable while the side cell one step back is blocked. Word(k) returns 0
-// outside the line, so a scan always ends.
-// `behind_a` / `behind_b` tell whether the side cells one step behind `start`
-// are walkable (read by the caller from the grid, cheaper than a word).
-template <class Words>
-std::int32_t scan_line(const Words& word, std::int32_t line, std::int32_t start, int step, std::int32_t goal_pos,
-                       bool behind_a, bool behind_b) {
-  auto self = [&](std::int32_t k) { return word(line, k); };
-  auto a = [&](std::int32_t k) { return word(line - 1, k); };
-  auto b = [&](std::int32_t k) { return word(line + 1, k); };
-  std::int32_t k = start >> 6;  // arithmetic shift: start -1 gives word -1
-  const std::int32_t goal_word = goal_pos >= 0 ? goal_pos >> 6 : INT32_MIN;
-  if (step > 0) {
-    std::uint64_t a_prev = static_cast<std::uint64_t>(behind_a) << 63, b_prev = static_cast<std::uint64_t>(behind_b) << 63;
-    std::uint64_t first_mask = ~std::uint64_t{0} << (start & 63);
-    for (;; ++k) {
-      const std::uint64_t s = self(k), wa = a(k), wb = b(k);
-      const std::uint64_t back_a = (wa << 1) | (a_prev >> 63);
-      const std::uint64_t back_b = (wb << 1) | (b_prev >> 63);
-      std::uint64_t events = ~s | (wa & ~back_a) | (wb & ~back_b);
-      if (k == goal_word) events |= std::uint64_t{1} << (goal_pos & 63);
-      events &= first_mask;
-      if (events) {
-        const int bit = lowest_bit(events);
-        return ((s >> bit) & 1) ? k * 64 + bit : -1;
-      }
-      first_mask = ~std::uint64_t{0};
-      a_prev = wa;
-      b_prev = wb;
-    }
-  }
-  if (k < 0) return -1;
-  std::uint64_t a_next = behind_a, b_next = behind_b;
-  const int top = start & 63;
-  std::uint64_t first_mask = top == 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << (top + 1)) - 1;
-  for (; k >= 0; --k) {
-    const std::uint64_t s = self(k), wa = a(k), wb = b(k);
-    const std::uint64_t back_a = (wa >> 1) | (a_next << 63);
-    const std::uint64_t back_b = (wb >> 1) | (b_next << 63);
-    std::uint64_t events = ~s | (wa & ~back_a) | (wb & ~back_b);
-    if (k == goal_word) events |= std::uint64_t{1} << (goal_pos & 63);
-    events &= first_mask;
-    if (events) {
-      const int bit = highest_bit(events);
-      return ((s >> bit) & 1) ? k * 64 + bit : -1;
-    }
-    first_mask = ~std::uint64_t{0};
-    a_next = wa;
-    b_next = wb;
-  }
-  return -1;  // ran off the grid's first cell: blocked
-}
-
-}  // namespace
-
 void AStar::prepare(const View& grid) {
   const std::size_t n = static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
   if (nodes_.size() != n || rows_ != grid.rows) {
@@ -208,40 +124,22 @@ void AStar::prepare(const View& grid) {
     nodes4_.clear();  // reallocated by the next 4-connected search
     rows_ = grid.rows;
     cols_ = grid.cols;
-    words_per_row_ = (grid.cols + 63) / 64;
-    words_per_col_ = (grid.rows + 63) / 64;
-    row_words_.reset(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(words_per_row_));
-    col_words_.reset(static_cast<std::size_t>(grid.cols) * static_cast<std::size_t>(words_per_col_));
+    cols_reciprocal_ = cols_ > 1 ? ~std::uint64_t{0} / static_cast<std::uint64_t>(cols_) + 1 : 0;
+    jump_.reset(grid.rows, grid.cols);
     gen_ = 0;
   }
   ++gen_;
   if (gen_ >= (1u << 28)) {  // stamps would wrap: clear once every 2^28 queries
     for (Node& node : nodes_) node.tag = 0;
     for (Node4& node : nodes4_) node.tag = 0;
-    for (BitWord& w : row_words_) w.stamp = 0;
-    for (BitWord& w : col_words_) w.stamp = 0;
+    jump_.clear_stamps();
     gen_ = 1;
   }
+  jump_.begin(grid.data, grid.stride, gen_);
   open_.clear();
   bucket_now_.clear();
   bucket_next_.clear();
   path_.clear();
-}
-
-std::uint64_t AStar::build_row_word(const View& grid, std::int32_t r, std::int32_t k, BitWord& w) {
-  w.bits = pack_bytes(grid.data + r * grid.stride + 64 * k, std::min(64, cols_ - 64 * k));
-  w.stamp = gen_;
-  return w.bits;
-}
-
-std::uint64_t AStar::build_col_word(const View& grid, std::int32_t c, std::int32_t k, BitWord& w) {
-  const int n = std::min(64, rows_ - 64 * k);
-  const std::uint8_t* p = grid.data + static_cast<Eigen::Index>(64 * k) * grid.stride + c;
-  std::uint64_t bits = 0;
-  for (int j = 0; j < n; ++j) bits |= static_cast<std::uint64_t>(p[j * grid.stride] != 0) << j;
-  w.bits = bits;
-  w.stamp = gen_;
-  return bits;
 }
 
 void AStar::build_path4(std::int32_t goal) {
@@ -434,58 +332,62 @@ SearchStats AStar::run_four(const View& grid, std::int32_t start, std::int32_t g
 }
 
 // Straight jump from (r, c), the first cell after the parent, moving (dr, dc)
-// with exactly one of them nonzero. Returns the jump point's index, or -1.
+// with exactly one of them nonzero. Returns the jump point's position along
+// the line (its column moving along a row, its row moving along a column), or
+// -1 when the jump ends at an obstacle or the edge.
 // No corner cutting: a cell is a jump point when a side cell is walkable while
 // the side cell behind it (beside the parent) is blocked, because that side
 // cell cannot then be reached diagonally from the parent.
-std::int32_t AStar::jump_straight(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc,
-                                  std::int32_t goal, Cell& at) {
-  const std::int32_t gr = goal / cols_, gc = goal % cols_;
+std::int32_t AStar::jump_straight(std::int32_t r, std::int32_t c, int dr, int dc) {
+  if (static_cast<std::uint32_t>(r) >= static_cast<std::uint32_t>(rows_) ||
+      static_cast<std::uint32_t>(c) >= static_cast<std::uint32_t>(cols_))
+    return -1;
   if (dc != 0) {
-    if (static_cast<std::uint32_t>(r) >= static_cast<std::uint32_t>(rows_)) return -1;
-    auto words = [&](std::int32_t line, std::int32_t k) { return row_word(grid, line, k); };
-    const std::int32_t p =
-        scan_line(words, r, c, dc, gr == r ? gc : -1, grid.free(r - 1, c - dc), grid.free(r + 1, c - dc));
-    at = Cell{r, p};
-    return p < 0 ? -1 : r * cols_ + p;
+    const std::int32_t g = goal_r_ == r ? goal_c_ : -1;
+    return dc > 0 ? jump_.east(r, c, g) : jump_.west(r, c, g);
   }
-  if (static_cast<std::uint32_t>(c) >= static_cast<std::uint32_t>(cols_)) return -1;
-  auto words = [&](std::int32_t line, std::int32_t k) { return col_word(grid, line, k); };
-  const std::int32_t p =
-      scan_line(words, c, r, dr, gc == c ? gr : -1, grid.free(r - dr, c - 1), grid.free(r - dr, c + 1));
-  at = Cell{p, c};
-  return p < 0 ? -1 : p * cols_ + c;
+  const std::int32_t g = goal_c_ == c ? goal_r_ : -1;
+  return dr > 0 ? jump_.south(r, c, g) : jump_.north(r, c, g);
 }
 
 // Diagonal jump to (r, c) = parent + (dr, dc). Each diagonal step needs both
 // side cells walkable. A cell is a jump point when a straight jump from it, in
-// either component direction, finds one.
-std::int32_t AStar::jump_diagonal(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc,
-                                  std::int32_t goal, Cell& at) {
-  Cell unused;
+// either component direction, finds one. Returns false when the jump ends at
+// an obstacle or the edge; else (r, c) is the jump point.
+bool AStar::jump_diagonal(const View& grid, std::int32_t& r, std::int32_t& c, int dr, int dc) {
   for (;; r += dr, c += dc) {
-    if (!grid.free(r, c) || !grid.free(r - dr, c) || !grid.free(r, c - dc)) return -1;
-    const std::int32_t n = r * cols_ + c;
-    at = Cell{r, c};
-    if (n == goal) return n;
-    if (jump_straight(grid, r, c + dc, 0, dc, goal, unused) >= 0 || jump_straight(grid, r + dr, c, dr, 0, goal, unused) >= 0)
-      return n;
+    if (!grid.free(r, c) || !grid.free(r - dr, c) || !grid.free(r, c - dc)) return false;
+    if (r == goal_r_ && c == goal_c_) return true;
+    if (jump_straight(r, c + dc, 0, dc) >= 0 || jump_straight(r + dr, c, dr, 0) >= 0) return true;
   }
 }
 
 SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t goal) {
   const std::uint32_t open = (2 * gen_) << 3, closed = (2 * gen_ + 1) << 3;
-  const std::int32_t gr = goal / cols_, gc = goal % cols_;
+  split(goal, goal_r_, goal_c_);
+  const std::int32_t gr = goal_r_, gc = goal_c_;
 
   SearchStats stats;
   nodes_[static_cast<std::size_t>(start)] = Node{open, -1, 0};
+  detail::QueueEntry e;
   {
-    const double h = packed_value(octile_packed(start / cols_, start % cols_, gr, gc));
-    open_.push(detail::QueueEntry{detail::f_key(h), static_cast<float>(h), start});
+    std::int32_t sr, sc;
+    split(start, sr, sc);
+    const double h = packed_value(octile_packed(sr, sc, gr, gc));
+    e = detail::QueueEntry{detail::f_key(h), static_cast<float>(h), start};
   }
+  // The entry to expand next. A successor with the f of the node being
+  // expanded has a smaller h than every entry of that f left in the queue (its
+  // g is larger), so the best such successor would be popped next anyway: it
+  // is expanded at once instead of going through the queue.
+  bool have_next = true;
   int dirs_r[8], dirs_c[8];
-  while (!open_.empty()) {
-    const detail::QueueEntry e = open_.pop();
+  for (;;) {
+    if (!have_next) {
+      if (open_.empty()) break;
+      e = open_.pop();
+    }
+    have_next = false;
     Node& node = nodes_[static_cast<std::size_t>(e.node)];
     if ((node.tag & ~7u) == closed) continue;
     node.tag = closed | (node.tag & 7u);
@@ -497,7 +399,8 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
       return stats;
     }
     if (halt(stats)) return stats;
-    const std::int32_t r = e.node / cols_, c = e.node % cols_;
+    std::int32_t r, c;
+    split(e.node, r, c);
     const std::uint64_t g = node.g;
     const int came = static_cast<int>(node.tag & 7u);  // index of the move direction from the parent
 
@@ -540,35 +443,48 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
     }
     // Jump in every direction first, prefetching each jump point's record,
     // then relax them: the scans hide the latency of the record loads.
-    std::int32_t found[8];
-    Cell found_at[8];
+    std::int32_t found[8], found_r[8], found_c[8];
     int found_dir[8];
     int nfound = 0;
     for (int k = 0; k < count; ++k) {
       const int dr = dirs_r[k], dc = dirs_c[k];
-      const bool diag = dr != 0 && dc != 0;
-      Cell at;
-      const std::int32_t j = diag ? jump_diagonal(grid, r + dr, c + dc, dr, dc, goal, at)
-                                  : jump_straight(grid, r + dr, c + dc, dr, dc, goal, at);
-      if (j < 0) continue;
+      std::int32_t jr = r + dr, jc = c + dc;
+      if (dr != 0 && dc != 0) {
+        if (!jump_diagonal(grid, jr, jc, dr, dc)) continue;
+      } else {
+        const std::int32_t p = jump_straight(jr, jc, dr, dc);
+        if (p < 0) continue;
+        (dc != 0 ? jc : jr) = p;
+      }
+      const std::int32_t j = jr * cols_ + jc;
       __builtin_prefetch(&nodes_[static_cast<std::size_t>(j)]);
       found[nfound] = j;
-      found_at[nfound] = at;
+      found_r[nfound] = jr;
+      found_c[nfound] = jc;
       found_dir[nfound++] = kDirIndex[(dr + 1) * 3 + (dc + 1)];
     }
+    detail::QueueEntry best{};
     for (int k = 0; k < nfound; ++k) {
       const std::int32_t j = found[k];
       Node& next = nodes_[static_cast<std::size_t>(j)];
       if ((next.tag & ~7u) == closed) continue;
-      const std::int32_t jr = found_at[k].row, jc = found_at[k].col;
+      const std::int32_t jr = found_r[k], jc = found_c[k];
       const std::uint32_t steps = static_cast<std::uint32_t>(std::max(std::abs(jr - r), std::abs(jc - c)));
       const bool diag = found_dir[k] >= 4;
       const std::uint64_t gj = g + (diag ? steps * kDiagonal : steps * kStraight);
       if ((next.tag & ~7u) == open && !packed_less(gj, next.g)) continue;
       next = Node{open | static_cast<std::uint32_t>(found_dir[k]), e.node, gj};
       const std::uint64_t hj = octile_packed(jr, jc, gr, gc);
-      open_.push(detail::QueueEntry{detail::f_key(packed_value(gj + hj)), static_cast<float>(packed_value(hj)), j});
+      const detail::QueueEntry child{detail::f_key(packed_value(gj + hj)), static_cast<float>(packed_value(hj)), j};
+      if (child.key == e.key && (!have_next || detail::MonotoneQueue::better(child, best))) {
+        if (have_next) open_.push(best);
+        best = child;
+        have_next = true;
+      } else {
+        open_.push(child);
+      }
     }
+    if (have_next) e = best;
   }
   return stats;
 }

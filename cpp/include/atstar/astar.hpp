@@ -28,6 +28,7 @@
 #include <functional>
 #include <vector>
 
+#include "atstar/detail/jump_words.hpp"
 #include "atstar/detail/monotone_queue.hpp"
 #include "atstar/detail/zeroed_array.hpp"
 #include "atstar/types.hpp"
@@ -129,45 +130,29 @@ class AStar {
   SearchStats run_jps(const View& grid, std::int32_t start, std::int32_t goal);
   SearchStats run_weighted(const View& grid, const CostRef& cost, std::int32_t start, std::int32_t goal, bool diagonal,
                            bool corner_cutting);
-  std::int32_t jump_straight(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t goal,
-                             Cell& at);
-  std::int32_t jump_diagonal(const View& grid, std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t goal,
-                             Cell& at);
-  struct BitWord {
-    std::uint64_t bits;
-    std::uint32_t stamp;
-  };
-  // Bits of cells 64k..64k+63 of row r / column c (0 outside the grid).
-  std::uint64_t row_word(const View& grid, std::int32_t r, std::int32_t k) {
-    if (static_cast<std::uint32_t>(r) >= static_cast<std::uint32_t>(rows_) ||
-        static_cast<std::uint32_t>(k) >= static_cast<std::uint32_t>(words_per_row_))
-      return 0;
-    BitWord& w = row_words_[static_cast<std::size_t>(r) * static_cast<std::size_t>(words_per_row_) +
-                            static_cast<std::size_t>(k)];
-    return w.stamp == gen_ ? w.bits : build_row_word(grid, r, k, w);
+  std::int32_t jump_straight(std::int32_t r, std::int32_t c, int dr, int dc);
+  bool jump_diagonal(const View& grid, std::int32_t& r, std::int32_t& c, int dr, int dc);
+  // Cell index n -> (row, col) without a division (multiply by a reciprocal).
+  void split(std::int32_t n, std::int32_t& r, std::int32_t& c) const {
+    __extension__ typedef unsigned __int128 U128;
+    const std::uint32_t u = static_cast<std::uint32_t>(n);
+    const std::uint32_t q =
+        cols_ == 1 ? u : static_cast<std::uint32_t>((static_cast<U128>(u) * cols_reciprocal_) >> 64);
+    r = static_cast<std::int32_t>(q);
+    c = static_cast<std::int32_t>(u - q * static_cast<std::uint32_t>(cols_));
   }
-  std::uint64_t col_word(const View& grid, std::int32_t c, std::int32_t k) {
-    if (static_cast<std::uint32_t>(c) >= static_cast<std::uint32_t>(cols_) ||
-        static_cast<std::uint32_t>(k) >= static_cast<std::uint32_t>(words_per_col_))
-      return 0;
-    BitWord& w = col_words_[static_cast<std::size_t>(c) * static_cast<std::size_t>(words_per_col_) +
-                            static_cast<std::size_t>(k)];
-    return w.stamp == gen_ ? w.bits : build_col_word(grid, c, k, w);
-  }
-  std::uint64_t build_row_word(const View& grid, std::int32_t r, std::int32_t k, BitWord& w);
-  std::uint64_t build_col_word(const View& grid, std::int32_t c, std::int32_t k, BitWord& w);
-
   detail::ZeroedArray<Node> nodes_;
   detail::ZeroedArray<Node4> nodes4_;  // allocated on the first 4-connected search
   detail::MonotoneQueue open_;
   std::vector<std::uint64_t> bucket_now_, bucket_next_;  // 4-connected bucket queue: (h << 32 | node)
-  // JPS scans 64 cells at a time on bit words built lazily from the grid, at
-  // most once per word and query (stamped with the generation, never cleared).
-  detail::ZeroedArray<BitWord> row_words_, col_words_;
-  std::int32_t words_per_row_ = 0, words_per_col_ = 0;
+  // JPS scans 64 cells at a time on event words built lazily from the grid,
+  // at most once per 64 x 64 block and query.
+  detail::JumpWords jump_;
   std::vector<Cell> path_;
   std::int32_t rows_ = 0;
   std::int32_t cols_ = 0;
+  std::uint64_t cols_reciprocal_ = 0;  // floor((2^64 - 1) / cols) + 1: exact quotients of 32-bit indices
+  std::int32_t goal_r_ = 0, goal_c_ = 0;  // goal of the running JPS search
   std::uint32_t gen_ = 0;
   SearchStats last_;
   std::int64_t limit_ = 0;

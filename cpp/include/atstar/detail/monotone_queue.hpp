@@ -58,6 +58,9 @@ class MonotoneQueue {
     ++pending_;
   }
 
+  /// True when `a` pops before `b`, for two entries with the same key.
+  static bool better(const QueueEntry& a, const QueueEntry& b) { return worse(b, a); }
+
   /// Remove and return the best entry. Requires !empty().
   QueueEntry pop() {
     if (level_.empty()) refill();
