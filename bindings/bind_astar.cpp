@@ -5,11 +5,14 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstring>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
 #include "arrays.hpp"
 #include "atstar/astar.hpp"
+#include "atstar/prepared_grid.hpp"
 
 namespace atstar_bind {
 
@@ -41,12 +44,36 @@ py::tuple run(atstar::AStar& workspace, const py::array& free, atstar::Cell star
   return py::make_tuple(path, stats.cost, stats.expansions, static_cast<int>(stats.status));
 }
 
+// The same on a prepared grid (immutable: any number of threads may search it).
+py::tuple run_prepared(atstar::AStar& workspace, const atstar::PreparedGrid& grid, atstar::Cell start,
+                       atstar::Cell goal, const atstar::AStarOptions& options, const py::object& cost) {
+  workspace.set_interrupt(python_signal_pending);
+  atstar::SearchStats stats;
+  if (cost.is_none()) {
+    py::gil_scoped_release release;
+    stats = workspace.search(grid, start, goal, options);
+  } else {
+    const CostMap costs = cost_view(cost.cast<py::array>());
+    py::gil_scoped_release release;
+    stats = workspace.search(grid, costs, start, goal, options);
+  }
+  if (stats.status == atstar::SearchStatus::kInterrupted) throw py::error_already_set();
+  py::object path = py::none();
+  if (stats.status == atstar::SearchStatus::kFound) path = cells_array(workspace.path().data(), workspace.path().size());
+  return py::make_tuple(path, stats.cost, stats.expansions, static_cast<int>(stats.status));
+}
+
 class PyAStar {
  public:
   explicit PyAStar(const atstar::AStarOptions& options) : options_(options) {}
   py::tuple search(const py::array& free, atstar::Cell start, atstar::Cell goal, const py::object& cost) {
     BusyGuard guard(busy_, "this AStar object");
     return run(workspace_, free, start, goal, options_, cost);
+  }
+  py::tuple search_prepared(const atstar::PreparedGrid& grid, atstar::Cell start, atstar::Cell goal,
+                            const py::object& cost) {
+    BusyGuard guard(busy_, "this AStar object");
+    return run_prepared(workspace_, grid, start, goal, options_, cost);
   }
   const atstar::AStar& workspace() const { return workspace_; }
   const atstar::AStarOptions& options() const { return options_; }
@@ -76,6 +103,60 @@ void init_astar(py::module_& m) {
       py::arg("diagonal"), py::arg("corner_cutting"), py::arg("cost"), py::arg("max_expansions"),
       "A* on a bool/uint8 grid; returns (path (k, 2) int32 or None, cost, expansions, status).");
 
+  py::class_<atstar::PreparedGrid>(m, "PreparedGrid")
+      .def(py::init([](const py::array& free, int landmarks, int jump_cap) {
+             const FreeMap grid = free_view(free);
+             py::gil_scoped_release release;
+             return new atstar::PreparedGrid(grid, landmarks, jump_cap);
+           }),
+           py::arg("free"), py::arg("landmarks"), py::arg("jump_cap"))
+      .def_property_readonly("rows", &atstar::PreparedGrid::rows)
+      .def_property_readonly("cols", &atstar::PreparedGrid::cols)
+      .def_property_readonly("memory_bytes", &atstar::PreparedGrid::memory_bytes)
+      .def_property_readonly("components", &atstar::PreparedGrid::components)
+      .def_property_readonly("landmarks",
+                             [](const atstar::PreparedGrid& g) {
+                               std::vector<atstar::Cell> cells;
+                               for (int k = 0; k < g.landmark_count(); ++k) cells.push_back(g.landmark(k));
+                               return cells_array(cells.data(), cells.size());
+                             })
+      .def(
+          "free",
+          [](const atstar::PreparedGrid& g) {
+            const atstar::FreeRef f = g.free();
+            py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(f.rows()), static_cast<py::ssize_t>(f.cols())});
+            std::memcpy(out.mutable_data(), f.data(), static_cast<std::size_t>(f.size()));
+            return out;
+          },
+          "A copy of the prepared walkable flags (uint8 0/1).")
+      .def(
+          "component",
+          [](const atstar::PreparedGrid& g, std::int64_t row, std::int64_t col) {
+            const atstar::Cell cell = to_cell(row, col, "cell");
+            if (!atstar::in_bounds(cell, g.rows(), g.cols())) {
+              throw py::index_error("cell (" + std::to_string(row) + ", " + std::to_string(col) +
+                                    ") is outside the grid of shape " + std::to_string(g.rows()) + "x" +
+                                    std::to_string(g.cols()));
+            }
+            return g.component(cell.row * g.cols() + cell.col);
+          },
+          py::arg("row"), py::arg("col"));
+
+  m.def(
+      "astar_prepared",
+      [](const atstar::PreparedGrid& grid, std::int64_t sr, std::int64_t sc, std::int64_t gr, std::int64_t gc,
+         bool diagonal, bool corner_cutting, const py::object& cost, std::int64_t max_expansions) {
+        thread_local atstar::AStar workspace;
+        atstar::AStarOptions options;
+        options.diagonal = diagonal;
+        options.corner_cutting = corner_cutting;
+        options.max_expansions = max_expansions;
+        return run_prepared(workspace, grid, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), options, cost);
+      },
+      py::arg("grid"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
+      py::arg("diagonal"), py::arg("corner_cutting"), py::arg("cost"), py::arg("max_expansions"),
+      "A* on a PreparedGrid; returns (path (k, 2) int32 or None, cost, expansions, status).");
+
   py::class_<PyAStar>(m, "AStar")
       .def(py::init([](bool diagonal, bool corner_cutting, bool jump_points, std::int64_t max_expansions) {
              atstar::AStarOptions options;
@@ -93,6 +174,14 @@ void init_astar(py::module_& m) {
             return self.search(free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), cost);
           },
           py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
+          py::arg("cost"))
+      .def(
+          "search_prepared",
+          [](PyAStar& self, const atstar::PreparedGrid& grid, std::int64_t sr, std::int64_t sc, std::int64_t gr,
+             std::int64_t gc, const py::object& cost) {
+            return self.search_prepared(grid, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), cost);
+          },
+          py::arg("grid"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
           py::arg("cost"))
       .def_property_readonly("diagonal", [](const PyAStar& s) { return s.options().diagonal; })
       .def_property_readonly("corner_cutting", [](const PyAStar& s) { return s.options().corner_cutting; })

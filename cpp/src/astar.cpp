@@ -40,6 +40,36 @@ inline bool packed_less(std::uint64_t g1, std::uint64_t g2) {
   return a < 0 && a2 > b2;
 }
 
+// A signed combination s + d*sqrt2 (landmark heuristics).
+struct Pair {
+  std::int64_t s;
+  std::int64_t d;
+};
+
+// Exact a < b for two signed combinations.
+inline bool pair_less(const Pair& a, const Pair& b) {
+  const std::int64_t x = a.s - b.s;  // want x < y*sqrt2
+  const std::int64_t y = b.d - a.d;
+  __extension__ typedef unsigned __int128 U128;
+  const U128 x2 = static_cast<U128>(x < 0 ? -x : x) * static_cast<U128>(x < 0 ? -x : x);
+  const U128 y2 = 2 * static_cast<U128>(y < 0 ? -y : y) * static_cast<U128>(y < 0 ? -y : y);
+  if (y >= 0) return x < 0 || x2 < y2;
+  return x < 0 && x2 > y2;
+}
+
+inline Pair as_pair(std::uint64_t packed) {
+  return Pair{static_cast<std::int64_t>(packed >> 32), static_cast<std::int64_t>(packed & 0xffffffffu)};
+}
+
+// |a - b| for two packed distances, as a pair.
+inline Pair abs_difference(std::uint64_t a, std::uint64_t b) {
+  const Pair p{static_cast<std::int64_t>(a >> 32) - static_cast<std::int64_t>(b >> 32),
+               static_cast<std::int64_t>(a & 0xffffffffu) - static_cast<std::int64_t>(b & 0xffffffffu)};
+  return pair_less(p, Pair{0, 0}) ? Pair{-p.s, -p.d} : p;
+}
+
+inline double pair_value(const Pair& p) { return static_cast<double>(p.s) + static_cast<double>(p.d) * kSqrt2; }
+
 // Octile distance between two cells as packed counts.
 inline std::uint64_t octile_packed(std::int32_t r0, std::int32_t c0, std::int32_t r1, std::int32_t c1) {
   const std::uint32_t dr = static_cast<std::uint32_t>(std::abs(r1 - r0));
@@ -207,8 +237,19 @@ SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOption
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
   if (!options.diagonal) return finish(run_four(view, s, t));
-  if (!options.corner_cutting && options.jump_points) return finish(run_jps(view, s, t));
+  if (!options.corner_cutting && options.jump_points) return finish(run_jps_online(view, s, t));
   return finish(run_uniform(view, s, t, options.corner_cutting));
+}
+
+SearchStats AStar::search(const PreparedGrid& grid, Cell start, Cell goal, const AStarOptions& options) {
+  if (!options.diagonal || options.corner_cutting || !options.jump_points) return search(grid.free(), start, goal, options);
+  const FreeRef free = grid.free();
+  check_endpoint(start, free, "start");
+  check_endpoint(goal, free, "goal");
+  const View view{free.data(), free.outerStride(), grid.rows(), grid.cols()};
+  prepare(view);
+  limit_ = options.max_expansions > 0 ? options.max_expansions : INT64_MAX;
+  return finish(run_jps_table(view, grid, start.row * cols_ + start.col, goal.row * cols_ + goal.col));
 }
 
 SearchStats AStar::search(FreeRef free, CostRef cost, Cell start, Cell goal, const AStarOptions& options) {
@@ -362,10 +403,11 @@ bool AStar::jump_diagonal(const View& grid, std::int32_t& r, std::int32_t& c, in
   }
 }
 
-SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t goal) {
+template <class Jump, class Prefetch, class Heuristic>
+SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t goal, Jump&& jump, Prefetch&& prefetch,
+                           Heuristic&& heuristic) {
   const std::uint32_t open = (2 * gen_) << 3, closed = (2 * gen_ + 1) << 3;
-  split(goal, goal_r_, goal_c_);
-  const std::int32_t gr = goal_r_, gc = goal_c_;
+  // (the goal is in goal_r_, goal_c_; the heuristic knows it)
 
   SearchStats stats;
   nodes_[static_cast<std::size_t>(start)] = Node{open, -1, 0};
@@ -373,7 +415,7 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
   {
     std::int32_t sr, sc;
     split(start, sr, sc);
-    const double h = packed_value(octile_packed(sr, sc, gr, gc));
+    const double h = pair_value(heuristic(sr, sc, start));
     e = detail::QueueEntry{detail::f_key(h), static_cast<float>(h), start};
   }
   // The entry to expand next. A successor with the f of the node being
@@ -448,14 +490,8 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
     int nfound = 0;
     for (int k = 0; k < count; ++k) {
       const int dr = dirs_r[k], dc = dirs_c[k];
-      std::int32_t jr = r + dr, jc = c + dc;
-      if (dr != 0 && dc != 0) {
-        if (!jump_diagonal(grid, jr, jc, dr, dc)) continue;
-      } else {
-        const std::int32_t p = jump_straight(jr, jc, dr, dc);
-        if (p < 0) continue;
-        (dc != 0 ? jc : jr) = p;
-      }
+      std::int32_t jr, jc;
+      if (!jump(r, c, dr, dc, jr, jc)) continue;
       const std::int32_t j = jr * cols_ + jc;
       __builtin_prefetch(&nodes_[static_cast<std::size_t>(j)]);
       found[nfound] = j;
@@ -474,8 +510,10 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
       const std::uint64_t gj = g + (diag ? steps * kDiagonal : steps * kStraight);
       if ((next.tag & ~7u) == open && !packed_less(gj, next.g)) continue;
       next = Node{open | static_cast<std::uint32_t>(found_dir[k]), e.node, gj};
-      const std::uint64_t hj = octile_packed(jr, jc, gr, gc);
-      const detail::QueueEntry child{detail::f_key(packed_value(gj + hj)), static_cast<float>(packed_value(hj)), j};
+      prefetch(j);  // what expanding j will read
+      const Pair hj = heuristic(jr, jc, j);
+      const Pair fj{straight_count(gj) + hj.s, diagonal_count(gj) + hj.d};
+      const detail::QueueEntry child{detail::f_key(pair_value(fj)), static_cast<float>(pair_value(hj)), j};
       if (child.key == e.key && (!have_next || detail::MonotoneQueue::better(child, best))) {
         if (have_next) open_.push(best);
         best = child;
@@ -487,6 +525,132 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
     if (have_next) e = best;
   }
   return stats;
+}
+
+SearchStats AStar::run_jps_online(const View& grid, std::int32_t start, std::int32_t goal) {
+  split(goal, goal_r_, goal_c_);
+  return run_jps(grid, start, goal, [&](std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t& jr, std::int32_t& jc) {
+    jr = r + dr;
+    jc = c + dc;
+    if (dr != 0 && dc != 0) return jump_diagonal(grid, jr, jc, dr, dc);
+    const std::int32_t p = jump_straight(jr, jc, dr, dc);
+    if (p < 0) return false;
+    (dc != 0 ? jc : jr) = p;
+    return true;
+  }, [](std::int32_t) {}, [&](std::int32_t r, std::int32_t c, std::int32_t) {
+    return as_pair(octile_packed(r, c, goal_r_, goal_c_));
+  });
+}
+
+// JPS on a PreparedGrid: each jump is one table read (or a few, past int16
+// distances) and the goal is checked against the range the table gives, so
+// the successors are exactly those of the scans above.
+SearchStats AStar::run_jps_table(const View& grid, const PreparedGrid& table, std::int32_t start, std::int32_t goal) {
+  split(goal, goal_r_, goal_c_);
+  const std::int32_t gr = goal_r_, gc = goal_c_, cols = cols_;
+  if (table.component(start) != table.component(goal)) return SearchStats{};  // unreachable, known at once
+  // The two landmarks that bound this query best (largest |d(L, start) -
+  // d(L, goal)|), if the goal lies in the landmarks' component.
+  int use[2] = {-1, -1};
+  std::uint64_t goal_d[2] = {0, 0};
+  if (table.landmark_count() > 0 && table.landmark_distance(goal, 0) != PreparedGrid::kFar) {
+    Pair best[2] = {{-1, 0}, {-1, 0}};
+    for (int k = 0; k < table.landmark_count(); ++k) {
+      const Pair b = abs_difference(table.landmark_distance(start, k), table.landmark_distance(goal, k));
+      if (use[0] < 0 || pair_less(best[0], b)) {
+        best[1] = best[0];
+        use[1] = use[0];
+        best[0] = b;
+        use[0] = k;
+      } else if (use[1] < 0 || pair_less(best[1], b)) {
+        best[1] = b;
+        use[1] = k;
+      }
+    }
+    for (int i = 0; i < 2; ++i)
+      if (use[i] >= 0) goal_d[i] = table.landmark_distance(goal, use[i]);
+  }
+  // max(octile, |d(L1, n) - d(L1, goal)|, |d(L2, n) - d(L2, goal)|): consistent, exact.
+  auto heuristic = [&](std::int32_t r, std::int32_t c, std::int32_t n) {
+    Pair h = as_pair(octile_packed(r, c, gr, gc));
+    if (use[0] >= 0) {
+      const std::uint64_t* d = table.landmark_distances(n);
+      for (int i = 0; i < 2; ++i) {
+        if (use[i] < 0) break;
+        const Pair b = abs_difference(d[use[i]], goal_d[i]);
+        if (pair_less(h, b)) h = b;
+      }
+    }
+    return h;
+  };
+  const std::int16_t more = table.continue_code();
+  const std::int32_t step = table.continue_step();
+  // Straight jump from cell n = (r, c) in direction k: the distance to the
+  // jump point (> 0) or minus the number of walkable cells before the end (<= 0).
+  auto straight = [&](std::int32_t n, int k) -> std::int32_t {
+    std::int32_t total = 0;
+    for (;;) {
+      const std::int16_t v = table.jump(n, k);
+      if (v != more) return v > 0 ? total + v : v - total;
+      total += step;
+      n += step * (kDr[k] * cols + kDc[k]);
+    }
+  };
+  // Does the straight jump from n in direction k reach a cell `d` ahead (the goal)?
+  auto reaches = [&](std::int32_t n, int k, std::int32_t d) {
+    const std::int32_t v = straight(n, k);
+    return d <= (v > 0 ? v : -v);
+  };
+  return run_jps(grid, start, goal, [&](std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t& jr, std::int32_t& jc) {
+    const int k = kDirIndex[(dr + 1) * 3 + (dc + 1)];
+    const std::int32_t n = r * cols + c;
+    if (dr == 0 || dc == 0) {
+      const std::int32_t v = straight(n, k);
+      // Distance of the goal when it lies ahead on this line.
+      const std::int32_t to_goal = dc != 0 ? (gr == r ? dc * (gc - c) : 0) : (gc == c ? dr * (gr - r) : 0);
+      std::int32_t d;
+      if (to_goal > 0 && to_goal <= (v > 0 ? v : -v)) {
+        d = to_goal;
+      } else if (v > 0) {
+        d = v;
+      } else {
+        return false;
+      }
+      jr = r + d * dr;
+      jc = c + d * dc;
+      return true;
+    }
+    std::int32_t total = 0, m = n, v;
+    for (;;) {
+      v = table.jump(m, k);
+      if (v != more) break;
+      total += step;
+      m += step * (dr * cols + dc);
+    }
+    const std::int32_t jump_at = v > 0 ? total + v : 0;        // steps to the jump point (0: none)
+    const std::int32_t reach = v > 0 ? jump_at : total - v;    // valid diagonal steps
+    // The goal's row or column is crossed after min(a, b) steps; there the
+    // diagonal cell is a jump point if a straight jump from it reaches the goal.
+    const std::int32_t a = dr * (gr - r), b = dc * (gc - c);
+    if (a > 0 && b > 0) {
+      const std::int32_t steps = a < b ? a : b;
+      if (steps <= reach && (steps < jump_at || jump_at == 0)) {
+        const std::int32_t xr = r + steps * dr, xc = c + steps * dc;
+        const std::int32_t x = xr * cols + xc;
+        if (a == b || (a < b ? reaches(x, kDirIndex[4 + dc], b - a) : reaches(x, kDirIndex[(dr + 1) * 3 + 1], a - b))) {
+          jr = xr;
+          jc = xc;
+          return true;
+        }
+      }
+    }
+    if (jump_at == 0) return false;
+    jr = r + jump_at * dr;
+    jc = c + jump_at * dc;
+    return true;
+  }, [&](std::int32_t j) {
+    __builtin_prefetch(table.entry(j));
+  }, heuristic);
 }
 
 SearchStats AStar::run_weighted(const View& grid, const CostRef& cost, std::int32_t start, std::int32_t goal,

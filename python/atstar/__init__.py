@@ -17,7 +17,7 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
     ) from exc
 
 from . import maps
-from ._astar import AStar, astar, inflate, obstacle_distance, path_length
+from ._astar import AStar, PreparedGrid, astar, inflate, obstacle_distance, path_length
 from ._baselines import BiasedAStarPlanner, HysteresisPlanner
 from ._planning import (
     AStarPlanner,
@@ -41,6 +41,7 @@ __all__ = [
     "BiasedAStarPlanner",
     "HysteresisPlanner",
     "Plan",
+    "PreparedGrid",
     "VFHPlanner",
     "connection_candidates",
     "los_heading",

@@ -10,9 +10,97 @@ import numpy.typing as npt
 from . import _core
 from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid, as_real
 
-__all__ = ["AStar", "astar", "inflate", "obstacle_distance", "path_length"]
+__all__ = ["AStar", "PreparedGrid", "astar", "inflate", "obstacle_distance", "path_length"]
 
 Path = npt.NDArray[np.int32]
+
+
+class PreparedGrid:
+    """A static map copied and indexed once, for many fast exact A* queries.
+
+    Pass it to :func:`astar` or :meth:`AStar.search` in place of ``free``. For
+    the default search (8-connected, octile costs, no corner cutting) the
+    index makes each query much faster and the result stays exactly optimal
+    (the same cost as on the plain grid; where several optimal paths exist
+    the one returned may differ):
+
+    - a jump table (JPS+): every jump point search jump is one table read
+      instead of a scan of the grid;
+    - connected components: a query between two components returns None at
+      once;
+    - ``landmarks`` landmark cells placed farthest-first in the largest
+      component, with their exact distances to every cell (differential
+      heuristics, the "ALT" family). The search's heuristic becomes
+      ``max(octile, |d(L, n) - d(L, goal)|)`` for the two landmarks that bound
+      the query best: consistent, so optimal, and far tighter than octile
+      around obstacles (many times fewer expansions on mazes and clutter).
+
+    Other searches (4-connected, corner cutting, a cost grid) run as usual on
+    the prepared copy. The object is immutable: it may be shared by any number
+    of :class:`AStar` objects and threads. A changed map needs a new
+    PreparedGrid; for a map that changes every cycle (the rolling window)
+    pass the array itself.
+
+    Building costs one Dijkstra search of the largest component per landmark,
+    plus one (about 0.2 s for a 512 x 512 map with 8 landmarks; 20 ms with
+    none). Memory: ``21 + 8 * landmarks`` bytes per cell (85 with the default
+    8); see :attr:`nbytes`.
+
+    Parameters
+    ----------
+    free : array_like, shape (rows, cols)
+        Walkable flags (nonzero / True is walkable); copied.
+    landmarks : int
+        Number of landmarks, 0..64 (default 8; 0 for the jump table and
+        components only). Fewer are placed if the largest component is tiny.
+    """
+
+    __slots__ = ("_impl", "_shape")
+
+    def __init__(self, free: Any, *, landmarks: int = 8, _jump_cap: int = 32767) -> None:
+        grid = as_free_grid(free)
+        if isinstance(landmarks, (bool, np.bool_)) or not isinstance(landmarks, (int, np.integer)):
+            raise TypeError(f"landmarks: expected an integer, got {landmarks!r}")
+        if not 0 <= landmarks <= 64:
+            raise ValueError(f"landmarks: expected 0..64, got {landmarks}")
+        self._impl = _core.PreparedGrid(grid, int(landmarks), int(_jump_cap))
+        self._shape = (int(grid.shape[0]), int(grid.shape[1]))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(rows, cols) of the map."""
+        return self._shape
+
+    @property
+    def free(self) -> npt.NDArray[np.bool_]:
+        """A copy of the prepared walkable flags."""
+        return self._impl.free().astype(bool)
+
+    @property
+    def landmarks(self) -> Path:
+        """The landmark cells, ``(k, 2) int32`` ``(row, col)``."""
+        return self._impl.landmarks
+
+    @property
+    def components(self) -> int:
+        """Number of connected components of walkable cells (no corner cutting: 4-connected)."""
+        return int(self._impl.components)
+
+    def component(self, cell: Any) -> int:
+        """Component label of ``cell`` (-1 for an obstacle); equal labels reach each other."""
+        r, c = as_cell(cell, "cell")
+        return int(self._impl.component(r, c))
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the index."""
+        return int(self._impl.memory_bytes)
+
+    def __repr__(self) -> str:
+        return (
+            f"PreparedGrid(shape={self.shape}, landmarks={len(self.landmarks)}, components={self.components}, "
+            f"nbytes={self.nbytes})"
+        )
 
 
 def astar(
@@ -29,9 +117,10 @@ def astar(
 
     Parameters
     ----------
-    free : array_like, shape (rows, cols)
+    free : array_like, shape (rows, cols), or PreparedGrid
         Walkable flags: nonzero / True is walkable. C-contiguous bool and uint8
-        arrays are used in place (no copy).
+        arrays are used in place (no copy). A :class:`PreparedGrid` (a static
+        map indexed once) makes repeated queries much faster.
     start, goal : (row, col)
         Integer cell indices.
     diagonal : bool
@@ -64,14 +153,16 @@ def astar(
     TypeError
         an argument has an unsupported type or dtype.
     """
-    grid = as_free_grid(free)
     sr, sc = as_cell(start, "start")
     gr, gc = as_cell(goal, "goal")
+    flags = (as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"))
+    if isinstance(free, PreparedGrid):
+        costs = None if cost is None else as_cost(cost, free.shape)
+        path: Path | None = _core.astar_prepared(free._impl, sr, sc, gr, gc, *flags, costs, _limit(max_expansions))[0]
+        return path
+    grid = as_free_grid(free)
     costs = None if cost is None else as_cost(cost, grid.shape)
-    path: Path | None = _core.astar(
-        grid, sr, sc, gr, gc, as_flag(diagonal, "diagonal"), as_flag(corner_cutting, "corner_cutting"), costs,
-        _limit(max_expansions),
-    )[0]
+    path = _core.astar(grid, sr, sc, gr, gc, *flags, costs, _limit(max_expansions))[0]
     return path
 
 
@@ -127,12 +218,16 @@ class AStar:
         )
 
     def search(self, free: Any, start: Any, goal: Any, *, cost: Any = None) -> Path | None:
-        """Shortest path from ``start`` to ``goal``; see :func:`astar`."""
-        grid = as_free_grid(free)
+        """Shortest path from ``start`` to ``goal`` over an array or a :class:`PreparedGrid`; see :func:`astar`."""
         sr, sc = as_cell(start, "start")
         gr, gc = as_cell(goal, "goal")
+        if isinstance(free, PreparedGrid):
+            costs = None if cost is None else as_cost(cost, free.shape)
+            path: Path | None = self._impl.search_prepared(free._impl, sr, sc, gr, gc, costs)[0]
+            return path
+        grid = as_free_grid(free)
         costs = None if cost is None else as_cost(cost, grid.shape)
-        path: Path | None = self._impl.search(grid, sr, sc, gr, gc, costs)[0]
+        path = self._impl.search(grid, sr, sc, gr, gc, costs)[0]
         return path
 
     __call__ = search

@@ -23,8 +23,44 @@ def astar(
     max_expansions: int,
 ) -> tuple[_Cells | None, float, int, int]: ...
 
+class PreparedGrid:
+    def __init__(self, free: npt.NDArray[Any], landmarks: int, jump_cap: int) -> None: ...
+    @property
+    def rows(self) -> int: ...
+    @property
+    def cols(self) -> int: ...
+    @property
+    def memory_bytes(self) -> int: ...
+    @property
+    def components(self) -> int: ...
+    @property
+    def landmarks(self) -> _Cells: ...
+    def free(self) -> npt.NDArray[np.uint8]: ...
+    def component(self, row: int, col: int) -> int: ...
+
+def astar_prepared(
+    grid: PreparedGrid,
+    start_row: int,
+    start_col: int,
+    goal_row: int,
+    goal_col: int,
+    diagonal: bool,
+    corner_cutting: bool,
+    cost: npt.NDArray[np.float64] | None,
+    max_expansions: int,
+) -> tuple[_Cells | None, float, int, int]: ...
+
 class AStar:
     def __init__(self, diagonal: bool, corner_cutting: bool, jump_points: bool, max_expansions: int) -> None: ...
+    def search_prepared(
+        self,
+        grid: PreparedGrid,
+        start_row: int,
+        start_col: int,
+        goal_row: int,
+        goal_col: int,
+        cost: npt.NDArray[np.float64] | None,
+    ) -> tuple[_Cells | None, float, int, int]: ...
     def search(
         self,
         free: npt.NDArray[Any],

@@ -31,6 +31,7 @@
 #include "atstar/detail/jump_words.hpp"
 #include "atstar/detail/monotone_queue.hpp"
 #include "atstar/detail/zeroed_array.hpp"
+#include "atstar/prepared_grid.hpp"
 #include "atstar/types.hpp"
 
 namespace atstar {
@@ -93,6 +94,16 @@ class AStar {
   ///         shape or with a NaN, infinite or < 1 value (the message names the cell).
   SearchStats search(FreeRef free, CostRef cost, Cell start, Cell goal, const AStarOptions& options = {});
 
+  /// Search on a prepared static map (its own copy of the grid). With the
+  /// default options (8-connected, no corner cutting, jump points) the jumps
+  /// are read from its table (JPS+); other options search its grid as above.
+  /// Same exceptions as above.
+  SearchStats search(const PreparedGrid& grid, Cell start, Cell goal, const AStarOptions& options = {});
+  /// \overload with per-cell cost multipliers (searched as above, on the prepared grid's copy).
+  SearchStats search(const PreparedGrid& grid, CostRef cost, Cell start, Cell goal, const AStarOptions& options = {}) {
+    return search(grid.free(), cost, start, goal, options);
+  }
+
   /// A check called every 4096 expansions; returning true stops the search
   /// with SearchStatus::kInterrupted (the Python bindings use it for Ctrl-C).
   void set_interrupt(std::function<bool()> check) { interrupt_ = std::move(check); }
@@ -127,7 +138,11 @@ class AStar {
 
   SearchStats run_uniform(const View& grid, std::int32_t start, std::int32_t goal, bool corner_cutting);
   SearchStats run_four(const View& grid, std::int32_t start, std::int32_t goal);
-  SearchStats run_jps(const View& grid, std::int32_t start, std::int32_t goal);
+  template <class Jump, class Prefetch, class Heuristic>
+  SearchStats run_jps(const View& grid, std::int32_t start, std::int32_t goal, Jump&& jump, Prefetch&& prefetch,
+                      Heuristic&& heuristic);
+  SearchStats run_jps_online(const View& grid, std::int32_t start, std::int32_t goal);
+  SearchStats run_jps_table(const View& grid, const PreparedGrid& table, std::int32_t start, std::int32_t goal);
   SearchStats run_weighted(const View& grid, const CostRef& cost, std::int32_t start, std::int32_t goal, bool diagonal,
                            bool corner_cutting);
   std::int32_t jump_straight(std::int32_t r, std::int32_t c, int dr, int dc);
