@@ -9,6 +9,9 @@ a diagonal like a straight move:
                the same metric; their path costs are checked to be equal.
   octile:      atstar (default: octile, no corner cutting) vs
                pyastar2d(allow_diagonal=True) and tcod.path.AStar(diagonal=sqrt 2).
+  prepared:    atstar on an atstar.PreparedGrid of the map (built once before
+               the timed loop, like tcod's AStar object; its build time and
+               memory are printed) vs pyastar2d(allow_diagonal=True).
 
 The peers are called through their public Python APIs with the grids they
 need prepared once outside the timed loop (pyastar2d: float32 weights with inf
@@ -24,6 +27,7 @@ import argparse
 import math
 import statistics
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -62,7 +66,8 @@ def main(argv=None):
 
     header = (
         f"{'map':<16}{'rows':>5} | {'4-conn µs: atstar':>18}{'pyastar2d':>11}{'ratio':>7} | "
-        f"{'octile µs: atstar':>18}{'pyastar2d':>11}{'ratio':>7}{'tcod':>10}{'ratio':>7}"
+        f"{'octile µs: atstar':>18}{'pyastar2d':>11}{'ratio':>7}{'tcod':>10}{'ratio':>7} | "
+        f"{'prepared µs':>12}{'ratio':>7}{'build ms':>10}{'MB':>6}"
     )
     print(header)
     print("-" * len(header))
@@ -90,9 +95,17 @@ def main(argv=None):
         a8, _ = time_queries(lambda s, g: octile.search(free, s, g), queries, args.repeat)
         p8, _ = time_queries(lambda s, g: pyastar2d.astar_path(weights, s, g, allow_diagonal=True), queries, args.repeat)
         t8, _ = time_queries(lambda s, g: tcod_astar.get_path(s[0], s[1], g[0], g[1]), queries, args.repeat)
+        t0 = time.perf_counter()
+        prepared = atstar.PreparedGrid(free)
+        build_ms = (time.perf_counter() - t0) * 1e3
+        for s, g in queries:  # the same optimal costs as the plain search
+            if abs(atstar.path_length(octile.search(prepared, s, g)) - atstar.path_length(octile.search(free, s, g))) > 1e-9:
+                sys.exit(f"{name}: prepared and plain costs differ for {s}->{g}")
+        pp, _ = time_queries(lambda s, g: octile.search(prepared, s, g), queries, args.repeat)
         print(
             f"{name:<16}{len(queries):>5} | {a4:>18.1f}{p4:>11.1f}{p4 / a4:>7.1f} | "
-            f"{a8:>18.1f}{p8:>11.1f}{p8 / a8:>7.1f}{t8:>10.1f}{t8 / a8:>7.1f}",
+            f"{a8:>18.1f}{p8:>11.1f}{p8 / a8:>7.1f}{t8:>10.1f}{t8 / a8:>7.1f} | "
+            f"{pp:>12.1f}{p8 / pp:>7.1f}{build_ms:>10.1f}{prepared.nbytes / 1e6:>6.1f}",
             flush=True,
         )
     f = np.ones((49, 49), dtype=bool)

@@ -1,12 +1,15 @@
 // libFuzzer target: A* on arbitrary grids and cells, in every mode. Invalid
 // endpoints must throw the documented exceptions; a found path must be valid
-// and as short as plain A* and the weighted search with unit costs say.
+// and as short as plain A* and the weighted search with unit costs say. The
+// same query on a PreparedGrid of the grid (landmarks and jump cap from the
+// input) must agree.
 
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
 #include "atstar/astar.hpp"
+#include "atstar/prepared_grid.hpp"
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -47,5 +50,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::abort();
   }
   if (std::fabs(atstar::path_length(path) - st.cost) > 1e-9 && !(mode & 4)) std::abort();
+
+  const atstar::PreparedGrid prepared(g, (mode >> 3) & 7, 2 + ((mode >> 6) & 3) * 3);
+  atstar::AStar b;
+  const auto pst = b.search(prepared, start, goal, o);
+  if (pst.status != st.status || std::fabs(pst.cost - st.cost) > 1e-9) std::abort();
+  if (b.path().front() != start || b.path().back() != goal) std::abort();
+  if (std::fabs(atstar::path_length(b.path()) - st.cost) > 1e-9) std::abort();
   return 0;
 }

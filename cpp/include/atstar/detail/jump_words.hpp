@@ -154,22 +154,19 @@ class JumpWords {
            static_cast<std::uint32_t>(c) < static_cast<std::uint32_t>(cols_) && data_[r * stride_ + c] != 0;
   }
 
-  // Bit i set when byte i of p[0..n) is nonzero (n <= 64).
+  // Bit i set when byte i of p[0..n) is nonzero (n <= 64); reads only p[0..n).
   static std::uint64_t pack(const std::uint8_t* p, int n) {
+    std::uint64_t bits = 0;
+    int i = 0;
 #if defined(__SSE2__)
-    if (n == 64) {
-      std::uint64_t bits = 0;
-      const __m128i zero = _mm_setzero_si128();
-      for (int j = 0; j < 4; ++j) {
-        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * j));
-        const unsigned zeros = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
-        bits |= static_cast<std::uint64_t>(~zeros & 0xffffu) << (16 * j);
-      }
-      return bits;
+    const __m128i zero = _mm_setzero_si128();
+    for (; i + 16 <= n; i += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i));
+      const unsigned zeros = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
+      bits |= static_cast<std::uint64_t>(~zeros & 0xffffu) << i;
     }
 #endif
-    std::uint64_t bits = 0;
-    for (int i = 0; i < n; ++i) bits |= static_cast<std::uint64_t>(p[i] != 0) << i;
+    for (; i < n; ++i) bits |= static_cast<std::uint64_t>(p[i] != 0) << i;
     return bits;
   }
 
