@@ -70,10 +70,13 @@ class MonotoneQueue {
   }
 
  private:
-  static bool worse(const QueueEntry& a, const QueueEntry& b) {  // same key assumed
-    if (a.h != b.h) return a.h > b.h;
-    return a.node > b.node;
+  // (h, node) as one integer: h >= 0, so its float bits order like h.
+  static std::uint64_t tie(const QueueEntry& e) {
+    std::uint32_t h;
+    std::memcpy(&h, &e.h, sizeof h);
+    return (static_cast<std::uint64_t>(h) << 32) | static_cast<std::uint32_t>(e.node);
   }
+  static bool worse(const QueueEntry& a, const QueueEntry& b) { return tie(a) > tie(b); }  // same key assumed
 
   int bucket(std::uint64_t key) const { return 64 - __builtin_clzll(key ^ last_); }
 
