@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import __version__, maps
-from ._astar import AStar, path_length
+from ._astar import AStar, PreparedGrid, path_length
 
 
 def _time_us(fn: Any, repeat: int = 20) -> float:
@@ -360,17 +360,21 @@ def _astar_demo(args: argparse.Namespace) -> int:
     free = maps.random_obstacles((128, 192), seed=args.seed)
     start, goal = (64, 2), (64, 189)
     free[start] = free[goal] = True
-    modes = [
-        ("octile (JPS)", AStar()),
-        ("octile (plain A*)", AStar(jump_points=False)),
-        ("octile, corner cutting", AStar(corner_cutting=True)),
-        ("4-connected", AStar(diagonal=False)),
+    t0 = time.perf_counter()
+    prepared = PreparedGrid(free)
+    build_ms = (time.perf_counter() - t0) * 1e3
+    modes: list[tuple[str, AStar, Any]] = [
+        ("octile (JPS)", AStar(), free),
+        ("octile (plain A*)", AStar(jump_points=False), free),
+        ("octile (PreparedGrid)", AStar(), prepared),
+        ("octile, corner cutting", AStar(corner_cutting=True), free),
+        ("4-connected", AStar(diagonal=False), free),
     ]
     rows: list[dict[str, Any]] = []
     drawn: list[tuple[str, Any]] = []
-    for label, searcher in modes:
-        path = searcher.search(free, start, goal)
-        us = _time_us(lambda s=searcher: s.search(free, start, goal))
+    for label, searcher, grid in modes:
+        path = searcher.search(grid, start, goal)
+        us = _time_us(lambda s=searcher, m=grid: s.search(m, start, goal))
         row = {
             "mode": label,
             "found": path is not None,
@@ -390,7 +394,13 @@ def _astar_demo(args: argparse.Namespace) -> int:
     save_paths_figure(
         png, free, drawn, start=start, goal=goal, title=f"atstar A* on a seeded {free.shape[0]}x{free.shape[1]} map"
     )
-    result = {"map": {"shape": list(free.shape), "seed": args.seed}, "start": start, "goal": goal, "modes": rows}
+    result = {
+        "map": {"shape": list(free.shape), "seed": args.seed},
+        "start": start,
+        "goal": goal,
+        "modes": rows,
+        "prepared_grid": {"build_ms": round(build_ms, 2), "nbytes": prepared.nbytes, "landmarks": len(prepared.landmarks)},
+    }
     with open(os.path.join(args.out, "astar.json"), "w") as fh:
         json.dump(result, fh, indent=2)
     if args.json:
@@ -401,6 +411,8 @@ def _astar_demo(args: argparse.Namespace) -> int:
     for row in rows:
         cost = "-" if row["cost"] is None else f"{row['cost']:.3f}"
         print(f"{row['mode']:<24}{row['cells'] or '-':>7}{cost:>10}{row['expansions']:>12}{row['time_us']:>10.1f}")
+    print(f"(the PreparedGrid was built once in {build_ms:.1f} ms: {prepared.nbytes / 1e6:.1f} MB, "
+          f"{len(prepared.landmarks)} landmarks)")
     print(f"wrote {png} and {os.path.join(args.out, 'astar.json')}")
     return 0
 
@@ -509,8 +521,9 @@ def build_parser() -> argparse.ArgumentParser:
     grid = sub.add_parser(
         "astar",
         help="grid A* in every mode on an embedded map",
-        description="Plan across an embedded, seeded obstacle map with every A* mode, print a comparison "
-        "table and write astar.png and astar.json to --out. No input files are needed.",
+        description="Plan across an embedded, seeded obstacle map with every A* mode (JPS, plain A*, a "
+        "PreparedGrid of the map, corner cutting, 4-connected), print a comparison table and write astar.png and "
+        "astar.json to --out. No input files are needed.",
     )
     grid.add_argument("--out", default="atstar-out", help="output folder (default: ./atstar-out)")
     grid.add_argument("--seed", type=int, default=0, help="seed of the embedded map (default: 0)")

@@ -43,7 +43,9 @@ def test_astar_command_writes_pictures_and_json(tmp_path, capsys):
     costs = {m["mode"]: m["cost"] for m in data["modes"]}
     # every octile mode finds the same optimal cost; 4-connected costs more
     assert costs["octile (JPS)"] == pytest.approx(costs["octile (plain A*)"])
+    assert costs["octile (PreparedGrid)"] == pytest.approx(costs["octile (JPS)"], rel=1e-12)
     assert costs["4-connected"] > costs["octile (JPS)"]
+    assert data["prepared_grid"]["landmarks"] == 8 and data["prepared_grid"]["nbytes"] > 0
     jps = next(m for m in data["modes"] if m["mode"] == "octile (JPS)")
     plain = next(m for m in data["modes"] if m["mode"] == "octile (plain A*)")
     assert jps["expansions"] < plain["expansions"]
@@ -52,7 +54,7 @@ def test_astar_command_writes_pictures_and_json(tmp_path, capsys):
 def test_astar_json_flag(tmp_path, capsys):
     assert cli.main(["astar", "--out", str(tmp_path), "--json", "--seed", "3"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["map"]["seed"] == 3 and len(data["modes"]) == 4
+    assert data["map"]["seed"] == 3 and len(data["modes"]) == 5
 
 
 def test_help_and_version(capsys):
