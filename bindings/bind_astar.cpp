@@ -24,9 +24,10 @@ bool python_signal_pending() {
   return PyErr_CheckSignals() != 0;
 }
 
-py::tuple run(atstar::AStar& workspace, const py::array& free, atstar::Cell start, atstar::Cell goal,
-              const atstar::AStarOptions& options, const py::object& cost) {
-  const FreeMap grid = free_view(free);
+// One search on `grid` (a FreeRef or a PreparedGrid) with the GIL released.
+template <class Grid>
+py::tuple run_on(atstar::AStar& workspace, const Grid& grid, atstar::Cell start, atstar::Cell goal,
+                 const atstar::AStarOptions& options, const py::object& cost) {
   workspace.set_interrupt(python_signal_pending);
   atstar::SearchStats stats;
   if (cost.is_none()) {
@@ -44,23 +45,16 @@ py::tuple run(atstar::AStar& workspace, const py::array& free, atstar::Cell star
   return py::make_tuple(path, stats.cost, stats.expansions, static_cast<int>(stats.status));
 }
 
-// The same on a prepared grid (immutable: any number of threads may search it).
+py::tuple run(atstar::AStar& workspace, const py::array& free, atstar::Cell start, atstar::Cell goal,
+              const atstar::AStarOptions& options, const py::object& cost) {
+  const atstar::FreeRef grid = free_view(free);
+  return run_on(workspace, grid, start, goal, options, cost);
+}
+
+// A prepared grid is immutable: any number of threads may search it at once.
 py::tuple run_prepared(atstar::AStar& workspace, const atstar::PreparedGrid& grid, atstar::Cell start,
                        atstar::Cell goal, const atstar::AStarOptions& options, const py::object& cost) {
-  workspace.set_interrupt(python_signal_pending);
-  atstar::SearchStats stats;
-  if (cost.is_none()) {
-    py::gil_scoped_release release;
-    stats = workspace.search(grid, start, goal, options);
-  } else {
-    const CostMap costs = cost_view(cost.cast<py::array>());
-    py::gil_scoped_release release;
-    stats = workspace.search(grid, costs, start, goal, options);
-  }
-  if (stats.status == atstar::SearchStatus::kInterrupted) throw py::error_already_set();
-  py::object path = py::none();
-  if (stats.status == atstar::SearchStatus::kFound) path = cells_array(workspace.path().data(), workspace.path().size());
-  return py::make_tuple(path, stats.cost, stats.expansions, static_cast<int>(stats.status));
+  return run_on(workspace, grid, start, goal, options, cost);
 }
 
 class PyAStar {

@@ -8,67 +8,32 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "atstar/detail/moves.hpp"
 
 namespace atstar {
 
 namespace {
 
-constexpr double kSqrt2 = 1.41421356237309504880;
-
-// Uniform-cost g values are packed counts: straight moves in the high 32 bits,
-// diagonal moves in the low 32 bits. Adding packed values adds the counts.
-constexpr std::uint64_t kStraight = std::uint64_t{1} << 32;
-constexpr std::uint64_t kDiagonal = 1;
-
-inline std::int64_t straight_count(std::uint64_t g) { return static_cast<std::int64_t>(g >> 32); }
-inline std::int64_t diagonal_count(std::uint64_t g) { return static_cast<std::int64_t>(g & 0xffffffffu); }
-inline double packed_value(std::uint64_t g) {
-  return static_cast<double>(straight_count(g)) + static_cast<double>(diagonal_count(g)) * kSqrt2;
-}
-
-// Exact comparison s1 + d1*sqrt2 < s2 + d2*sqrt2 on packed counts.
-inline bool packed_less(std::uint64_t g1, std::uint64_t g2) {
-  const std::int64_t a = straight_count(g1) - straight_count(g2);
-  const std::int64_t b = diagonal_count(g2) - diagonal_count(g1);  // want a < b*sqrt2
-  __extension__ typedef unsigned __int128 U128;
-  const U128 a2 = static_cast<U128>(a < 0 ? -a : a) * static_cast<U128>(a < 0 ? -a : a);
-  const U128 b2 = 2 * static_cast<U128>(b < 0 ? -b : b) * static_cast<U128>(b < 0 ? -b : b);
-  if (b >= 0) return a < 0 || a2 < b2;
-  return a < 0 && a2 > b2;
-}
-
-// A signed combination s + d*sqrt2 (landmark heuristics).
-struct Pair {
-  std::int64_t s;
-  std::int64_t d;
-};
-
-// Exact a < b for two signed combinations.
-inline bool pair_less(const Pair& a, const Pair& b) {
-  const std::int64_t x = a.s - b.s;  // want x < y*sqrt2
-  const std::int64_t y = b.d - a.d;
-  __extension__ typedef unsigned __int128 U128;
-  const U128 x2 = static_cast<U128>(x < 0 ? -x : x) * static_cast<U128>(x < 0 ? -x : x);
-  const U128 y2 = 2 * static_cast<U128>(y < 0 ? -y : y) * static_cast<U128>(y < 0 ? -y : y);
-  if (y >= 0) return x < 0 || x2 < y2;
-  return x < 0 && x2 > y2;
-}
-
-inline Pair as_pair(std::uint64_t packed) {
-  return Pair{static_cast<std::int64_t>(packed >> 32), static_cast<std::int64_t>(packed & 0xffffffffu)};
-}
+using detail::as_pair;
+using detail::diagonal_count;
+using detail::kDc;
+using detail::kDiagonal;
+using detail::kDirIndex;
+using detail::kDr;
+using detail::kSqrt2;
+using detail::kStraight;
+using detail::packed_less;
+using detail::packed_value;
+using detail::Pair;
+using detail::pair_less;
+using detail::pair_value;
+using detail::straight_count;
 
 // |a - b| for two packed distances, as a pair.
 inline Pair abs_difference(std::uint64_t a, std::uint64_t b) {
-  const Pair p{static_cast<std::int64_t>(a >> 32) - static_cast<std::int64_t>(b >> 32),
-               static_cast<std::int64_t>(a & 0xffffffffu) - static_cast<std::int64_t>(b & 0xffffffffu)};
+  const Pair p{straight_count(a) - straight_count(b), diagonal_count(a) - diagonal_count(b)};
   return pair_less(p, Pair{0, 0}) ? Pair{-p.s, -p.d} : p;
 }
-
-inline double pair_value(const Pair& p) { return static_cast<double>(p.s) + static_cast<double>(p.d) * kSqrt2; }
 
 // Octile distance between two cells as packed counts.
 inline std::uint64_t octile_packed(std::int32_t r0, std::int32_t c0, std::int32_t r1, std::int32_t c1) {
@@ -96,12 +61,6 @@ inline double bits_double(std::uint64_t b) {
 
 inline int sign(std::int32_t v) { return (v > 0) - (v < 0); }
 
-// Neighbour order: 4 straight moves first, then the diagonals. Fixed, so ties
-// between equal entries resolve the same way on every run.
-constexpr int kDr[8] = {-1, 0, 1, 0, -1, 1, 1, -1};
-constexpr int kDc[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-// Index k of the direction (dr, dc), looked up at (dr + 1) * 3 + (dc + 1).
-constexpr int kDirIndex[9] = {7, 0, 4, 3, -1, 1, 6, 2, 5};
 
 void check_endpoint(const Cell& cell, const FreeRef& free, const char* name) {
   if (!in_bounds(cell, free.rows(), free.cols())) {

@@ -6,14 +6,18 @@
 #include <vector>
 
 #include "atstar/detail/monotone_queue.hpp"
+#include "atstar/detail/moves.hpp"
 
 namespace atstar {
 
 namespace {
 
-// Direction order shared with astar.cpp: 4 straight moves, then the diagonals.
-constexpr int kDr[8] = {-1, 0, 1, 0, -1, 1, 1, -1};
-constexpr int kDc[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+using detail::kDc;
+using detail::kDiagonal;
+using detail::kDr;
+using detail::kStraight;
+using detail::packed_less;
+using detail::packed_value;
 
 // Index of the straight direction (dr, 0) or (0, dc).
 int straight_index(int dr, int dc) {
@@ -21,25 +25,6 @@ int straight_index(int dr, int dc) {
   if (dc > 0) return 1;
   if (dr > 0) return 2;
   return 3;
-}
-
-constexpr double kSqrt2 = 1.41421356237309504880;
-constexpr std::uint64_t kStraight = std::uint64_t{1} << 32;
-constexpr std::uint64_t kDiagonal = 1;
-
-double packed_value(std::uint64_t g) {
-  return static_cast<double>(g >> 32) + static_cast<double>(g & 0xffffffffu) * kSqrt2;
-}
-
-// Exact s1 + d1*sqrt2 < s2 + d2*sqrt2 on packed counts.
-bool packed_less(std::uint64_t g1, std::uint64_t g2) {
-  const std::int64_t a = static_cast<std::int64_t>(g1 >> 32) - static_cast<std::int64_t>(g2 >> 32);
-  const std::int64_t b = static_cast<std::int64_t>(g2 & 0xffffffffu) - static_cast<std::int64_t>(g1 & 0xffffffffu);
-  __extension__ typedef unsigned __int128 U128;
-  const U128 a2 = static_cast<U128>(a < 0 ? -a : a) * static_cast<U128>(a < 0 ? -a : a);
-  const U128 b2 = 2 * static_cast<U128>(b < 0 ? -b : b) * static_cast<U128>(b < 0 ? -b : b);
-  if (b >= 0) return a < 0 || a2 < b2;
-  return a < 0 && a2 > b2;
 }
 
 }  // namespace

@@ -27,13 +27,6 @@ using atstar::GridF64;
 using atstar::GridU8;
 using atstar::SearchStatus;
 
-namespace atstar {
-// Found by argument-dependent lookup from the CHECK_EQ messages.
-std::ostream& operator<<(std::ostream& os, const std::vector<Cell>& path) {
-  for (const Cell& c : path) os << "(" << c.row << "," << c.col << ")";
-  return os;
-}
-}  // namespace atstar
 
 namespace {
 
@@ -86,23 +79,6 @@ double dijkstra(const GridU8& g, const GridF64* cost, Cell s, Cell t, bool diago
       }
   }
   return INFINITY;
-}
-
-// A path is valid when it runs start..goal through walkable cells by legal moves.
-bool valid_path(const GridU8& g, const std::vector<Cell>& p, Cell s, Cell t, bool diagonal, bool corner_cutting) {
-  if (p.empty() || p.front() != s || p.back() != t) return false;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!atstar::in_bounds(p[i], g.rows(), g.cols()) || g(p[i].row, p[i].col) == 0) return false;
-    if (i == 0) continue;
-    const int dr = p[i].row - p[i - 1].row, dc = p[i].col - p[i - 1].col;
-    if (std::abs(dr) > 1 || std::abs(dc) > 1 || (dr == 0 && dc == 0)) return false;
-    if (dr != 0 && dc != 0) {
-      if (!diagonal) return false;
-      if (!corner_cutting && (g(p[i - 1].row + dr, p[i - 1].col) == 0 || g(p[i - 1].row, p[i - 1].col + dc) == 0))
-        return false;
-    }
-  }
-  return true;
 }
 
 }  // namespace
@@ -177,7 +153,7 @@ TEST(detour_around_wall) {
     // Over the wall's end: two diagonals up to (0,2), two straight moves along
     // row 0 (no corner cutting past (1,3)), two diagonals down to the goal.
     CHECK_NEAR(st.cost, 4 * kSqrt2 + 2, 1e-12);
-    CHECK(valid_path(g, a.path(), {2, 0}, {2, 6}, true, false));
+    CHECK(test::valid_path(g, a.path(), {2, 0}, {2, 6}, true, false));
     CHECK_NEAR(atstar::path_length(a.path()), st.cost, 1e-12);
   }
 }
@@ -286,7 +262,7 @@ TEST(random_grids_match_dijkstra) {
       ++compared;
       CHECK(st.status == SearchStatus::kFound);
       CHECK_NEAR(st.cost, ref, 1e-9 * (1 + ref));
-      CHECK(valid_path(g, a.path(), s, t, m.o.diagonal, m.o.corner_cutting));
+      CHECK(test::valid_path(g, a.path(), s, t, m.o.diagonal, m.o.corner_cutting));
       if (!m.weighted) CHECK_NEAR(atstar::path_length(a.path()), st.cost, 1e-9 * (1 + ref));
     }
   }

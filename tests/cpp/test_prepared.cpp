@@ -22,30 +22,10 @@ using atstar::GridU8;
 using atstar::PreparedGrid;
 using atstar::SearchStatus;
 
-namespace atstar {
-// Found by argument-dependent lookup from the CHECK_EQ messages.
-std::ostream& operator<<(std::ostream& os, const std::vector<Cell>& path) {
-  for (const Cell& c : path) os << "(" << c.row << "," << c.col << ")";
-  return os;
-}
-}  // namespace atstar
 
 namespace {
 
 double packed(std::uint64_t g) { return static_cast<double>(g >> 32) + static_cast<double>(g & 0xffffffffu) * std::sqrt(2.0); }
-
-bool valid_path(const GridU8& g, const std::vector<Cell>& p, Cell s, Cell t) {
-  if (p.empty() || p.front() != s || p.back() != t) return false;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!atstar::in_bounds(p[i], g.rows(), g.cols()) || g(p[i].row, p[i].col) == 0) return false;
-    if (i == 0) continue;
-    const int dr = p[i].row - p[i - 1].row, dc = p[i].col - p[i - 1].col;
-    if (std::abs(dr) > 1 || std::abs(dc) > 1 || (dr == 0 && dc == 0)) return false;
-    if (dr != 0 && dc != 0 && (g(p[i - 1].row + dr, p[i - 1].col) == 0 || g(p[i - 1].row, p[i - 1].col + dc) == 0))
-      return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -64,7 +44,7 @@ TEST(open_grid_is_one_jump_and_table_values) {
   const auto st = a.search(p, Cell{0, 0}, Cell{2, 4});
   CHECK(st.status == SearchStatus::kFound);
   CHECK_NEAR(st.cost, 2 + 2 * std::sqrt(2.0), 1e-12);
-  CHECK(valid_path(g, a.path(), Cell{0, 0}, Cell{2, 4}));
+  CHECK(test::valid_path(g, a.path(), Cell{0, 0}, Cell{2, 4}));
 }
 
 TEST(forced_neighbour_is_a_jump_point) {
@@ -147,7 +127,7 @@ TEST(random_grids_match_the_plain_search) {
       ++found;
       CHECK_NEAR(b.cost, a.cost, 1e-9 * (1 + a.cost));
       CHECK_NEAR(atstar::path_length(fast.path()), a.cost, 1e-9 * (1 + a.cost));
-      CHECK(valid_path(g, fast.path(), s, t));
+      CHECK(test::valid_path(g, fast.path(), s, t));
     }
   }
   CHECK(found > 500);
@@ -167,7 +147,7 @@ TEST(long_jumps_continue_across_entries) {
       const auto b = fast.search(p, q.first, q.second);
       CHECK(b.status == SearchStatus::kFound);
       CHECK_NEAR(b.cost, a.cost, 1e-9);
-      CHECK(valid_path(g, fast.path(), q.first, q.second));
+      CHECK(test::valid_path(g, fast.path(), q.first, q.second));
     }
   }
 }

@@ -57,66 +57,19 @@ class JumpWords {
 
   /// Along row r toward larger columns, from column c.
   std::int32_t east(std::int32_t r, std::int32_t c, std::int32_t goal) {
-    std::int32_t k = c >> 6;
-    const Line* line = row_line(r, k);
-    std::uint64_t ev = line->pos & (~std::uint64_t{0} << (c & 63));
-    if (goal >= c && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
-    while (ev == 0) {
-      if (++k == words_per_row_) return -1;
-      line = row_line(r, k);
-      ev = line->pos;
-      if ((goal >> 6) == k && goal >= 0) ev |= std::uint64_t{1} << (goal & 63);
-    }
-    const int bit = __builtin_ctzll(ev);
-    return ((line->free >> bit) & 1) ? k * 64 + bit : -1;
+    return forward([&](std::int32_t k) { return row_line(r, k); }, words_per_row_, c, goal);
   }
-
   /// Along row r toward smaller columns, from column c.
   std::int32_t west(std::int32_t r, std::int32_t c, std::int32_t goal) {
-    std::int32_t k = c >> 6;
-    const Line* line = row_line(r, k);
-    std::uint64_t ev = line->neg & up_to(c & 63);
-    if (goal >= 0 && goal <= c && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
-    while (ev == 0) {
-      if (k-- == 0) return -1;
-      line = row_line(r, k);
-      ev = line->neg;
-      if (goal >= 0 && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
-    }
-    const int bit = 63 - __builtin_clzll(ev);
-    return ((line->free >> bit) & 1) ? k * 64 + bit : -1;
+    return backward([&](std::int32_t k) { return row_line(r, k); }, c, goal);
   }
-
   /// Along column c toward larger rows, from row r.
   std::int32_t south(std::int32_t r, std::int32_t c, std::int32_t goal) {
-    std::int32_t k = r >> 6;
-    const Line* line = col_line(c, k);
-    std::uint64_t ev = line->pos & (~std::uint64_t{0} << (r & 63));
-    if (goal >= r && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
-    while (ev == 0) {
-      if (++k == words_per_col_) return -1;
-      line = col_line(c, k);
-      ev = line->pos;
-      if ((goal >> 6) == k && goal >= 0) ev |= std::uint64_t{1} << (goal & 63);
-    }
-    const int bit = __builtin_ctzll(ev);
-    return ((line->free >> bit) & 1) ? k * 64 + bit : -1;
+    return forward([&](std::int32_t k) { return col_line(c, k); }, words_per_col_, r, goal);
   }
-
   /// Along column c toward smaller rows, from row r.
   std::int32_t north(std::int32_t r, std::int32_t c, std::int32_t goal) {
-    std::int32_t k = r >> 6;
-    const Line* line = col_line(c, k);
-    std::uint64_t ev = line->neg & up_to(r & 63);
-    if (goal >= 0 && goal <= r && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
-    while (ev == 0) {
-      if (k-- == 0) return -1;
-      line = col_line(c, k);
-      ev = line->neg;
-      if (goal >= 0 && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
-    }
-    const int bit = 63 - __builtin_clzll(ev);
-    return ((line->free >> bit) & 1) ? k * 64 + bit : -1;
+    return backward([&](std::int32_t k) { return col_line(c, k); }, r, goal);
   }
 
  private:
@@ -128,6 +81,40 @@ class JumpWords {
 
   static std::uint64_t up_to(int bit) {  // bits 0..bit
     return bit == 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << (bit + 1)) - 1;
+  }
+
+  // Scan a line (words line(0) .. line(words - 1)) toward larger positions from `start`.
+  template <class LineOf>
+  static std::int32_t forward(LineOf&& line_of, std::int32_t words, std::int32_t start, std::int32_t goal) {
+    std::int32_t k = start >> 6;
+    const Line* line = line_of(k);
+    std::uint64_t ev = line->pos & (~std::uint64_t{0} << (start & 63));
+    if (goal >= start && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
+    while (ev == 0) {
+      if (++k == words) return -1;
+      line = line_of(k);
+      ev = line->pos;
+      if (goal >= 0 && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
+    }
+    const int bit = __builtin_ctzll(ev);
+    return ((line->free >> bit) & 1) ? k * 64 + bit : -1;
+  }
+
+  // Scan a line toward smaller positions from `start`.
+  template <class LineOf>
+  static std::int32_t backward(LineOf&& line_of, std::int32_t start, std::int32_t goal) {
+    std::int32_t k = start >> 6;
+    const Line* line = line_of(k);
+    std::uint64_t ev = line->neg & up_to(start & 63);
+    if (goal >= 0 && goal <= start && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
+    while (ev == 0) {
+      if (k-- == 0) return -1;
+      line = line_of(k);
+      ev = line->neg;
+      if (goal >= 0 && (goal >> 6) == k) ev |= std::uint64_t{1} << (goal & 63);
+    }
+    const int bit = 63 - __builtin_clzll(ev);
+    return ((line->free >> bit) & 1) ? k * 64 + bit : -1;
   }
 
   const Line* row_line(std::int32_t r, std::int32_t k) {

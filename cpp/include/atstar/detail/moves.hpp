@@ -1,0 +1,52 @@
+#pragma once
+// Grid moves and exact path costs shared by the searches (internal to the core).
+//
+// Uniform-cost distances are packed counts: straight moves in the high 32
+// bits, diagonal moves in the low 32 bits, so adding packed values adds the
+// counts and two costs s + d*sqrt2 compare exactly (integer arithmetic).
+
+#include <cstdint>
+
+namespace atstar::detail {
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+constexpr std::uint64_t kStraight = std::uint64_t{1} << 32;
+constexpr std::uint64_t kDiagonal = 1;
+
+// Neighbour order: 4 straight moves first (N, E, S, W), then the diagonals
+// (NE, SE, SW, NW). Fixed, so ties resolve the same way on every run.
+constexpr int kDr[8] = {-1, 0, 1, 0, -1, 1, 1, -1};
+constexpr int kDc[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+// Index k of the direction (dr, dc), looked up at (dr + 1) * 3 + (dc + 1).
+constexpr int kDirIndex[9] = {7, 0, 4, 3, -1, 1, 6, 2, 5};
+
+inline std::int64_t straight_count(std::uint64_t g) { return static_cast<std::int64_t>(g >> 32); }
+inline std::int64_t diagonal_count(std::uint64_t g) { return static_cast<std::int64_t>(g & 0xffffffffu); }
+inline double packed_value(std::uint64_t g) {
+  return static_cast<double>(straight_count(g)) + static_cast<double>(diagonal_count(g)) * kSqrt2;
+}
+
+// A signed combination s + d*sqrt2 (differences of distances).
+struct Pair {
+  std::int64_t s;
+  std::int64_t d;
+};
+
+inline Pair as_pair(std::uint64_t packed) { return Pair{straight_count(packed), diagonal_count(packed)}; }
+inline double pair_value(const Pair& p) { return static_cast<double>(p.s) + static_cast<double>(p.d) * kSqrt2; }
+
+// Exact a < b: (a.s - b.s) < (b.d - a.d) * sqrt2, compared by squares in 128 bits.
+inline bool pair_less(const Pair& a, const Pair& b) {
+  const std::int64_t x = a.s - b.s;
+  const std::int64_t y = b.d - a.d;
+  __extension__ typedef unsigned __int128 U128;
+  const U128 x2 = static_cast<U128>(x < 0 ? -x : x) * static_cast<U128>(x < 0 ? -x : x);
+  const U128 y2 = 2 * static_cast<U128>(y < 0 ? -y : y) * static_cast<U128>(y < 0 ? -y : y);
+  if (y >= 0) return x < 0 || x2 < y2;
+  return x < 0 && x2 > y2;
+}
+
+// Exact comparison of two packed costs.
+inline bool packed_less(std::uint64_t g1, std::uint64_t g2) { return pair_less(as_pair(g1), as_pair(g2)); }
+
+}  // namespace atstar::detail
