@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "atstar/detail/monotone_queue.hpp"
 #include "atstar/detail/moves.hpp"
 
 namespace atstar {
@@ -169,21 +168,45 @@ void PreparedGrid::build_landmarks(int count) {
   while (component_[static_cast<std::size_t>(seed)] != largest) ++seed;
 
   // Exact Dijkstra (octile moves, no corner cutting) from `source` into g.
+  // With only two move costs, no heap is needed: nodes are settled in order
+  // of distance, so the entries reached by straight moves are made in
+  // increasing order, and so are those reached by diagonal moves. Two FIFO
+  // queues, one per move cost, hold them; the smaller of the two heads
+  // (compared exactly) is the next to settle.
+  struct Item {
+    std::uint64_t g;
+    std::int32_t node;
+  };
   std::vector<std::uint64_t> g(n);
   std::vector<std::uint8_t> closed(n);
-  detail::MonotoneQueue open;
+  std::vector<Item> fifo[2];
+  std::size_t head[2] = {0, 0};
+  auto take_front = [&](int i) {
+    const Item item = fifo[i][head[i]++];
+    if (head[i] > 4096 && 2 * head[i] > fifo[i].size()) {  // drop the consumed front now and then
+      fifo[i].erase(fifo[i].begin(), fifo[i].begin() + static_cast<std::ptrdiff_t>(head[i]));
+      head[i] = 0;
+    }
+    return item;
+  };
   auto dijkstra = [&](std::int32_t source) {
     std::fill(g.begin(), g.end(), kFar);
     std::fill(closed.begin(), closed.end(), 0);
-    open.clear();
+    for (int i = 0; i < 2; ++i) {
+      fifo[i].clear();
+      head[i] = 0;
+    }
     g[static_cast<std::size_t>(source)] = 0;
-    open.push(detail::QueueEntry{detail::f_key(0.0), 0.0f, source});
-    while (!open.empty()) {
-      const detail::QueueEntry e = open.pop();
-      const std::size_t m = static_cast<std::size_t>(e.node);
-      if (closed[m]) continue;
+    fifo[0].push_back(Item{0, source});
+    for (;;) {
+      const bool has0 = head[0] < fifo[0].size(), has1 = head[1] < fifo[1].size();
+      if (!has0 && !has1) break;
+      const int from = !has0 ? 1 : !has1 ? 0 : packed_less(fifo[1][head[1]].g, fifo[0][head[0]].g) ? 1 : 0;
+      const Item item = take_front(from);
+      const std::size_t m = static_cast<std::size_t>(item.node);
+      if (closed[m] || item.g != g[m]) continue;  // settled already, or a stale entry
       closed[m] = 1;
-      const std::int32_t r = e.node / cols_, c = e.node % cols_;
+      const std::int32_t r = item.node / cols_, c = item.node % cols_;
       for (int k = 0; k < 8; ++k) {
         const std::int32_t nr = r + kDr[k], nc = c + kDc[k];
         if (static_cast<std::uint32_t>(nr) >= static_cast<std::uint32_t>(rows_) ||
@@ -193,10 +216,10 @@ void PreparedGrid::build_landmarks(int count) {
         if (diag && (free_(nr, c) == 0 || free_(r, nc) == 0)) continue;
         const std::size_t x = static_cast<std::size_t>(nr) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(nc);
         if (closed[x]) continue;
-        const std::uint64_t gx = g[m] + (diag ? kDiagonal : kStraight);
+        const std::uint64_t gx = item.g + (diag ? kDiagonal : kStraight);
         if (g[x] != kFar && !packed_less(gx, g[x])) continue;
         g[x] = gx;
-        open.push(detail::QueueEntry{detail::f_key(packed_value(gx)), 0.0f, static_cast<std::int32_t>(x)});
+        fifo[diag ? 1 : 0].push_back(Item{gx, static_cast<std::int32_t>(x)});
       }
     }
   };
