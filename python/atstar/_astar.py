@@ -43,8 +43,9 @@ class PreparedGrid:
 
     Building costs one Dijkstra search of the largest component per landmark,
     plus one (about 0.2 s for a 512 x 512 map with 8 landmarks; 20 ms with
-    none). Memory: ``21 + 8 * landmarks`` bytes per cell (85 with the default
-    8); see :attr:`nbytes`.
+    none; not interruptible). Memory: ``21 + 8 * landmarks`` bytes per cell
+    (85 with the default 8); see :attr:`nbytes`. It pickles as the map and
+    its options (a process that unpickles it builds the index again).
 
     Parameters
     ----------
@@ -55,7 +56,7 @@ class PreparedGrid:
         components only). Fewer are placed if the largest component is tiny.
     """
 
-    __slots__ = ("_impl", "_shape")
+    __slots__ = ("_impl", "_shape", "_options")
 
     def __init__(self, free: Any, *, landmarks: int = 8, _jump_cap: int = 32767) -> None:
         grid = as_free_grid(free)
@@ -65,6 +66,11 @@ class PreparedGrid:
             raise ValueError(f"landmarks: expected 0..64, got {landmarks}")
         self._impl = _core.PreparedGrid(grid, int(landmarks), int(_jump_cap))
         self._shape = (int(grid.shape[0]), int(grid.shape[1]))
+        self._options = (int(landmarks), int(_jump_cap))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickled as the map and the options (worker processes rebuild the index).
+        return (_rebuild_prepared, (self.free, *self._options))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -101,6 +107,10 @@ class PreparedGrid:
             f"PreparedGrid(shape={self.shape}, landmarks={len(self.landmarks)}, components={self.components}, "
             f"nbytes={self.nbytes})"
         )
+
+
+def _rebuild_prepared(free: Any, landmarks: int, jump_cap: int) -> PreparedGrid:
+    return PreparedGrid(free, landmarks=landmarks, _jump_cap=jump_cap)
 
 
 def astar(

@@ -193,6 +193,20 @@ def test_fuzz_astar(free, start, goal, diagonal, corner_cutting):
 
 
 @FUZZ
+@given(grids(), coords, coords, st.one_of(st.integers(-2, 70), st.just(2.5), st.just(None)))
+def test_fuzz_prepared_grid(free, start, goal, landmarks):
+    prepared, exc = call(atstar.PreparedGrid, free, landmarks=landmarks)
+    if exc is not None:
+        return
+    path, exc = call(atstar.astar, prepared, start, goal)
+    plain, plain_exc = call(atstar.astar, free, start, goal)
+    assert type(exc) is type(plain_exc)  # the same checks, the same verdicts
+    assert (path is None) == (plain is None)
+    if path is not None:
+        assert atstar.path_length(path) == pytest.approx(atstar.path_length(plain), rel=1e-12)
+
+
+@FUZZ
 @given(grids(), st.one_of(st.none(), st.lists(coords, max_size=3)), st.sampled_from(["obstacle", "fixed", "x"]))
 def test_fuzz_thin(free, keep, border):
     sk, exc = call(atstar.thin, free, keep, border=border)

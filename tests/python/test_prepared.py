@@ -139,6 +139,20 @@ def test_bad_input():
     assert atstar.astar(prepared, (0, 0), (0, 0)).tolist() == [[0, 0]]
 
 
+def test_pickles_as_map_and_options():
+    import pickle
+
+    rng = np.random.default_rng(12)
+    free = rng.random((40, 50)) >= 0.3
+    free[0, 0] = free[39, 49] = True
+    prepared = atstar.PreparedGrid(free, landmarks=3)
+    again = pickle.loads(pickle.dumps(prepared))
+    assert again.shape == prepared.shape and again.nbytes == prepared.nbytes
+    np.testing.assert_array_equal(again.landmarks, prepared.landmarks)
+    a, b = atstar.astar(prepared, (0, 0), (39, 49)), atstar.astar(again, (0, 0), (39, 49))
+    assert (a is None and b is None) or np.array_equal(a, b)
+
+
 def test_shared_between_threads():
     rng = np.random.default_rng(4)
     free = rng.random((200, 200)) >= 0.2
