@@ -24,6 +24,15 @@ bool python_signal_pending() {
   return PyErr_CheckSignals() != 0;
 }
 
+atstar::AStarOptions options_of(bool diagonal, bool corner_cutting, bool jump_points, std::int64_t max_expansions) {
+  atstar::AStarOptions options;
+  options.diagonal = diagonal;
+  options.corner_cutting = corner_cutting;
+  options.jump_points = jump_points;
+  options.max_expansions = max_expansions;
+  return options;
+}
+
 // One search on `grid` (a FreeRef or a PreparedGrid) with the GIL released.
 template <class Grid>
 py::tuple run_on(atstar::AStar& workspace, const Grid& grid, atstar::Cell start, atstar::Cell goal,
@@ -87,11 +96,8 @@ void init_astar(py::module_& m) {
          bool corner_cutting, const py::object& cost, std::int64_t max_expansions) {
         // One workspace per thread: repeated calls allocate nothing.
         thread_local atstar::AStar workspace;
-        atstar::AStarOptions options;
-        options.diagonal = diagonal;
-        options.corner_cutting = corner_cutting;
-        options.max_expansions = max_expansions;
-        return run(workspace, free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), options, cost);
+        return run(workspace, free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"),
+                   options_of(diagonal, corner_cutting, true, max_expansions), cost);
       },
       py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
       py::arg("diagonal"), py::arg("corner_cutting"), py::arg("cost"), py::arg("max_expansions"),
@@ -141,11 +147,8 @@ void init_astar(py::module_& m) {
       [](const atstar::PreparedGrid& grid, std::int64_t sr, std::int64_t sc, std::int64_t gr, std::int64_t gc,
          bool diagonal, bool corner_cutting, const py::object& cost, std::int64_t max_expansions) {
         thread_local atstar::AStar workspace;
-        atstar::AStarOptions options;
-        options.diagonal = diagonal;
-        options.corner_cutting = corner_cutting;
-        options.max_expansions = max_expansions;
-        return run_prepared(workspace, grid, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), options, cost);
+        return run_prepared(workspace, grid, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"),
+                            options_of(diagonal, corner_cutting, true, max_expansions), cost);
       },
       py::arg("grid"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
       py::arg("diagonal"), py::arg("corner_cutting"), py::arg("cost"), py::arg("max_expansions"),
@@ -153,12 +156,7 @@ void init_astar(py::module_& m) {
 
   py::class_<PyAStar>(m, "AStar")
       .def(py::init([](bool diagonal, bool corner_cutting, bool jump_points, std::int64_t max_expansions) {
-             atstar::AStarOptions options;
-             options.diagonal = diagonal;
-             options.corner_cutting = corner_cutting;
-             options.jump_points = jump_points;
-             options.max_expansions = max_expansions;
-             return new PyAStar(options);
+             return new PyAStar(options_of(diagonal, corner_cutting, jump_points, max_expansions));
            }),
            py::arg("diagonal"), py::arg("corner_cutting"), py::arg("jump_points"), py::arg("max_expansions"))
       .def(

@@ -14,11 +14,12 @@ namespace atstar {
 
 namespace {
 
+using detail::abs_difference;
 using detail::as_pair;
 using detail::diagonal_count;
 using detail::kDc;
 using detail::kDiagonal;
-using detail::kDirIndex;
+using detail::direction_index;
 using detail::kDr;
 using detail::kSqrt2;
 using detail::kStraight;
@@ -28,12 +29,6 @@ using detail::Pair;
 using detail::pair_less;
 using detail::pair_value;
 using detail::straight_count;
-
-// |a - b| for two packed distances, as a pair.
-inline Pair abs_difference(std::uint64_t a, std::uint64_t b) {
-  const Pair p{straight_count(a) - straight_count(b), diagonal_count(a) - diagonal_count(b)};
-  return pair_less(p, Pair{0, 0}) ? Pair{-p.s, -p.d} : p;
-}
 
 // Octile distance between two cells as packed counts.
 inline std::uint64_t octile_packed(std::int32_t r0, std::int32_t c0, std::int32_t r1, std::int32_t c1) {
@@ -185,7 +180,7 @@ SearchStats AStar::finish(SearchStats stats) {
   return stats;
 }
 
-SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOptions& options) {
+AStar::View AStar::begin_query(FreeRef free, Cell start, Cell goal, const AStarOptions& options) {
   check_grid_shape(free.rows(), free.cols(), "free");
   check_endpoint(start, free, "start");
   check_endpoint(goal, free, "goal");
@@ -193,6 +188,11 @@ SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOption
                   static_cast<std::int32_t>(free.cols())};
   prepare(view);
   limit_ = options.max_expansions > 0 ? options.max_expansions : INT64_MAX;
+  return view;
+}
+
+SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOptions& options) {
+  const View view = begin_query(free, start, goal, options);
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
   if (!options.diagonal) return finish(run_four(view, s, t));
@@ -202,24 +202,13 @@ SearchStats AStar::search(FreeRef free, Cell start, Cell goal, const AStarOption
 
 SearchStats AStar::search(const PreparedGrid& grid, Cell start, Cell goal, const AStarOptions& options) {
   if (!options.diagonal || options.corner_cutting || !options.jump_points) return search(grid.free(), start, goal, options);
-  const FreeRef free = grid.free();
-  check_endpoint(start, free, "start");
-  check_endpoint(goal, free, "goal");
-  const View view{free.data(), free.outerStride(), grid.rows(), grid.cols()};
-  prepare(view);
-  limit_ = options.max_expansions > 0 ? options.max_expansions : INT64_MAX;
+  const View view = begin_query(grid.free(), start, goal, options);
   return finish(run_jps_table(view, grid, start.row * cols_ + start.col, goal.row * cols_ + goal.col));
 }
 
 SearchStats AStar::search(FreeRef free, CostRef cost, Cell start, Cell goal, const AStarOptions& options) {
-  check_grid_shape(free.rows(), free.cols(), "free");
-  check_endpoint(start, free, "start");
-  check_endpoint(goal, free, "goal");
+  const View view = begin_query(free, start, goal, options);
   check_cost(free, cost);
-  const View view{free.data(), free.outerStride(), static_cast<std::int32_t>(free.rows()),
-                  static_cast<std::int32_t>(free.cols())};
-  prepare(view);
-  limit_ = options.max_expansions > 0 ? options.max_expansions : INT64_MAX;
   const std::int32_t s = start.row * cols_ + start.col;
   const std::int32_t t = goal.row * cols_ + goal.col;
   return finish(run_weighted(view, cost, s, t, options.diagonal, options.corner_cutting));
@@ -366,7 +355,6 @@ template <class Jump, class Prefetch, class Heuristic>
 SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t goal, Jump&& jump, Prefetch&& prefetch,
                            Heuristic&& heuristic) {
   const std::uint32_t open = (2 * gen_) << 3, closed = (2 * gen_ + 1) << 3;
-  // (the goal is in goal_r_, goal_c_; the heuristic knows it)
 
   SearchStats stats;
   nodes_[static_cast<std::size_t>(start)] = Node{open, -1, 0};
@@ -456,7 +444,7 @@ SearchStats AStar::run_jps(const View& grid, std::int32_t start, std::int32_t go
       found[nfound] = j;
       found_r[nfound] = jr;
       found_c[nfound] = jc;
-      found_dir[nfound++] = kDirIndex[(dr + 1) * 3 + (dc + 1)];
+      found_dir[nfound++] = direction_index(dr, dc);
     }
     detail::QueueEntry best{};
     for (int k = 0; k < nfound; ++k) {
@@ -508,67 +496,35 @@ SearchStats AStar::run_jps_table(const View& grid, const PreparedGrid& table, st
   split(goal, goal_r_, goal_c_);
   const std::int32_t gr = goal_r_, gc = goal_c_, cols = cols_;
   if (table.component(start) != table.component(goal)) return SearchStats{};  // unreachable, known at once
-  // The two landmarks that bound this query best (largest |d(L, start) -
-  // d(L, goal)|), if the goal lies in the landmarks' component.
-  int use[2] = {-1, -1};
+  int use[2];
+  const int used = table.best_landmarks(start, goal, use);
   std::uint64_t goal_d[2] = {0, 0};
-  if (table.landmark_count() > 0 && table.landmark_distance(goal, 0) != PreparedGrid::kFar) {
-    Pair best[2] = {{-1, 0}, {-1, 0}};
-    for (int k = 0; k < table.landmark_count(); ++k) {
-      const Pair b = abs_difference(table.landmark_distance(start, k), table.landmark_distance(goal, k));
-      if (use[0] < 0 || pair_less(best[0], b)) {
-        best[1] = best[0];
-        use[1] = use[0];
-        best[0] = b;
-        use[0] = k;
-      } else if (use[1] < 0 || pair_less(best[1], b)) {
-        best[1] = b;
-        use[1] = k;
-      }
-    }
-    for (int i = 0; i < 2; ++i)
-      if (use[i] >= 0) goal_d[i] = table.landmark_distance(goal, use[i]);
-  }
-  // max(octile, |d(L1, n) - d(L1, goal)|, |d(L2, n) - d(L2, goal)|): consistent, exact.
+  for (int i = 0; i < used; ++i) goal_d[i] = table.landmark_distance(goal, use[i]);
+  // max(octile, |d(L, n) - d(L, goal)|) over the chosen landmarks: consistent, exact.
   auto heuristic = [&](std::int32_t r, std::int32_t c, std::int32_t n) {
     Pair h = as_pair(octile_packed(r, c, gr, gc));
-    if (use[0] >= 0) {
-      const std::uint64_t* d = table.landmark_distances(n);
-      for (int i = 0; i < 2; ++i) {
-        if (use[i] < 0) break;
-        const Pair b = abs_difference(d[use[i]], goal_d[i]);
-        if (pair_less(h, b)) h = b;
-      }
+    const std::uint64_t* d = used > 0 ? table.landmark_distances(n) : nullptr;
+    for (int i = 0; i < used; ++i) {
+      const Pair b = abs_difference(d[use[i]], goal_d[i]);
+      if (pair_less(h, b)) h = b;
     }
     return h;
   };
-  const std::int16_t more = table.continue_code();
-  const std::int32_t step = table.continue_step();
-  // Straight jump from cell n = (r, c) in direction k: the distance to the
-  // jump point (> 0) or minus the number of walkable cells before the end (<= 0).
-  auto straight = [&](std::int32_t n, int k) -> std::int32_t {
-    std::int32_t total = 0;
-    for (;;) {
-      const std::int16_t v = table.jump(n, k);
-      if (v != more) return v > 0 ? total + v : v - total;
-      total += step;
-      n += step * (kDr[k] * cols + kDc[k]);
-    }
-  };
   // Does the straight jump from n in direction k reach a cell `d` ahead (the goal)?
   auto reaches = [&](std::int32_t n, int k, std::int32_t d) {
-    const std::int32_t v = straight(n, k);
+    const std::int32_t v = table.jump_length(n, k);
     return d <= (v > 0 ? v : -v);
   };
   return run_jps(grid, start, goal, [&](std::int32_t r, std::int32_t c, int dr, int dc, std::int32_t& jr, std::int32_t& jc) {
-    const int k = kDirIndex[(dr + 1) * 3 + (dc + 1)];
+    const int k = direction_index(dr, dc);
     const std::int32_t n = r * cols + c;
+    const std::int32_t v = table.jump_length(n, k);
+    const std::int32_t reach = v > 0 ? v : -v;  // cells (steps) the jump can go
     if (dr == 0 || dc == 0) {
-      const std::int32_t v = straight(n, k);
       // Distance of the goal when it lies ahead on this line.
       const std::int32_t to_goal = dc != 0 ? (gr == r ? dc * (gc - c) : 0) : (gc == c ? dr * (gr - r) : 0);
       std::int32_t d;
-      if (to_goal > 0 && to_goal <= (v > 0 ? v : -v)) {
+      if (to_goal > 0 && to_goal <= reach) {
         d = to_goal;
       } else if (v > 0) {
         d = v;
@@ -579,15 +535,7 @@ SearchStats AStar::run_jps_table(const View& grid, const PreparedGrid& table, st
       jc = c + d * dc;
       return true;
     }
-    std::int32_t total = 0, m = n, v;
-    for (;;) {
-      v = table.jump(m, k);
-      if (v != more) break;
-      total += step;
-      m += step * (dr * cols + dc);
-    }
-    const std::int32_t jump_at = v > 0 ? total + v : 0;        // steps to the jump point (0: none)
-    const std::int32_t reach = v > 0 ? jump_at : total - v;    // valid diagonal steps
+    const std::int32_t jump_at = v > 0 ? v : 0;  // steps to the jump point (0: none)
     // The goal's row or column is crossed after min(a, b) steps; there the
     // diagonal cell is a jump point if a straight jump from it reaches the goal.
     const std::int32_t a = dr * (gr - r), b = dc * (gc - c);
@@ -596,7 +544,7 @@ SearchStats AStar::run_jps_table(const View& grid, const PreparedGrid& table, st
       if (steps <= reach && (steps < jump_at || jump_at == 0)) {
         const std::int32_t xr = r + steps * dr, xc = c + steps * dc;
         const std::int32_t x = xr * cols + xc;
-        if (a == b || (a < b ? reaches(x, kDirIndex[4 + dc], b - a) : reaches(x, kDirIndex[(dr + 1) * 3 + 1], a - b))) {
+        if (a == b || (a < b ? reaches(x, direction_index(0, dc), b - a) : reaches(x, direction_index(dr, 0), a - b))) {
           jr = xr;
           jc = xc;
           return true;

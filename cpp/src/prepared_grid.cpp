@@ -12,19 +12,12 @@ namespace atstar {
 namespace {
 
 using detail::kDc;
+using detail::direction_index;
 using detail::kDiagonal;
 using detail::kDr;
 using detail::kStraight;
 using detail::packed_less;
 using detail::packed_value;
-
-// Index of the straight direction (dr, 0) or (0, dc).
-int straight_index(int dr, int dc) {
-  if (dr < 0) return 0;
-  if (dc > 0) return 1;
-  if (dr > 0) return 2;
-  return 3;
-}
 
 }  // namespace
 
@@ -113,7 +106,7 @@ void PreparedGrid::build_table() {
         const std::size_t next = cell + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(dr) * cols_ + dc);
         // x is a jump point when a straight jump from it along either
         // component direction ends at one.
-        const bool jump_point = ((hits[next] >> straight_index(0, dc)) & 1) || ((hits[next] >> straight_index(dr, 0)) & 1);
+        const bool jump_point = ((hits[next] >> direction_index(0, dc)) & 1) || ((hits[next] >> direction_index(dr, 0)) & 1);
         v = jump_point ? 1 : extend(table_[next].d[k]);
       }
       table_[cell].d[k] = v;
@@ -256,6 +249,40 @@ void PreparedGrid::build_landmarks(int count) {
     distance_.resize(n * placed);
     distance_.shrink_to_fit();
   }
+}
+
+std::int32_t PreparedGrid::jump_length(std::int32_t cell, int k) const {
+  const std::int32_t stride = kDr[k] * cols_ + kDc[k];
+  std::int32_t total = 0;
+  for (;;) {
+    const std::int16_t v = jump(cell, k);
+    if (v != cap_) return v > 0 ? total + v : v - total;
+    total += step_;
+    cell += step_ * stride;
+  }
+}
+
+int PreparedGrid::best_landmarks(std::int32_t start, std::int32_t goal, int out[2]) const {
+  if (landmark_count_ == 0 || landmark_distance(goal, 0) == kFar) return 0;
+  detail::Pair best[2] = {{0, 0}, {0, 0}};
+  int found = 0;
+  for (int k = 0; k < landmark_count_; ++k) {
+    const detail::Pair b = detail::abs_difference(landmark_distance(start, k), landmark_distance(goal, k));
+    if (found == 0 || detail::pair_less(best[0], b)) {
+      if (found > 0) {
+        best[1] = best[0];
+        out[1] = out[0];
+      }
+      best[0] = b;
+      out[0] = k;
+      found = found < 2 ? found + 1 : 2;
+    } else if (found == 1 || detail::pair_less(best[1], b)) {
+      best[1] = b;
+      out[1] = k;
+      found = 2;
+    }
+  }
+  return found;
 }
 
 std::size_t PreparedGrid::memory_bytes() const {

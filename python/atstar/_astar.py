@@ -80,7 +80,7 @@ class PreparedGrid:
     @property
     def free(self) -> npt.NDArray[np.bool_]:
         """A copy of the prepared walkable flags."""
-        return self._impl.free().astype(bool)
+        return self._impl.free().view(np.bool_)  # the copy holds 0 / 1 bytes
 
     @property
     def landmarks(self) -> Path:

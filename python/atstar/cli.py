@@ -66,6 +66,9 @@ class Progress:
         sys.stderr.flush()
 
 
+#: The paper's planners, which demo, run and compare offer (sweep adds the baselines).
+PAPER_PLANNERS = ("atstar", "astar", "vfh")
+
 TABLE = [
     ("max |Δγ|°", "max_heading_change_deg", "{:.1f}"),
     ("mean°", "mean_heading_change_deg", "{:.2f}"),
@@ -102,7 +105,7 @@ def _demo(args: argparse.Namespace) -> int:
 
     cfg = SimConfig()
     scenarios = ["static", "moving"]
-    planners = ["atstar", "astar", "vfh"]
+    planners = PAPER_PLANNERS
     total = sum(int(round(scenario(s)["duration"] / cfg.dt)) for s in scenarios) * len(planners)
     bar = Progress(total, "simulating", quiet=args.json)
     os.makedirs(args.out, exist_ok=True)
@@ -177,9 +180,9 @@ def _compare(args: argparse.Namespace) -> int:
     from .sim import METRIC_KEYS, SimConfig, load_scenario, scenario, simulate
 
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
-    bad = [p for p in planners if p not in ("atstar", "astar", "vfh")]
+    bad = [p for p in planners if p not in PAPER_PLANNERS]
     if bad or not planners:
-        raise ValueError(f"--planners: expected a comma list of atstar, astar, vfh; got {args.planners!r}")
+        raise ValueError(f"--planners: expected a comma list of {', '.join(PAPER_PLANNERS)}; got {args.planners!r}")
     if args.seeds < 1:
         raise ValueError(f"--seeds: expected a count >= 1, got {args.seeds}")
     spec = load_scenario(args.scenario) if os.path.exists(args.scenario) else scenario(args.scenario)
@@ -445,7 +448,7 @@ def build_parser() -> argparse.ArgumentParser:
         "YAML / JSON scenario file) with one planner, and write its plots, log (.npz, .csv) and metrics.",
     )
     run.add_argument("--scenario", required=True, help="built-in scenario name or a scenario file")
-    run.add_argument("--planner", choices=["atstar", "astar", "vfh"], default="atstar")
+    run.add_argument("--planner", choices=PAPER_PLANNERS, default="atstar")
     run.add_argument("--seed", type=int, default=0, help="seed of sensor noise and person motion")
     run.add_argument("--out", default="atstar-out", help="output folder (default: ./atstar-out)")
     run.add_argument("--gif", action="store_true", help="also write an animated GIF")
@@ -459,7 +462,8 @@ def build_parser() -> argparse.ArgumentParser:
         "per planner (the mean over seeds); with --json, {planner: {mean, per_seed}} on stdout.",
     )
     compare.add_argument("--scenario", required=True, help="built-in scenario name or a scenario file")
-    compare.add_argument("--planners", default="atstar,astar,vfh", help="comma list (default: atstar,astar,vfh)")
+    compare.add_argument("--planners", default=",".join(PAPER_PLANNERS),
+                         help=f"comma list (default: {','.join(PAPER_PLANNERS)})")
     compare.add_argument("--seeds", type=int, default=5, help="number of seeds, 0..N-1 (default: 5)")
     compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
     compare.set_defaults(func=_compare)

@@ -39,7 +39,7 @@ class SweepSpec:
     """What a sweep runs. ``grid`` maps parameter names to lists of values."""
 
     scenarios: int = 20
-    planners: Sequence[str] = ("atstar", "astar", "vfh", "hysteresis", "biased")
+    planners: Sequence[str] = PLANNERS
     grid: dict[str, list[float]] = field(default_factory=dict)
     duration: float = 25.0
 

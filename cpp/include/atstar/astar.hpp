@@ -131,6 +131,8 @@ class AStar {
   struct View;
 
   void prepare(const View& grid);
+  // Checks of one query, then prepare() and the expansion limit; returns the grid view.
+  View begin_query(FreeRef free, Cell start, Cell goal, const AStarOptions& options);
   bool halt(SearchStats& stats) const;
   void build_path(std::int32_t goal, bool jump_segments);
   void build_path4(std::int32_t goal);

@@ -60,14 +60,16 @@ class PreparedGrid {
   std::size_t memory_bytes() const;
 
   /// Jump table entry of `cell` (row * cols + col) in direction `k` (the
-  /// direction order of astar.cpp: N, E, S, W, NE, SE, SW, NW). A value v in
-  /// [1, continue_code()) is the distance of the next jump point; v <= 0 means
-  /// -v cells are walkable (and no jump point) before the jump ends;
-  /// continue_code() means the next continue_step() cells are walkable and
-  /// hold no jump point: read on from the cell that far away.
+  /// direction order of detail/moves.hpp: N, E, S, W, NE, SE, SW, NW). A value
+  /// v in [1, jump_cap) is the distance of the next jump point; v <= 0 means
+  /// -v cells are walkable (and no jump point) before the jump ends; jump_cap
+  /// means the next jump_cap / 2 cells are walkable and hold no jump point:
+  /// read on from the cell that far away (jump_length does).
   std::int16_t jump(std::int32_t cell, int k) const { return table_[static_cast<std::size_t>(cell)].d[k]; }
-  std::int16_t continue_code() const { return cap_; }
-  std::int32_t continue_step() const { return step_; }
+  /// The whole jump from `cell` in direction `k`, continuations followed: the
+  /// distance of the jump point (> 0), or minus the number of walkable cells
+  /// before the jump ends (<= 0).
+  std::int32_t jump_length(std::int32_t cell, int k) const;
   /// Address of a cell's table entries (for prefetching).
   const void* entry(std::int32_t cell) const { return &table_[static_cast<std::size_t>(cell)]; }
 
@@ -87,6 +89,10 @@ class PreparedGrid {
     return distance_[static_cast<std::size_t>(cell) * static_cast<std::size_t>(landmark_count_) +
                      static_cast<std::size_t>(k)];
   }
+  /// The (up to) two landmarks that bound a query best, by the largest
+  /// |d(L, start) - d(L, goal)| (ties: the smaller index), into `out`; returns
+  /// how many (0 when the goal is outside the landmarks' component).
+  int best_landmarks(std::int32_t start, std::int32_t goal, int out[2]) const;
   /// Pointer to the landmark distances of a cell (landmark_count() values).
   const std::uint64_t* landmark_distances(std::int32_t cell) const {
     return distance_.data() + static_cast<std::size_t>(cell) * static_cast<std::size_t>(landmark_count_);

@@ -19,6 +19,7 @@ constexpr int kDr[8] = {-1, 0, 1, 0, -1, 1, 1, -1};
 constexpr int kDc[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 // Index k of the direction (dr, dc), looked up at (dr + 1) * 3 + (dc + 1).
 constexpr int kDirIndex[9] = {7, 0, 4, 3, -1, 1, 6, 2, 5};
+inline int direction_index(int dr, int dc) { return kDirIndex[(dr + 1) * 3 + (dc + 1)]; }
 
 inline std::int64_t straight_count(std::uint64_t g) { return static_cast<std::int64_t>(g >> 32); }
 inline std::int64_t diagonal_count(std::uint64_t g) { return static_cast<std::int64_t>(g & 0xffffffffu); }
@@ -44,6 +45,12 @@ inline bool pair_less(const Pair& a, const Pair& b) {
   const U128 y2 = 2 * static_cast<U128>(y < 0 ? -y : y) * static_cast<U128>(y < 0 ? -y : y);
   if (y >= 0) return x < 0 || x2 < y2;
   return x < 0 && x2 > y2;
+}
+
+// |a - b| for two packed distances, as a pair.
+inline Pair abs_difference(std::uint64_t a, std::uint64_t b) {
+  const Pair p{straight_count(a) - straight_count(b), diagonal_count(a) - diagonal_count(b)};
+  return pair_less(p, Pair{0, 0}) ? Pair{-p.s, -p.d} : p;
 }
 
 // Exact comparison of two packed costs.
