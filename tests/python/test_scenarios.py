@@ -278,3 +278,62 @@ def test_yaml_of_a_generated_scene_loads(tmp_path):
     spec = random_scenario(3)
     p = write(tmp_path, yaml.safe_dump(spec))
     assert sim.load_scenario(p)["name"] == "random-3"
+
+
+# ------------------------------------------------------------------ a map as the static world
+
+
+def _wall_map(tmp_path):
+    """A 6 x 4 m room (5 cm cells, lower-left corner at (-1, -2)) with walls round it
+    and a wall at x = 3 m from y = -2 to y = 1 m: a gap to its left (y > 1)."""
+    from atstar.maps import save_ros_map
+
+    free = np.ones((80, 120), dtype=bool)
+    free[:2, :] = free[-2:, :] = False
+    free[:, :2] = free[:, -2:] = False
+    free[20:, 80:82] = False  # rows 20.. are y < 1 m; cols 80-81 are x in [3, 3.1)
+    save_ros_map(tmp_path / "room.yaml", free, resolution=0.05, origin=(-1.0, -2.0, 0.0))
+    return free
+
+
+def test_a_map_is_the_static_world(tmp_path):
+    _wall_map(tmp_path)
+    write(tmp_path, "map: room.yaml\nduration: 3\nperson: {kind: static, x: 4.0, y: 0.0}\n")
+    spec = sim.load_scenario(tmp_path / "scene.yaml")  # relative to the scenario file
+    world = sim.build_world(spec)
+    assert world.map is not None and world.map.obstacles.shape == (80, 120)
+    # The laser sees the wall 3 m ahead, the side walls 1.9 m left and 1.9 m right.
+    laser = sim.Laser(noise=0.0)
+    world.person.x = 50.0  # out of the way
+    r = laser.scan(world, (0.0, 0.0, 0.0), np.random.default_rng(0))
+    mid = len(r) // 2
+    assert r[mid] == pytest.approx(3.0, abs=1e-9)
+    assert r[0] == pytest.approx(1.9, abs=1e-9) and r[-1] == pytest.approx(1.9, abs=1e-9)
+    assert world.clearance(2.5, 0.0) == pytest.approx(0.5, abs=1e-9)
+    assert world.clearance(3.05, 0.0) == 0.0 and world.static_clearance([[3.05, 0.0]])[0] == 0.0
+    # The wall hides the person behind it from the camera, not one in the gap.
+    cam = sim.Camera(noise_deg=0.0)
+    world.person.x, world.person.y = 4.0, 0.0
+    assert cam.observe(world, (0.0, 0.0, 0.0), np.random.default_rng(0)) is None
+    world.person.y = 1.5
+    assert cam.observe(world, (0.0, 1.5, 0.0), np.random.default_rng(0)) is not None
+
+
+def test_a_map_scene_rejects_impossible_paths_and_runs(tmp_path):
+    _wall_map(tmp_path)
+    through = "map: room.yaml\nperson: {kind: waypoints, x: 1.0, y: 0.0, speed: 1.0, points: [[5, 0]]}\n"
+    with pytest.raises(ScenarioError, match=r"person: .*obstacle"):
+        sim.load_scenario(write(tmp_path, through))
+    inside = "map: room.yaml\nrobot: {x: 3.05, y: 0.0}\nperson: {kind: static, x: 1.0, y: 0.0}\n"
+    with pytest.raises(ScenarioError, match=r"robot: starts inside"):
+        sim.load_scenario(write(tmp_path, inside))
+    with pytest.raises(ScenarioError, match=r"map: .*nowhere.yaml"):
+        sim.load_scenario(write(tmp_path, "map: nowhere.yaml\nperson: {kind: static, x: 1, y: 0}\n"))
+    # Round the wall through the gap: the robot follows without touching the map's walls.
+    around = ("map: room.yaml\nduration: 12\nperson: {kind: waypoints, x: 1.0, y: 0.0, speed: 1.0, "
+              "points: [[2.0, 1.5], [4.0, 1.5], [4.3, -1.0]]}\n")
+    spec = sim.load_scenario(write(tmp_path, around))
+    run = sim.simulate(spec, "atstar", seed=0)
+    assert run.metrics["collisions_at_fault"] == 0 and run.metrics["collisions_struck"] == 0
+    assert run.log["clearance"].min() > 0.0
+    assert run.log["robot_x"].max() > 3.0  # it went round the wall's end, not through it
