@@ -10,25 +10,18 @@ share of window headings that sit on grid angles, and writes a histogram.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
+from dataclasses import replace
 
 import numpy as np
 
-import atstar
 import atstar.sim as sim
+from atstar.follow.follower import make_planner
 from atstar.frames import wrap
 
-# (label, planner factory for each path mode)
-PLANNERS = {
-    "AT*": lambda mode, cfg: atstar.ATStarPlanner(heading_threshold=math.radians(cfg.heading_threshold_deg),
-                                                  lookahead=cfg.lookahead, path_mode=mode),
-    "A*": lambda mode, cfg: atstar.AStarPlanner(lookahead=cfg.lookahead, path_mode=mode),
-    "hysteresis": lambda mode, cfg: atstar.HysteresisPlanner(lookahead=cfg.lookahead, window=cfg.window,
-                                                            path_mode=mode),
-    "biased A*": lambda mode, cfg: atstar.BiasedAStarPlanner(lookahead=cfg.lookahead, window=cfg.window,
-                                                            path_mode=mode),
-}
+# (label, simulator planner name): each built with the simulator's defaults and only path_mode changed
+PLANNERS = {"AT*": "atstar", "A*": "astar", "hysteresis": "hysteresis", "biased A*": "biased",
+            "heading penalty": "heading_penalty"}
 MODES = ("grid", "pulled")
 
 
@@ -40,7 +33,8 @@ def collect(seeds: int) -> dict[tuple[str, str], dict[str, np.ndarray]]:
             for mode in MODES:
                 acc = out.setdefault((label, mode), {"dgamma": [], "window": [], "max": [], "coll": []})
                 for seed in range(seeds):
-                    run = sim.simulate(name, make(mode, cfg), seed=seed, config=cfg)
+                    planner = make_planner(make, replace(cfg.follower, path_mode=mode))
+                    run = sim.simulate(name, planner, seed=seed, config=cfg)
                     g = run.log["desired_heading"]
                     g = g[np.isfinite(g)]
                     acc["dgamma"].extend(np.degrees(np.abs(wrap(np.diff(g)))))
@@ -55,7 +49,7 @@ def collect(seeds: int) -> dict[tuple[str, str], dict[str, np.ndarray]]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--out", default="dgamma_hist.png")
+    ap.add_argument("--out", default="docs/figures/dgamma_hist.png")
     args = ap.parse_args()
     data = collect(args.seeds)
     print(f"\n{len(sim.SCENARIOS)} scenes x {args.seeds} seeds; per-cycle |Δγ| in degrees")

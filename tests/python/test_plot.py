@@ -72,7 +72,7 @@ def test_pictures_are_written(tmp_path):
 
 def test_sweep_plots_with_no_collisions(tmp_path):
     hist = " ".join(["3"] + ["0"] * 89)
-    rows = [{"planner": p, "max_heading_change_deg": 10.0 + i, "collisions": 0, "dgamma_hist": hist}
+    rows = [{"planner": p, "max_heading_change_deg": 10.0 + i, "collisions": 0, "collisions_at_fault": 0, "collisions_struck": 0, "dgamma_hist": hist}
             for p in ("atstar", "astar") for i in range(3)]
     written = plot.save_sweep_plots(str(tmp_path), rows)
     assert [p.rsplit("/", 1)[-1] for p in written] == ["box_max_heading.png", "collision_rate.png", "cdf_dgamma.png"]

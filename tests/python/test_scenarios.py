@@ -214,6 +214,25 @@ def test_pedestrian_scenario_follows_the_real_track():
 
 
 @needs_data
+def test_the_robot_never_starts_inside_a_pedestrian():
+    # People walk in groups: 1.5 m behind the followed person someone else may be walking.
+    # The robot then starts at the nearest clear offset (1-3 m), never inside anyone.
+    moved = 0
+    for name in ("biwi_eth", "biwi_hotel"):
+        path = PEDESTRIANS / f"{name}.txt"
+        for pid in followable(pedestrian_tracks(path, default_step(path))):
+            spec = pedestrian_scenario(path, pid)
+            world = sim.build_world(spec)
+            rx, ry = spec["robot"]["x"], spec["robot"]["y"]
+            assert world.clearance(rx, ry) - 0.25 >= 0.1 - 1e-9, spec["name"]
+            start = spec["person"]["track"][0][1:]
+            offset = math.hypot(rx - start[0], ry - start[1])
+            assert 1.0 - 1e-9 <= offset <= 3.0 + 1e-9
+            moved += abs(offset - 1.5) > 1e-9
+    assert moved == 12  # of 210 scenes (10 eth, 2 hotel)
+
+
+@needs_data
 def test_cli_runs_and_sweeps_pedestrians(tmp_path, capsys):
     path = str(PEDESTRIANS / "biwi_hotel.txt")
     pid = followable(pedestrian_tracks(path, 0.4))[0]

@@ -84,6 +84,35 @@ def followable(tracks: dict[int, npt.NDArray[np.float64]], min_duration: float =
     return [pid for pid, tr in sorted(tracks.items()) if tr[-1, 0] - tr[0, 0] >= min_duration]
 
 
+#: The robot's start keeps this gap (m) to the disc of everyone present at t = 0 (its radius is 0.25 m).
+START_GAP = 0.1
+
+
+def _robot_start(me: npt.NDArray[np.float64], direction: float, offset: float,
+                 others: list[npt.NDArray[np.float64]]) -> tuple[float, float]:
+    """The robot's start ``offset`` m behind the person, or, where another pedestrian stands
+    there at t = 0 (people walk in groups), the nearest offset in 0.25 m steps (1-3 m) that is
+    clear by START_GAP; the clearest of them if none is."""
+    t0 = float(me[0, 0])
+    now = []
+    for tr in others:
+        if tr[0, 0] <= t0 <= tr[-1, 0]:
+            now.append((float(np.interp(t0, tr[:, 0], tr[:, 1])), float(np.interp(t0, tr[:, 0], tr[:, 2]))))
+    offsets = [offset] + sorted((o for o in np.arange(1.0, 3.01, 0.25) if abs(o - offset) > 1e-9),
+                                key=lambda o: (abs(o - offset), o))
+    best, best_gap = None, -math.inf
+    for o in offsets:
+        x = float(me[0, 1]) - o * math.cos(direction)
+        y = float(me[0, 2]) - o * math.sin(direction)
+        gap = min((math.hypot(px - x, py - y) for px, py in now), default=math.inf) - PEDESTRIAN_RADIUS - 0.25
+        if gap >= START_GAP:
+            return x, y
+        if gap > best_gap:
+            best, best_gap = (x, y), gap
+    assert best is not None
+    return best
+
+
 def pedestrian_scenario(path: str | os.PathLike[str], follow: int, *, robot_offset: float = 1.5,
                         dt: float | None = None) -> dict[str, Any]:
     """A following scene from real data: the robot follows pedestrian ``follow``.
@@ -92,8 +121,10 @@ def pedestrian_scenario(path: str | os.PathLike[str], follow: int, *, robot_offs
     their own first sample; every other pedestrian is a disc of radius 0.3 m
     moving along their real track, present only while they are in the data;
     the robot starts ``robot_offset`` m behind the person on their initial
-    direction of motion, facing them; the duration is the track's. ``dt``
-    defaults to :func:`default_step`. The scene has no static obstacles: its
+    direction of motion, facing them (where another pedestrian walks there at
+    t = 0, at the nearest offset between 1 and 3 m clear of them); the
+    duration is the track's. ``dt`` defaults to :func:`default_step`. The scene
+    has no static obstacles: its
     results measure following among people.
     """
     step = default_step(path) if dt is None else dt
@@ -107,8 +138,8 @@ def pedestrian_scenario(path: str | os.PathLike[str], follow: int, *, robot_offs
     # the initial direction of motion: toward where they are 1 s on (at least one step)
     ahead = me[min(len(me) - 1, max(1, int(round(1.0 / step))))]
     direction = math.atan2(ahead[2] - me[0, 2], ahead[1] - me[0, 1])
-    rx = float(me[0, 1]) - robot_offset * math.cos(direction)
-    ry = float(me[0, 2]) - robot_offset * math.sin(direction)
+    others = [tr for pid, tr in sorted(tracks.items()) if pid != follow and tr[-1, 0] >= t0 and tr[0, 0] <= t1]
+    rx, ry = _robot_start(me, direction, robot_offset, others)
     obstacles = []
     for pid, tr in sorted(tracks.items()):
         if pid == follow or tr[-1, 0] < t0 or tr[0, 0] > t1:

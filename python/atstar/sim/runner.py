@@ -46,7 +46,8 @@ METRIC_KEYS = (
     "angular_jerk_mean",
 )
 
-#: A contact counts against the robot when it was driving faster than this (m/s) as it began.
+#: A contact counts against the robot when its own last move brought it closer to what it
+#: touches by more than this speed (m/s) times the step, the world held still at the contact's time.
 MOVING = 0.01
 #: Another person's disc this close (m) to the robot's disc is an intrusion (Follow-Bench's personal space).
 INTRUSION = 0.45
@@ -224,6 +225,26 @@ def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
     return min(gaps) if gaps else math.inf
 
 
+def _clearance(world: Any, x: float, y: float, present_at: float | None = None) -> float:
+    """Distance (m) from (x, y) to the nearest obstacle surface or the person's body (negative
+    inside); with ``present_at``, of the things that were there at that time as well."""
+    return float(min(world.clearance(x, y, present_at=present_at),
+                     math.hypot(world.person.x - x, world.person.y - y) - world.person.radius))
+
+
+def _robot_closed_in(world: Any, now: tuple[float, float], before: tuple[float, float], radius: float,
+                     dt: float) -> bool:
+    """Whether a contact that begins now is the robot's fault: it touches something that was
+    there a cycle ago (not a pedestrian who entered the recorded data right on it), and its own
+    last move (``before`` -> ``now``) brought it closer to that, the world held as it is now. A
+    robot standing still, or driving away from someone who walks into it from behind or the
+    side, is struck; one that drives into a box or a person is at fault."""
+    since = world.t - dt
+    if _clearance(world, *now, present_at=since) >= radius:
+        return False
+    return _clearance(world, *before, present_at=since) - _clearance(world, *now, present_at=since) > MOVING * dt
+
+
 def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -> tuple[float, float, float]:
     """Unicycle kinematics, an exact arc."""
     if abs(omega) > 1e-9:
@@ -276,7 +297,7 @@ def simulate(
     snapshots: list[dict[str, Any]] = []
     at_fault = struck = 0
     in_contact = False
-    v_prev = 0.0
+    prev_xy = (x, y)
     odometry: tuple[float, float, float] | None = None
     state_since: tuple[str, float] = ("", 0.0)
     inputs: list[dict[str, Any]] = []
@@ -295,10 +316,9 @@ def simulate(
             inputs.append({"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
                            "odometry": odometry, "dt": cfg.dt})
         cmd = follower.step(scan, heading, detection, bearing=bearing, odometry=odometry, dt=cfg.dt)
-        clearance = min(world.clearance(x, y), math.hypot(world.person.x - x, world.person.y - y)
-                        - world.person.radius) - radius
+        clearance = _clearance(world, x, y) - radius
         if clearance < 0 and not in_contact:
-            if v_prev > MOVING:
+            if _robot_closed_in(world, (x, y), prev_xy, radius, cfg.dt):
                 at_fault += 1
             else:
                 struck += 1
@@ -326,8 +346,8 @@ def simulate(
                               None if prev_world is None else float(wrap(prev_world - heading)),
                               "state": cmd.state})
         odometry = sensors.odometry(cmd.v, cmd.omega)
+        prev_xy = (x, y)
         x, y, theta = _move(x, y, theta, cmd.v, cmd.omega, cfg.dt)
-        v_prev = cmd.v
         world.step(cfg.dt)
         if progress:
             progress(k + 1, steps)

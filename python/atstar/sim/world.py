@@ -222,20 +222,23 @@ class World:
         return self._geometry(tall_only)[0]
 
     def circles(self, tall_only: bool = False, static_only: bool = False,
-                extra: tuple[float, float, float] | None = None) -> Array:
-        """(k, 3) discs present at time t: (x, y, r), and ``extra`` (x, y, r) after them."""
+                extra: tuple[float, float, float] | None = None, present_at: float | None = None) -> Array:
+        """(k, 3) discs present at time t: (x, y, r), and ``extra`` (x, y, r) after them;
+        with ``present_at``, only the discs that were also present at that time."""
         rows = [(*d.center(self.t), d.r) for d in self.discs
-                if not (tall_only and d.low) and not (static_only and not d.static) and d.present(self.t)]
+                if not (tall_only and d.low) and not (static_only and not d.static) and d.present(self.t)
+                and (present_at is None or d.present(present_at))]
         if extra is not None:
             rows.append(extra)
         return np.array(rows, dtype=np.float64) if rows else np.zeros((0, 3))
 
-    def clearance(self, x: float, y: float, static_only: bool = False) -> float:
+    def clearance(self, x: float, y: float, static_only: bool = False, present_at: float | None = None) -> float:
         """Distance from (x, y) to the nearest obstacle surface (negative inside a polygon or disc;
-        a map's cells within 2 m count, 0 inside one); ``static_only`` leaves the moving discs out."""
+        a map's cells within 2 m count, 0 inside one); ``static_only`` leaves the moving discs out,
+        ``present_at`` the discs that were absent at that time."""
         seg, ends = self._geometry(False)
-        best = float(_core.signed_clearance(float(x), float(y), seg, ends,
-                                            np.ascontiguousarray(self.circles(static_only=static_only))))
+        circles = self.circles(static_only=static_only, present_at=present_at)
+        best = float(_core.signed_clearance(float(x), float(y), seg, ends, np.ascontiguousarray(circles)))
         if self.map is not None:
             best = min(best, self.map.clearance(x, y))
         return best
