@@ -412,8 +412,12 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
         bool ok = person(i) && d <= gate;
         // a walking person is not where something stood a while ago, unless it is them, stopping
         if (walking) ok = ok && (!cl.is_static[i] || cl.continues[i]);
-        if (age_ > kStale) {  // after a gap: the camera's confirmation, or a moving body in the open
-          ok = ok && (confirmed(i) || (cl.foreground[i] && !cl.is_static[i]));
+        if (age_ > kStale) {
+          // After a gap: only the camera's confirmation (a detector re-acquires through its own
+          // branch above). A "moving body in the open" is not enough: a face of a box that the
+          // robot has just come round was not where obstacles were a while ago either, and it was
+          // taken for the person standing behind the box, whose phantom velocity the robot chased.
+          ok = ok && confirmed(i);
         } else {  // a fragment seen past an edge is a wall's end, unless it is the person going behind it
           ok = ok && (confirmed(i) || cl.foreground[i] || cl.continues[i]);
         }

@@ -192,6 +192,25 @@ def test_tracker_does_not_take_a_static_obstacle_for_a_walking_person():
     assert est is None and t.ever_seen
 
 
+def test_after_a_gap_only_the_camera_re_acquires():
+    # A person standing 4 m ahead, seen; then hidden (behind a low box) for 1 s; then a box face
+    # the laser never saw before shows up 1.2 m from the prediction, in the open: "not static".
+    t = Tracker(CFG)
+    pose = (0.0, 0.0, 0.0)
+    for _ in range(5):
+        body = np.column_stack([np.full(5, 4.0), np.linspace(-0.12, 0.12, 5)])
+        est = t.update(body, pose, 0.1, bearing=0.0)
+    assert est is not None and est.seen
+    for _ in range(10):
+        est = t.update(np.zeros((0, 2)), pose, 0.1)
+    face = np.column_stack([np.full(5, 3.0), np.linspace(0.7, 0.95, 5)])
+    est = t.update(face, pose, 0.1)  # not confirmed: the track coasts where the person stood
+    assert est is not None and not est.seen and est.xy[0] == pytest.approx(4.0 + 2 / math.pi * 0.3, abs=0.05)
+    body = np.column_stack([np.full(5, 4.0), np.linspace(-0.12, 0.12, 5)])
+    est = t.update(np.concatenate([face, body]), pose, 0.1, bearing=0.0)  # the camera sees them again
+    assert est is not None and est.seen and est.xy[0] == pytest.approx(4.0 + 2 / math.pi * 0.3, abs=0.05)
+
+
 # ------------------------------------------------------------------ the controller
 
 
