@@ -25,6 +25,9 @@ constexpr double kClusterSigma = 0.05;
 constexpr double kDetectorRangeSigma = 0.05;
 constexpr double kDetectorBearingSigma = 1.0 * kPi / 180.0;
 constexpr double kBearingSigma = 1.0 * kPi / 180.0;
+// After a gap, an unconfirmed cluster is taken only within gate_min + this (m/s) x the gap of the
+// prediction: how far a person who keeps their pace drifts from a constant-velocity prediction.
+constexpr double kUnconfirmed = 0.5;
 // Above this speed (m/s) the track is a walking person, whom a static cluster cannot be.
 constexpr double kWalking = 0.4;
 
@@ -413,11 +416,12 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
         // a walking person is not where something stood a while ago, unless it is them, stopping
         if (walking) ok = ok && (!cl.is_static[i] || cl.continues[i]);
         if (age_ > kStale) {
-          // After a gap: only the camera's confirmation (a detector re-acquires through its own
-          // branch above). A "moving body in the open" is not enough: a face of a box that the
-          // robot has just come round was not where obstacles were a while ago either, and it was
-          // taken for the person standing behind the box, whose phantom velocity the robot chased.
-          ok = ok && confirmed(i);
+          // After a gap: the camera's confirmation, or a moving body in the open near where the
+          // person's own motion would have taken them. The wide gate is for confirmed clusters
+          // only: a face of a box that the robot has just come round is not where obstacles were a
+          // while ago either, and 2 m from the prediction it was taken for the person standing
+          // behind the box, whose phantom velocity the robot then chased.
+          ok = ok && (confirmed(i) || (cl.foreground[i] && !cl.is_static[i] && d <= o.gate_min + kUnconfirmed * age_));
         } else {  // a fragment seen past an edge is a wall's end, unless it is the person going behind it
           ok = ok && (confirmed(i) || cl.foreground[i] || cl.continues[i]);
         }

@@ -192,23 +192,27 @@ def test_tracker_does_not_take_a_static_obstacle_for_a_walking_person():
     assert est is None and t.ever_seen
 
 
-def test_after_a_gap_only_the_camera_re_acquires():
+def test_after_a_gap_an_unconfirmed_cluster_must_be_near_the_prediction():
     # A person standing 4 m ahead, seen; then hidden (behind a low box) for 1 s; then a box face
-    # the laser never saw before shows up 1.2 m from the prediction, in the open: "not static".
+    # the laser never saw before shows up 1.2 m from the prediction, in the open: "not static",
+    # but too far from where a standing person can be without the camera's confirmation.
     t = Tracker(CFG)
     pose = (0.0, 0.0, 0.0)
+    body = np.column_stack([np.full(5, 4.0), np.linspace(-0.12, 0.12, 5)])
+    centre = 4.0 + 2 / math.pi * 0.3
     for _ in range(5):
-        body = np.column_stack([np.full(5, 4.0), np.linspace(-0.12, 0.12, 5)])
         est = t.update(body, pose, 0.1, bearing=0.0)
     assert est is not None and est.seen
     for _ in range(10):
         est = t.update(np.zeros((0, 2)), pose, 0.1)
     face = np.column_stack([np.full(5, 3.0), np.linspace(0.7, 0.95, 5)])
-    est = t.update(face, pose, 0.1)  # not confirmed: the track coasts where the person stood
-    assert est is not None and not est.seen and est.xy[0] == pytest.approx(4.0 + 2 / math.pi * 0.3, abs=0.05)
-    body = np.column_stack([np.full(5, 4.0), np.linspace(-0.12, 0.12, 5)])
-    est = t.update(np.concatenate([face, body]), pose, 0.1, bearing=0.0)  # the camera sees them again
-    assert est is not None and est.seen and est.xy[0] == pytest.approx(4.0 + 2 / math.pi * 0.3, abs=0.05)
+    est = t.update(face, pose, 0.1)
+    assert est is not None and not est.seen and est.xy[0] == pytest.approx(centre, abs=0.05)
+    # the person, still standing there before a far wall, seen by the laser only: re-acquired
+    wall_r = np.column_stack([np.full(8, 7.0), np.linspace(-2.0, -0.6, 8)])
+    wall_l = np.column_stack([np.full(8, 7.0), np.linspace(0.6, 2.0, 8)])
+    est = t.update(np.concatenate([wall_r, body, wall_l]), pose, 0.1)
+    assert est is not None and est.seen and est.xy[0] == pytest.approx(centre, abs=0.05)
 
 
 # ------------------------------------------------------------------ the controller
@@ -216,6 +220,19 @@ def test_after_a_gap_only_the_camera_re_acquires():
 
 def estimate(x, y, seen=True, vel=(0.0, 0.0)):
     return Estimate((x, y), vel, seen, 0.0 if seen else 1.5, np.zeros(0, dtype=np.intp))
+
+
+def test_searching_near_the_prediction_stops_to_look():
+    # unseen (0.5 s), the prediction 1.3 m away at 50° (outside a 60° camera): stop and face it
+    c = Controller(CFG)
+    x, y = 1.3 * math.cos(math.radians(50)), 1.3 * math.sin(math.radians(50))
+    est = Estimate((x, y), (0.0, 0.0), False, 0.5, np.zeros(0, dtype=np.intp))
+    v, w, state = c.step(est, 0.0, True, False, 0.1)  # the plan says straight ahead
+    assert state == "searching" and v == 0.0 and w == pytest.approx(CFG.omega_max)
+    # farther than follow_distance + look_distance: drive along the plan
+    est = Estimate((2.0 * x, 2.0 * y), (0.0, 0.0), False, 0.5, np.zeros(0, dtype=np.intp))
+    v, w, state = Controller(CFG).step(est, 0.0, True, False, 0.1)
+    assert state == "searching" and v > 0 and w == 0.0
 
 
 def test_controller_states_and_limits():

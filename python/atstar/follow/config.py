@@ -17,7 +17,7 @@ _POSITIVE = (
     "speed_gain", "lost_timeout", "lookahead", "turn_delay", "cluster_gap", "person_radius", "person_max_width", "gate_min",
     "detector_gate", "accel_noise", "static_after", "memory", "gate_max", "coast_time", "atstar_threshold_deg",
 )
-_NONNEGATIVE = ("safety_margin", "person_clear", "gate_growth", "clearance", "heading_threshold_deg")
+_NONNEGATIVE = ("look_distance", "safety_margin", "person_clear", "gate_growth", "clearance", "heading_threshold_deg")
 _ANGLES = ("turn_start_deg", "turn_stop_deg", "max_heading_error_deg")
 
 
@@ -41,8 +41,10 @@ class FollowerConfig:
 
     Lost target (§11): drive to the last-seen / predicted position while it is
     ahead; once unseen for ``turn_delay`` s, turn in place when it is predicted
-    beyond ``turn_start_deg`` until it is within ``turn_stop_deg``; stop after
-    ``lost_timeout`` without a sighting.
+    beyond ``turn_start_deg`` until it is within ``turn_stop_deg``; within
+    ``follow_distance + look_distance`` of the prediction, stop and face it so
+    that the camera can see the person again; stop after ``lost_timeout``
+    without a sighting.
 
     Planner (used when the planner is given by name): ``heading_threshold_deg``
     (AT*'s l), ``lookahead`` (cells, Delta), ``clearance`` (cells, string
@@ -86,6 +88,7 @@ class FollowerConfig:
     turn_start_deg: float = 60.0
     turn_stop_deg: float = 30.0
     turn_delay: float = 1.0
+    look_distance: float = 0.5
     heading_threshold_deg: float = 30.0
     lookahead: float = 4.0
     clearance: float = 1.0

@@ -81,8 +81,10 @@ class Controller:
         omega = max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * heading))
         if not estimate.seen:
             state = "searching"
-            if dist <= cfg.follow_distance:  # arrived where the person should be: look toward it
-                omega = max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * bearing))
+            if dist <= cfg.follow_distance + cfg.look_distance:
+                # nearly where the person should be: stop and face it, so that the camera can see them
+                # (a person standing just outside its view while the robot came round a box was lost)
+                return 0.0, max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * bearing)), state
         else:
             state = "close" if dist <= cfg.follow_distance else "following"
         if dist <= cfg.follow_distance or abs(heading) > math.radians(cfg.max_heading_error_deg):

@@ -122,7 +122,8 @@ class Tracker:
     taken, clusters that contain the camera bearing first; a static cluster is
     not taken for a walking person (above 0.4 m/s) unless it continues the
     person's cluster of the last step; after a gap (0.5 s) a cluster must be
-    confirmed by the camera (or the detector re-acquires the person); a
+    confirmed by the camera or be a non-static one in the foreground within
+    ``gate_min`` + 0.5 m/s x the gap of the prediction; a
     fragment seen past an edge only if confirmed or continuing. With only a
     bearing the filter takes a bearing update. Just lost, the track keeps its
     velocity only if the filter is sure of it (speed above 2 sigma).

@@ -60,7 +60,7 @@ def _sections() -> dict[str, dict[str, Key]]:
         "cell": "m", "robot_radius": "m", "safety_margin": "m", "v_max": "m/s", "omega_max": "rad/s",
         "accel_max": "m/s²", "decel_max": "m/s²", "follow_distance": "m", "speed_gain": "1/s",
         "max_heading_error_deg": "°", "lost_timeout": "s", "turn_start_deg": "°", "turn_stop_deg": "°",
-        "turn_delay": "s", "heading_threshold_deg": "°", "lookahead": "cells", "clearance": "cells",
+        "turn_delay": "s", "look_distance": "m", "heading_threshold_deg": "°", "lookahead": "cells", "clearance": "cells",
         "candidate_radii": "cells", "atstar_threshold_deg": "°",
         "laser_pose": "m, m, rad", "memory": "s", "cluster_gap": "m", "person_radius": "m",
         "person_max_width": "m", "person_clear": "m", "gate_min": "m", "gate_growth": "m/s", "gate_max": "m",
