@@ -212,9 +212,9 @@ class _Sensors:
     def odometry(self, v: float, omega: float) -> tuple[float, float, float]:
         """Wheel odometry of a step (previous robot frame, noisy)."""
         dt = self.cfg.dt
-        travel = v * dt * (1.0 + self.cfg.odometry_noise * float(self.odo_rng.normal()))
-        turn = omega * dt + self.cfg.odometry_turn_noise * math.sqrt(dt) * float(self.odo_rng.normal()) * (
-            v > 0 or omega != 0)
+        n_travel, n_turn = self.odo_rng.normal(size=2).tolist()  # the same draws as two normal() calls
+        travel = v * dt * (1.0 + self.cfg.odometry_noise * n_travel)
+        turn = omega * dt + self.cfg.odometry_turn_noise * math.sqrt(dt) * n_turn * (v > 0 or omega != 0)
         return (travel * math.cos(turn / 2), travel * math.sin(turn / 2), turn)
 
 
@@ -292,8 +292,7 @@ def simulate(
     sensors = _Sensors(cfg, seed, theta)
     steps = int(round(float(spec.get("duration", 30.0)) / cfg.dt))
     radius = cfg.follower.robot_radius
-    log: dict[str, list[Any]] = {k: [] for k in _LOG_KEYS}
-    columns = [log[k] for k in _LOG_KEYS]
+    rows: list[tuple[Any, ...]] = []  # one tuple per cycle in _LOG_KEYS' order
     snapshots: list[dict[str, Any]] = []
     at_fault = struck = 0
     in_contact = False
@@ -338,8 +337,7 @@ def simulate(
                clearance, _people_gap(world, x, y, radius), plan.branch if plan else "none", cmd.state,
                bool(cmd.estimate is not None and cmd.estimate.seen), plan is not None and plan.skeleton is not None,
                sensors.faults)
-        for column, val in zip(columns, row):  # in _LOG_KEYS' order
-            column.append(val)
+        rows.append(row)
         if plan is not None and (plan.skeleton is not None or (snapshot_every and k % snapshot_every == 0)):
             snapshots.append({"t": t, "cycle": k, "pose": pose, "free": cmd.window, "plan": plan, "goal": cmd.goal,
                               "target": None if cmd.target is None else np.array(cmd.target), "prev_window":
@@ -351,7 +349,8 @@ def simulate(
         world.step(cfg.dt)
         if progress:
             progress(k + 1, steps)
-    arrays = {k: np.asarray(vals) for k, vals in log.items()}
+    columns = list(zip(*rows)) if rows else [() for _ in _LOG_KEYS]
+    arrays = {k: np.asarray(vals) for k, vals in zip(_LOG_KEYS, columns)}
     metrics = _metrics(arrays, cfg.follower, at_fault, struck, cfg.dt)
     final, since = state_since
     end_reason = "duration" if final in ("following", "close", "") else f"{final} since t = {since:.1f} s"

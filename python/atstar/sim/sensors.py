@@ -122,7 +122,9 @@ class Laser:
         p = world.person
         circles = world.circles(extra=(p.x, p.y, p.radius))
         world_angles = self.angles + pose[2]
-        r = cast_rays((pose[0], pose[1]), world_angles, world.segments(), circles, self.max_range)
+        # the world's arrays are already contiguous float64 of the right shapes: no checks needed
+        r: Array = _core.cast_rays(float(pose[0]), float(pose[1]), world_angles, world.segments(), circles,
+                                   float(self.max_range))
         if world.map is not None:
             r = np.minimum(r, world.map.cast((pose[0], pose[1]), world_angles, self.max_range))
         if self.noise > 0:
@@ -163,13 +165,14 @@ class Camera:
         p = world.person
         dx, dy = p.x - pose[0], p.y - pose[1]
         dist = math.hypot(dx, dy)
-        b = float(wrap(math.atan2(dy, dx) - pose[2]))
+        world_bearing = math.atan2(dy, dx)
+        b = (world_bearing - pose[2] + math.pi) % (2 * math.pi) - math.pi
         if abs(b) > math.radians(self.fov_deg) / 2 or dist < 1e-9 or dist > self.max_range:
             return None
-        ray = np.array([math.atan2(dy, dx)])
-        blocked = cast_rays((pose[0], pose[1]), ray, world.segments(tall_only=True), world.circles(tall_only=True),
-                            dist - p.radius)
-        if np.isfinite(blocked[0]):
+        ray = np.array([world_bearing])
+        seg, circ = world.segments(tall_only=True), world.circles(tall_only=True)
+        if (len(seg) or len(circ)) and np.isfinite(_core.cast_rays(float(pose[0]), float(pose[1]), ray, seg, circ,
+                                                                    float(dist - p.radius))[0]):
             return None
         if world.map is not None and world.map.tall and np.isfinite(world.map.cast((pose[0], pose[1]), ray,
                                                                                    dist - p.radius)[0]):

@@ -171,6 +171,9 @@ class Person:
                     return
 
 
+_NO_CIRCLES = np.zeros((0, 3))
+_NO_CIRCLES.setflags(write=False)
+
 @dataclass(frozen=True)
 class MapWorld:
     """A grid map as static obstacles (a ROS map_server map): ``obstacles`` (True where a
@@ -225,12 +228,14 @@ class World:
                 extra: tuple[float, float, float] | None = None, present_at: float | None = None) -> Array:
         """(k, 3) discs present at time t: (x, y, r), and ``extra`` (x, y, r) after them;
         with ``present_at``, only the discs that were also present at that time."""
+        if not self.discs:
+            return np.array([extra], dtype=np.float64) if extra is not None else _NO_CIRCLES
         rows = [(*d.center(self.t), d.r) for d in self.discs
                 if not (tall_only and d.low) and not (static_only and not d.static) and d.present(self.t)
                 and (present_at is None or d.present(present_at))]
         if extra is not None:
             rows.append(extra)
-        return np.array(rows, dtype=np.float64) if rows else np.zeros((0, 3))
+        return np.array(rows, dtype=np.float64) if rows else _NO_CIRCLES
 
     def clearance(self, x: float, y: float, static_only: bool = False, present_at: float | None = None) -> float:
         """Distance from (x, y) to the nearest obstacle surface (negative inside a polygon or disc;
