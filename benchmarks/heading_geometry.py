@@ -41,7 +41,7 @@ def collect(seeds: int) -> dict[tuple[str, str], dict[str, np.ndarray]]:
                     w = run.log["window_heading"]
                     acc["window"].extend(np.degrees(w[np.isfinite(w)]))
                     acc["max"].append(run.metrics["max_heading_change_deg"] or 0.0)
-                    acc["coll"].append(run.metrics["collisions"])
+                    acc["coll"].append(run.metrics["collisions_at_fault"])
                 print(f"  {name:<10}{label:<12}{mode:<7} done", file=sys.stderr)
     return {k: {kk: np.asarray(vv) for kk, vv in v.items()} for k, v in out.items()}
 
@@ -53,8 +53,8 @@ def main() -> None:
     args = ap.parse_args()
     data = collect(args.seeds)
     print(f"\n{len(sim.SCENARIOS)} scenes x {args.seeds} seeds; per-cycle |Δγ| in degrees")
-    head = (f"{'planner':<12}{'mode':<8}{'cycles':>8}{'mean':>7}{'p95':>7}{'max':>7}{'10-20°':>8}{'>30°':>6}"
-            f"{'heading = 0':>12}{'on 45° grid':>12}{'max/run':>9}{'coll runs':>10}")
+    head = (f"{'planner':<16}{'mode':<8}{'cycles':>8}{'mean':>7}{'p95':>7}{'max':>7}{'10-20°':>8}{'>30°':>6}"
+            f"{'heading = 0':>12}{'on 45° grid':>12}{'max/run':>9}{'at-fault runs':>14}")
     print(head)
     print("-" * len(head))
     for (label, mode), d in data.items():
@@ -63,9 +63,9 @@ def main() -> None:
         zero = np.mean(np.abs(w) < 1e-6) * 100
         grid = np.mean(np.abs(w - np.round(w / 45) * 45) < 1e-2) * 100
         band = np.mean((dg >= 10) & (dg < 20)) * 100
-        print(f"{label:<12}{mode:<8}{len(dg):>8}{dg.mean():>7.2f}{np.percentile(dg, 95):>7.1f}{dg.max():>7.1f}"
+        print(f"{label:<16}{mode:<8}{len(dg):>8}{dg.mean():>7.2f}{np.percentile(dg, 95):>7.1f}{dg.max():>7.1f}"
               f"{band:>7.1f}%{int((dg > 30).sum()):>6}{zero:>11.1f}%{grid:>11.1f}%{np.median(d['max']):>9.1f}"
-              f"{int((d['coll'] > 0).sum()):>10}")
+              f"{int((d['coll'] > 0).sum()):>14}")
     import matplotlib
 
     matplotlib.use("Agg")

@@ -261,7 +261,8 @@ def save_paths_figure(
 # ---------------------------------------------------------------------------
 
 PLANNER_COLORS = {"atstar": "tab:blue", "astar": "tab:orange", "vfh": "tab:green", "hysteresis": "tab:purple",
-                  "biased": "tab:brown", "atstar_paper": "tab:cyan", "astar_paper": "tab:pink"}
+                  "biased": "tab:brown", "atstar_paper": "tab:cyan", "astar_paper": "tab:pink",
+                  "heading_penalty": "tab:olive", "homotopy": "tab:red"}
 #: Seconds between the drawn positions of a moving obstacle.
 TRACK_EVERY_S = 2.0
 
@@ -589,6 +590,7 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
         _empty_note(ax, "no run had a heading change to measure")
     ax.set_ylabel("max |Δγ| per run (deg)")
     ax.set_title(f"largest heading change per run ({per})")
+    ax.tick_params(axis="x", labelrotation=30)
     ax.grid(alpha=0.3, axis="y")
     written.append(_finish(fig, os.path.join(out_dir, "box_max_heading.png")))
 
@@ -601,6 +603,7 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     bars = ax.bar(planners, rates, color=[PLANNER_COLORS.get(p, "0.5") for p in planners], label="at fault")
     ax.bar(planners, extra, bottom=rates, color="0.85", edgecolor="0.6", label="struck only (standing, or hit by a walker)")
     ax.bar_label(bars, labels=[f"{h} / {runs[p]}" for h, p in zip(hits, planners)], fontsize=8, padding=2)
+    ax.tick_params(axis="x", labelrotation=30)
     ax.set_ylabel("runs with a collision")
     ax.set_ylim(0, max(0.05, max(r + e for r, e in zip(rates, extra)) * 1.25))
     ax.set_title(f"share of runs with an at-fault collision ({per})")
