@@ -129,7 +129,7 @@ class Laser:
             r = np.minimum(r, world.map.cast((pose[0], pose[1]), world_angles, self.max_range))
         if self.noise > 0:
             finite = np.isfinite(r)
-            r[finite] = np.maximum(0.0, r[finite] + self.noise * rng.standard_normal(int(finite.sum())))
+            r[finite] = np.maximum(0.0, r[finite] + self.noise * rng.standard_normal(np.count_nonzero(finite)))
         return r
 
 
@@ -177,5 +177,5 @@ class Camera:
         if world.map is not None and world.map.tall and np.isfinite(world.map.cast((pose[0], pose[1]), ray,
                                                                                    dist - p.radius)[0]):
             return None
-        return (b + math.radians(self.noise_deg) * float(rng.normal()),
-                dist * (1.0 + self.range_noise * float(rng.normal())))
+        n_bearing, n_range = rng.normal(size=2).tolist()  # the same draws as two normal() calls
+        return (b + math.radians(self.noise_deg) * n_bearing, dist * (1.0 + self.range_noise * n_range))
