@@ -30,7 +30,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._astar import AStar, astar, obstacle_distance, path_length
-from ._convert import as_cell, as_free_grid, as_real
+from ._convert import as_cell, as_free_grid, as_real, as_reals
 from ._planning import Plan, _path_mode, los_heading, shape_path
 from .frames import Window
 
@@ -51,13 +51,8 @@ def carry_points(points: Points, motion: Any, window: Window) -> Points:
 def _motion(motion: Any) -> tuple[float, float, float] | None:
     if motion is None:
         return None
-    try:
-        m = tuple(float(v) for v in motion)
-    except (TypeError, ValueError):
-        raise TypeError(f"motion: expected (dx, dy, dtheta) numbers, got {motion!r}") from None
-    if len(m) != 3 or not all(math.isfinite(v) for v in m):
-        raise ValueError(f"motion: expected three finite numbers (dx, dy, dtheta), got {motion!r}")
-    return (m[0], m[1], m[2])
+    dx, dy, dtheta = as_reals(motion, "motion", "dx, dy, dtheta")
+    return (dx, dy, dtheta)
 
 
 class _Carrying:
@@ -303,7 +298,8 @@ class HomotopyPlanner(_Carrying):
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")
         m = _motion(motion)
-        if astar(grid, s, g) is None:
+        plain = astar(grid, s, g)
+        if plain is None:
             self.reset()
             return Plan(path=None, smoothed=None, heading=None, astar_heading=None, branch="no_path")
         blobs = self._candidate_blobs(grid, s, g)
@@ -320,7 +316,7 @@ class HomotopyPlanner(_Carrying):
                 chosen = current
         cost, path = results[chosen]
         if path is None:  # every class blocked by its rays (a blob touching the robot or goal): plain A*
-            path = astar(grid, s, g)
+            path = plain
             self._class = []
         else:
             self._class = [(blob["centroid"], side) for blob, side in zip(blobs, chosen)]

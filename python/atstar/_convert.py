@@ -165,3 +165,24 @@ def as_real(value: Any, name: str, *, positive: bool = False, nonnegative: bool 
     if nonnegative and v < 0:
         raise ValueError(f"{name}: {v} must be >= 0")
     return v
+
+
+_COUNT_WORDS = {2: "two", 3: "three"}
+
+
+def as_reals(value: Any, name: str, fields: str, unit: str = "") -> tuple[float, ...]:
+    """``value`` as a tuple of finite floats, one per name in ``fields`` ("dx, dy, dyaw").
+
+    TypeError when it holds something that is not a number, ValueError for the wrong count or a
+    non-finite value; both name the argument, the fields and ``unit`` (" in metres").
+    """
+    n = fields.count(",") + 1
+    if type(value) is tuple and len(value) == n and all(type(v) is float and math.isfinite(v) for v in value):
+        return value  # the common case: finite floats already
+    try:
+        t = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected ({fields}) numbers{unit}, got {value!r}") from None
+    if len(t) != n or not all(math.isfinite(v) for v in t):
+        raise ValueError(f"{name}: expected {_COUNT_WORDS.get(n, str(n))} finite numbers ({fields}){unit}, got {value!r}")
+    return t

@@ -1,5 +1,7 @@
-"""Confidence intervals for sweep summaries: Student-t for means, Wilson for
-rates (no SciPy needed at run time; tests check them against SciPy)."""
+"""The statistics of runs and sweeps: the heading-change measures of a
+commanded-heading series, and confidence intervals for sweep summaries
+(Student-t for means, Wilson for rates; no SciPy needed at run time; tests
+check them against SciPy)."""
 
 from __future__ import annotations
 
@@ -7,8 +9,38 @@ import math
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
-__all__ = ["student_t_quantile", "student_t_interval", "wilson_interval"]
+from .frames import wrap
+
+__all__ = ["heading_change_stats", "heading_changes_deg", "student_t_quantile", "student_t_interval",
+           "wilson_interval"]
+
+
+def heading_changes_deg(desired: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """|Δγ| per cycle in degrees: |wrap(diff)| of a commanded-heading series (radians, NaN where
+    a cycle had none) over the cycles that have a heading."""
+    g = np.asarray(desired, dtype=float)
+    gv = g[np.isfinite(g)]
+    out: npt.NDArray[np.float64] = np.degrees(np.abs(wrap(np.diff(gv)))) if len(gv) > 1 else np.zeros(0)
+    return out
+
+
+def heading_change_stats(desired: npt.ArrayLike, threshold_deg: float) -> dict[str, Any]:
+    """The simulator's heading-change metrics of a commanded-heading series: max, mean and 95th
+    percentile of :func:`heading_changes_deg` (degrees, rounded to 1e-4) and the count above
+    ``threshold_deg``; None where the series has fewer than two headings."""
+    dg = heading_changes_deg(desired)
+
+    def f(v: Any) -> float:
+        return round(float(v), 4)
+
+    return {
+        "max_heading_change_deg": f(dg.max()) if len(dg) else None,
+        "mean_heading_change_deg": f(dg.mean()) if len(dg) else None,
+        "p95_heading_change_deg": f(np.percentile(dg, 95)) if len(dg) else None,
+        "heading_changes_over_threshold": int((dg > threshold_deg).sum()) if len(dg) else None,
+    }
 
 # The 0.975 quantile of Student's t for 1..30 degrees of freedom.
 _T975 = (12.706205, 4.302653, 3.182446, 2.776445, 2.570582, 2.446912, 2.364624, 2.306004, 2.262157, 2.228139,

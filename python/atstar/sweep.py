@@ -28,9 +28,9 @@ import numpy as np
 
 from .follow import FollowerConfig
 from .sim import METRIC_KEYS, PLANNERS, Laser, SimConfig, simulate
-from .sim.pedestrians import followable, pedestrian_scenario, pedestrian_tracks
+from .sim.pedestrians import default_step, followable, pedestrian_scenario, pedestrian_tracks
 from .sim.scenarios import l_corridor, random_scenario, static_target_scenario
-from .stats import student_t_interval, wilson_interval
+from .stats import heading_changes_deg, student_t_interval, wilson_interval
 
 __all__ = ["FAMILIES", "PARAMETERS", "SweepSpec", "iter_tasks", "random_scenario", "run_sweep", "run_task",
            "summarize", "task_count", "tasks"]
@@ -90,10 +90,10 @@ class SweepSpec:
             raise ValueError(f"duration: expected seconds > 0, got {self.duration!r}")
 
         if self.pedestrians is not None:
-            step = _pedestrian_step(self.pedestrians)
-            ids = followable(pedestrian_tracks(self.pedestrians, step))
+            tracks = pedestrian_tracks(self.pedestrians, default_step(self.pedestrians))
+            ids = followable(tracks)
             if self.follow:
-                missing = [i for i in self.follow if i not in pedestrian_tracks(self.pedestrians, step)]
+                missing = [i for i in self.follow if i not in tracks]
                 if missing:
                     raise ValueError(f"follow: pedestrian ids {missing} are not in {self.pedestrians}")
                 ids = list(self.follow)
@@ -113,12 +113,6 @@ class SweepSpec:
         names = list(PARAMETERS)
         values = [list(self.grid.get(n, [PARAMETERS[n][2]])) for n in names]
         return [dict(zip(names, c)) for c in itertools.product(*values)]
-
-
-def _pedestrian_step(path: str) -> float:
-    from .sim.pedestrians import default_step
-
-    return default_step(path)
 
 
 def iter_tasks(spec: SweepSpec) -> Iterator[dict[str, Any]]:
@@ -166,10 +160,7 @@ def run_task(task: dict[str, Any], duration: float = 25.0) -> dict[str, Any]:
                               v_max=float(task["v_max"]))
     cfg = SimConfig(follower=follower, laser=Laser(noise=float(task["laser_noise"])))
     run = simulate(scene_spec(task, duration), task["planner"], seed=int(task["seed"]), config=cfg)
-    g = run.log["desired_heading"]
-    g = g[np.isfinite(g)]
-    dg = np.degrees(np.abs((np.diff(g) + np.pi) % (2 * np.pi) - np.pi)) if len(g) > 1 else np.zeros(0)
-    hist, _ = np.histogram(dg, bins=HIST_BINS)
+    hist, _ = np.histogram(heading_changes_deg(run.log["desired_heading"]), bins=HIST_BINS)
     row = {k: task[k] for k in ("task", "family", "scenario", "seed", "planner", *PARAMETERS)}
     row.update(run.metrics)
     row["end_reason"] = run.end_reason

@@ -5,6 +5,7 @@ with an ETA, argument parsing helpers and the metrics table."""
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import re
 import sys
@@ -89,13 +90,9 @@ def pair(text: str, name: str, integer: bool) -> tuple[float, float]:
     except ValueError:
         kind = "two integers ROW,COL" if integer else "two numbers X,Y (e.g. -2.5,1.0)"
         raise ValueError(f"{name}: expected {kind}, got {text!r}") from None
-    if not integer and not all(map(_finite, (a, b))):
+    if not integer and not all(map(math.isfinite, (a, b))):
         raise ValueError(f"{name}: expected finite numbers, got {text!r}")
     return a, b
-
-
-def _finite(v: float) -> bool:
-    return v == v and v not in (float("inf"), float("-inf"))
 
 
 def writable_dir(path: str, option: str = "--out") -> str:

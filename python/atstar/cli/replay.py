@@ -26,7 +26,6 @@ from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
 from ..ros import (
     path_to_msg,
@@ -38,6 +37,7 @@ from ..ros import (
     twist_to_msg,
     yaw_from_msg,
 )
+from ..stats import heading_change_stats
 from ._common import MissingExtra, Progress, writable_dir
 
 #: A target or bearing received longer than this before a scan (seconds) counts as not seen.
@@ -305,31 +305,6 @@ class BagInputs:
 def _why(exc: BaseException) -> str:
     text = " ".join(str(exc).split()) or type(exc).__name__
     return f"{type(exc).__name__}: {text}" if type(exc).__name__ not in text else text
-
-
-# ---------------------------------------------------------------------------
-# Statistics (the simulator's definitions)
-# ---------------------------------------------------------------------------
-
-
-def heading_change_stats(desired: npt.ArrayLike, threshold_deg: float) -> dict[str, Any]:
-    """Heading-change statistics of a commanded-heading series (radians, NaN where none), as the
-    simulator's metrics define them: |wrap(diff)| in degrees over the cycles that have a heading."""
-    from ..frames import wrap
-
-    g = np.asarray(desired, dtype=float)
-    gv = g[np.isfinite(g)]
-    dg = np.degrees(np.abs(wrap(np.diff(gv)))) if len(gv) > 1 else np.zeros(0)
-
-    def f(v: Any) -> float:
-        return round(float(v), 4)
-
-    return {
-        "max_heading_change_deg": f(dg.max()) if len(dg) else None,
-        "mean_heading_change_deg": f(dg.mean()) if len(dg) else None,
-        "p95_heading_change_deg": f(np.percentile(dg, 95)) if len(dg) else None,
-        "heading_changes_over_threshold": int((dg > threshold_deg).sum()) if len(dg) else None,
-    }
 
 
 # ---------------------------------------------------------------------------

@@ -13,7 +13,7 @@ from ._common import Progress, metrics_table, writable_dir
 
 #: What demo runs: the recommended AT* and plain A* (string-pulled headings), the paper's literal pair,
 #: and VFH (run, compare and sweep offer every planner of sim.PLANNERS).
-PAPER_PLANNERS = ("atstar", "astar", "atstar_paper", "astar_paper", "vfh")
+DEMO_PLANNERS = ("atstar", "astar", "atstar_paper", "astar_paper", "vfh")
 #: File extensions that make --scenario a file name rather than a built-in name.
 SCENARIO_FILES = (".yaml", ".yml", ".json")
 
@@ -50,7 +50,7 @@ def _demo(args: argparse.Namespace) -> int:
     writable_dir(args.out)
     cfg = SimConfig()
     scenarios = ["static", "moving"]
-    planners = PAPER_PLANNERS
+    planners = DEMO_PLANNERS
     total = sum(_steps(scenario(s), cfg.dt) for s in scenarios) * len(planners)
     bar = Progress(total, "simulating", quiet=args.json, unit="cycles")
     results: dict[str, dict[str, Any]] = {}
@@ -204,9 +204,11 @@ def register(sub: Any) -> None:
 
     demo = sub.add_parser(
         "demo",
-        help="the paper's experiments: static and moving target, AT* vs A* vs VFH (the main command)",
+        help="the paper's experiments: static and moving target, AT* vs A* (recommended and paper's) vs VFH "
+        "(the main command)",
         description="Simulate the paper's two experiments (static target behind an obstacle, Fig. 15; a target "
-        "walking past an obstacle, Fig. 20) with AT*, plain A* re-planning and VFH; print a comparison table "
+        "walking past an obstacle, Fig. 20) with AT* and plain A* re-planning (string-pulled headings and the "
+        "paper's grid paths) and VFH; print a comparison table "
         "and write trajectory plots (Figs. 18, 23), heading curves (Fig. 19), a rolling-window snapshot at an "
         "AT* re-plan (Figs. 12, 17), an animated GIF of the AT* run, metrics.json and per-cycle logs.",
     )
@@ -241,8 +243,8 @@ def register(sub: Any) -> None:
         "per planner (the mean over seeds); with --json, {planner: {mean, per_seed}} on stdout.",
     )
     compare.add_argument("--scenario", required=True, help="built-in scenario name or a scenario file")
-    compare.add_argument("--planners", default=",".join(PAPER_PLANNERS),
-                         help=f"comma list of {', '.join(PLANNERS)} (default: {','.join(PAPER_PLANNERS)})")
+    compare.add_argument("--planners", default=",".join(DEMO_PLANNERS),
+                         help=f"comma list of {', '.join(PLANNERS)} (default: {','.join(DEMO_PLANNERS)})")
     compare.add_argument("--seeds", type=int, default=5, help="number of seeds, 0..N-1 (default: 5)")
     compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
     compare.set_defaults(func=_compare)

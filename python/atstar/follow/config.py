@@ -8,6 +8,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+from .._planning import PATH_MODES
 from ..frames import Window
 
 __all__ = ["FollowerConfig"]
@@ -127,7 +128,7 @@ class FollowerConfig:
         if self.turn_stop_deg > self.turn_start_deg:
             raise ValueError(f"turn_stop_deg: {self.turn_stop_deg} must not exceed turn_start_deg "
                              f"{self.turn_start_deg} (the hysteresis)")
-        if self.path_mode not in ("pulled", "grid"):
+        if self.path_mode not in PATH_MODES:
             raise ValueError(f"path_mode: expected 'pulled' or 'grid', got {self.path_mode!r}")
         for flag in ("shadows_blocked", "commitment"):
             if not isinstance(getattr(self, flag), bool):

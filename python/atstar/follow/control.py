@@ -50,9 +50,14 @@ class Controller:
         else:
             self.v = min(max(v, self.v - cfg.decel_max * dt), self.v + cfg.accel_max * dt)
         if state == "turning" and self.v > _ROLLING:  # still braking: keep to the plan until slow enough to turn
-            omega = 0.0 if heading is None else max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * heading))
+            omega = 0.0 if heading is None else self._steer(heading)
         self.omega = omega
         return self.v, self.omega, state
+
+    def _steer(self, angle: float) -> float:
+        """The turn rate toward ``angle`` (radians, robot frame): ``steer_gain`` x it, within ``omega_max``."""
+        cfg = self.config
+        return max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * angle))
 
     def _target(self, estimate: Estimate | None, heading: float | None, ever_seen: bool,
                 contact: bool) -> tuple[float, float, str]:
@@ -76,15 +81,15 @@ class Controller:
         dist = estimate.distance
         if heading is None:  # no goal or no path: face the person if close, else stop
             if estimate.seen and dist <= cfg.follow_distance:
-                return 0.0, max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * bearing)), "close"
+                return 0.0, self._steer(bearing), "close"
             return 0.0, 0.0, "blocked"
-        omega = max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * heading))
+        omega = self._steer(heading)
         if not estimate.seen:
             state = "searching"
             if dist <= cfg.follow_distance + cfg.look_distance:
                 # nearly where the person should be: stop and face it, so that the camera can see them
                 # (a person standing just outside its view while the robot came round a box was lost)
-                return 0.0, max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * bearing)), state
+                return 0.0, self._steer(bearing), state
         else:
             state = "close" if dist <= cfg.follow_distance else "following"
         if dist <= cfg.follow_distance or abs(heading) > math.radians(cfg.max_heading_error_deg):

@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._baselines import BiasedAStarPlanner, HeadingPenaltyPlanner, HomotopyPlanner, HysteresisPlanner
+from .._convert import as_reals
 from .._planning import AStarPlanner, ATStarPlanner, Plan, VFHPlanner, select_goal
 from ..frames import wrap
 from .config import FollowerConfig
@@ -86,27 +87,13 @@ class Command:
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:
-    if type(value) is tuple and len(value) == 3 and all(type(v) is float and math.isfinite(v) for v in value):
-        return value  # the common case: three finite floats
-    try:
-        t = tuple(float(v) for v in value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name}: expected (dx, dy, dyaw) numbers, got {value!r}") from None
-    if len(t) != 3 or not all(math.isfinite(v) for v in t):
-        raise ValueError(f"{name}: expected three finite numbers (dx, dy, dyaw), got {value!r}")
-    return (t[0], t[1], t[2])
+    dx, dy, dyaw = as_reals(value, name, "dx, dy, dyaw")
+    return (dx, dy, dyaw)
 
 
 def _pair(value: Any, name: str) -> tuple[float, float]:
-    if type(value) is tuple and len(value) == 2 and all(type(v) is float and math.isfinite(v) for v in value):
-        return value  # the common case: two finite floats
-    try:
-        t = tuple(float(v) for v in value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name}: expected (x, y) numbers in metres, got {value!r}") from None
-    if len(t) != 2 or not all(math.isfinite(v) for v in t):
-        raise ValueError(f"{name}: expected two finite numbers (x, y) in metres, got {value!r}")
-    return (t[0], t[1])
+    x, y = as_reals(value, name, "x, y", " in metres")
+    return (x, y)
 
 
 def _angle(value: Any, name: str) -> float:

@@ -16,8 +16,6 @@ __all__ = ["Scan", "as_scan", "scan_points"]
 
 Array = npt.NDArray[np.float64]
 
-_FIELDS = ("angle_min", "angle_increment", "range_min", "range_max", "ranges")
-
 
 @dataclass(frozen=True)
 class Scan:

@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from .world import track_position
+
 __all__ = ["PEDESTRIAN_RADIUS", "default_step", "followable", "pedestrian_scenario", "pedestrian_tracks"]
 
 #: The body radius of every pedestrian (m).
@@ -97,7 +99,7 @@ def _robot_start(me: npt.NDArray[np.float64], direction: float, offset: float,
     now = []
     for tr in others:
         if tr[0, 0] <= t0 <= tr[-1, 0]:
-            now.append((float(np.interp(t0, tr[:, 0], tr[:, 1])), float(np.interp(t0, tr[:, 0], tr[:, 2]))))
+            now.append(track_position(tr, t0))
     offsets = [offset] + sorted((o for o in np.arange(1.0, 3.01, 0.25) if abs(o - offset) > 1e-9),
                                 key=lambda o: (abs(o - offset), o))
     best, best_gap = None, -math.inf

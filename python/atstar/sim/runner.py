@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
 from ..frames import wrap
+from ..stats import heading_change_stats
 from .scenarios import build_world, check_scenario, scenario, scenario_config
 from .sensors import Camera, Compass, Laser
 
@@ -124,10 +125,7 @@ class RunResult:
 
 def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, at_fault: int, struck: int,
              dt: float) -> dict[str, Any]:
-    threshold_deg, follow = follower.heading_threshold_deg, follower.follow_distance
-    g = log["desired_heading"]
-    gv = g[np.isfinite(g)]
-    dg = np.degrees(np.abs(wrap(np.diff(gv)))) if len(gv) > 1 else np.zeros(0)
+    follow = follower.follow_distance
     th = log["robot_theta"]
     dth = np.degrees(np.abs(wrap(np.diff(th)))) if len(th) > 1 else np.zeros(0)
     dist = np.hypot(log["person_x"] - log["robot_x"], log["person_y"] - log["robot_y"])
@@ -149,10 +147,7 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, at_faul
 
     n = len(dist)
     return {
-        "max_heading_change_deg": f(dg.max()) if len(dg) else None,
-        "mean_heading_change_deg": f(dg.mean()) if len(dg) else None,
-        "p95_heading_change_deg": f(np.percentile(dg, 95)) if len(dg) else None,
-        "heading_changes_over_threshold": int((dg > threshold_deg).sum()) if len(dg) else None,
+        **heading_change_stats(log["desired_heading"], follower.heading_threshold_deg),
         "robot_heading_change_max_deg": f(dth.max()) if len(dth) else None,
         "collisions": int(at_fault + struck),
         "collisions_at_fault": int(at_fault),

@@ -146,12 +146,12 @@ def check_scenario(spec: Any, where: str = "scenario") -> None:
 
     def possible(data: dict[str, Any]) -> None:
         try:
-            scenario_config(data)  # the follower, laser and camera sections' own ranges
+            cfg = scenario_config(data)  # the follower, laser and camera sections' own ranges
         except ValueError as exc:
             raise ScenarioError(f"{where}: {exc}") from None
         world = build_world(data)
         robot = data.get("robot", {}) or {}
-        radius = float((data.get("follower") or {}).get("robot_radius", 0.25))
+        radius = cfg.follower.robot_radius
         rx, ry = float(robot.get("x", 0.0)), float(robot.get("y", 0.0))
         if world.static_clearance([[rx, ry]])[0] < radius:
             raise ScenarioError(f"{where}: robot: starts inside (or touching) a static obstacle at ({rx}, {ry}) m")
@@ -312,12 +312,23 @@ def _map_world(spec: dict[str, Any]) -> MapWorld | None:
     from ..maps import load_map
 
     unknown = spec.get("map_unknown", "obstacle")
+    path = spec["map"]
     try:
-        grid = load_map(spec["map"], unknown=unknown)
+        key = (os.path.abspath(path), os.path.getmtime(path) if os.path.isfile(path) else -1.0, unknown)
+        if key not in _MAPS:  # a run checks the scene and then builds it: read the file once
+            grid = load_map(path, unknown=unknown)
+            walls = np.ascontiguousarray(~grid.free)
+            walls.setflags(write=False)  # shared by every world built from this map
+            _MAPS.clear()
+            _MAPS[key] = MapWorld(walls, float(grid.resolution),
+                                  tuple(float(v) for v in grid.origin))  # type: ignore[arg-type]
     except (OSError, ValueError) as exc:
         raise ScenarioError(f"map: {exc}") from None
-    return MapWorld(np.ascontiguousarray(~grid.free), float(grid.resolution),
-                    tuple(float(v) for v in grid.origin))  # type: ignore[arg-type]
+    return _MAPS[key]
+
+
+#: The last map a scene loaded (MapWorld is read-only), by (path, mtime, map_unknown).
+_MAPS: dict[tuple[str, float, str], MapWorld] = {}
 
 
 def l_corridor(index: int, lead: float = 1.8, corner: tuple[float, float] = (1.5, 3.5)) -> dict[str, Any]:

@@ -33,7 +33,8 @@ class ScenarioError(ValueError):
 class Key:
     """One key of a section: its check, default, unit and meaning."""
 
-    kind: str  # number, positive, nonnegative, count, bool, str, enum, xy, range, points, track, path, section, list
+    kind: str  # number, positive, nonnegative, count, bool, str, enum, xy, xyz, numbers, range, points, track, path,
+    # section, list
     default: Any
     unit: str
     doc: str

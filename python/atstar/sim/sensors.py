@@ -166,7 +166,7 @@ class Camera:
         dx, dy = p.x - pose[0], p.y - pose[1]
         dist = math.hypot(dx, dy)
         world_bearing = math.atan2(dy, dx)
-        b = (world_bearing - pose[2] + math.pi) % (2 * math.pi) - math.pi
+        b = float(wrap(world_bearing - pose[2]))
         if abs(b) > math.radians(self.fov_deg) / 2 or dist < 1e-9 or dist > self.max_range:
             return None
         ray = np.array([world_bearing])

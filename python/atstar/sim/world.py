@@ -1,4 +1,5 @@
-"""The simulated world: static polygons and discs, moving discs (at a constant
+"""The simulated world: static polygons and discs, a grid map of walls
+(:class:`MapWorld`, from a ROS map_server map), moving discs (at a constant
 velocity or along a recorded track, present between their appear and
 disappear times), and the followed person."""
 
