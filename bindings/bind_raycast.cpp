@@ -32,11 +32,7 @@ void init_raycast(py::module_& m) {
         std::size_t n = 0;
         const double* a = f64_rows(angles, 0, "angles", n);
         const FreeMap grid = free_view(obstacles, "obstacles");
-        atstar::MapPose pose;
-        pose.resolution = resolution;
-        pose.x = map_x;
-        pose.y = map_y;
-        pose.yaw = map_yaw;
+        const atstar::MapPose pose{resolution, map_x, map_y, map_yaw};
         py::array_t<double> out(static_cast<py::ssize_t>(n));
         double* dst = out.mutable_data();
         {
@@ -73,11 +69,7 @@ void init_raycast(py::module_& m) {
       [](double x, double y, const py::array& obstacles, double resolution, double map_x, double map_y,
          double map_yaw, double reach) {
         const FreeMap grid = free_view(obstacles, "obstacles");
-        atstar::MapPose pose;
-        pose.resolution = resolution;
-        pose.x = map_x;
-        pose.y = map_y;
-        pose.yaw = map_yaw;
+        const atstar::MapPose pose{resolution, map_x, map_y, map_yaw};
         return atstar::grid_clearance(x, y, grid, pose, reach);
       },
       py::arg("x"), py::arg("y"), py::arg("obstacles"), py::arg("resolution"), py::arg("map_x"), py::arg("map_y"),

@@ -115,16 +115,6 @@ std::optional<Cell> select_goal(FreeRef free, Cell robot, Point target, std::opt
 
 namespace {
 
-inline int lowest_bit(std::uint64_t w) {
-#if defined(__GNUC__) || defined(__clang__)
-  return __builtin_ctzll(w);
-#else
-  int c = 0;
-  while (!((w >> c) & 1u)) ++c;
-  return c;
-#endif
-}
-
 // The cells of the runs of ones of `free_word` that contain a bit of `seed` (seed within free_word).
 inline std::uint64_t spread_in_row(std::uint64_t free_word, std::uint64_t seed) {
   // Toward higher bits: adding the seeds carries through each run from its lowest seed to its top.
@@ -204,7 +194,7 @@ std::optional<Cell> select_reachable_goal(FreeRef free, Cell robot, Point target
     thread_local std::vector<std::uint64_t> walk, reach;
     if (reach_by_words(free, robot, *goal, diagonal && corner_cutting, walk, reach)) return goal;
     for (int r = 0; r < rows; ++r)
-      for (std::uint64_t w = reach[static_cast<std::size_t>(r)]; w != 0; w &= w - 1) consider(r, lowest_bit(w));
+      for (std::uint64_t w = reach[static_cast<std::size_t>(r)]; w != 0; w &= w - 1) consider(r, __builtin_ctzll(w));
     return pick;
   }
   // Flood fill from the robot with A*'s moves; scratch per thread, no allocation on reuse.

@@ -6,29 +6,9 @@
 #include <string>
 
 #include "atstar/detail/hypot_compare.hpp"
+#include "atstar/frames.hpp"
 
 namespace atstar {
-
-namespace {
-
-// a mod b with the sign of b, as numpy's remainder (and Python's %) compute it.
-double floor_mod(double a, double b) {
-  double m = std::fmod(a, b);
-  if (m != 0.0) {
-    if ((b < 0) != (m < 0)) m += b;
-  } else {
-    m = std::copysign(0.0, b);
-  }
-  return m;
-}
-
-void check_finite_positive(double v, const char* name) {
-  if (!std::isfinite(v) || !(v > 0.0)) {
-    throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " must be a finite number > 0");
-  }
-}
-
-}  // namespace
 
 std::size_t scan_points(const ScanView& scan, const double laser_pose[3], std::vector<double>& xy,
                         std::vector<std::int64_t>& beams) {
@@ -140,7 +120,7 @@ double Perception::build(const double* xy, std::size_t count, const PersonView* 
     if (!(age_[i] <= o.memory) || person_[i]) continue;
     const double x = pts_[2 * i], y = pts_[2 * i + 1];
     const double b = std::atan2(y - ly, x - lx) - lyaw;
-    if (!(std::fabs(floor_mod(b - mid + kPi, 2 * kPi) - kPi) > half)) continue;  // in view
+    if (!(heading_change(b, mid) > half)) continue;  // in view
     if (person != nullptr && !clear.beyond(x - person->x, y - person->y)) continue;
     obstacles.push_back(x);
     obstacles.push_back(y);

@@ -179,7 +179,8 @@ void cast_rays(double ox, double oy, const double* angles, std::size_t count, co
   struct Disc {
     double cx, cy, c;
   };
-  std::vector<Edge> edges(segment_count);
+  thread_local std::vector<Edge> edges;  // per thread, keeps its capacity: no allocation per scan
+  edges.resize(segment_count);
   for (std::size_t k = 0; k < segment_count; ++k) {
     const double* s = segments + 4 * k;
     Edge& e = edges[k];
@@ -189,7 +190,8 @@ void cast_rays(double ox, double oy, const double* angles, std::size_t count, co
     e.ey = s[3] - s[1];
     e.num_t = e.ax * e.ey - e.ay * e.ex;
   }
-  std::vector<Disc> discs(circle_count);
+  thread_local std::vector<Disc> discs;
+  discs.resize(circle_count);
   for (std::size_t k = 0; k < circle_count; ++k) {
     const double* c = circles + 3 * k;
     Disc& d = discs[k];
@@ -307,8 +309,9 @@ double grid_clearance(double x, double y, FreeRef obstacles, const MapPose& pose
   const double v = (-s * (x - pose.x) + c * (y - pose.y)) / pose.resolution;
   const int rows = static_cast<int>(obstacles.rows()), cols = static_cast<int>(obstacles.cols());
   const double cells = reach / pose.resolution;
-  const int u0 = std::max(0, static_cast<int>(std::floor(u - cells))), u1 = std::min(cols - 1, static_cast<int>(std::floor(u + cells)));
-  const int v0 = std::max(0, static_cast<int>(std::floor(v - cells))), v1 = std::min(rows - 1, static_cast<int>(std::floor(v + cells)));
+  // The cells within reach, as index ranges (empty when the point is far off the map or not finite).
+  const int u0 = clamped_floor(u - cells, 0, cols), u1 = clamped_floor(u + cells, -1, cols - 1);
+  const int v0 = clamped_floor(v - cells, 0, rows), v1 = clamped_floor(v + cells, -1, rows - 1);
   double best = cells;
   for (int vv = v0; vv <= v1; ++vv) {
     const int row = rows - 1 - vv;  // row 0 is the map's top

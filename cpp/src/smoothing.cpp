@@ -78,21 +78,32 @@ void spline_over(const Point* q, std::size_t n, std::vector<Point>& out, Keep&& 
   }
 }
 
-}  // namespace
-
-void smooth_path(const Cell* path, std::size_t count, const FreeRef* free, std::vector<Point>& out) {
-  thread_local std::vector<Cell> q;  // per thread, keeps their capacity: no allocation on reuse
-  thread_local std::vector<Point> qp;
-  inflection_points(path, count, q);
-  qp.resize(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) qp[i] = to_point(q[i]);
-  // The paper-literal check: a sample on an obstacle cell; the polyline runs along the path's own cells.
-  spline_over(qp.data(), qp.size(), out, [&](std::size_t, std::size_t first) {
+// The paper-literal curve (eq. 2) over a grid path's inflection points `q`: a curve segment
+// keeps its polyline where a sample lies on an obstacle cell (the polyline runs along the
+// path's own cells).
+void spline_over_inflections(const std::vector<Point>& q, const FreeRef* free, std::vector<Point>& out) {
+  spline_over(q.data(), q.size(), out, [&](std::size_t, std::size_t first) {
     if (!free) return true;
     for (std::size_t i = first; i < out.size(); ++i)
       if (on_obstacle(*free, out[i])) return false;
     return true;
   });
+}
+
+// The inflection points of a grid path as points (cell units).
+void inflection_vertices(const Cell* path, std::size_t count, std::vector<Point>& out) {
+  thread_local std::vector<Cell> q;  // per thread, keeps its capacity: no allocation on reuse
+  inflection_points(path, count, q);
+  out.resize(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) out[i] = to_point(q[i]);
+}
+
+}  // namespace
+
+void smooth_path(const Cell* path, std::size_t count, const FreeRef* free, std::vector<Point>& out) {
+  thread_local std::vector<Point> qp;
+  inflection_vertices(path, count, qp);
+  spline_over_inflections(qp, free, out);
 }
 
 std::vector<Point> smooth_path(const std::vector<Cell>& path, const FreeRef* free) {
@@ -148,12 +159,9 @@ void smooth_vertices(const Point* vertices, std::size_t count, const FreeRef* fr
 
 void shape_path(const Cell* path, std::size_t count, const FreeRef* free, PathMode mode, double clearance,
                 std::size_t via, std::vector<Point>& vertices, std::vector<Point>& smoothed, StringPuller* puller) {
-  if (mode == PathMode::kGrid) {
-    thread_local std::vector<Cell> q;
-    inflection_points(path, count, q);
-    vertices.resize(q.size());
-    for (std::size_t i = 0; i < q.size(); ++i) vertices[i] = to_point(q[i]);
-    smooth_path(path, count, free, smoothed);
+  if (mode == PathMode::kGrid) {  // the inflection points once, for the vertices and the curve
+    inflection_vertices(path, count, vertices);
+    spline_over_inflections(vertices, free, smoothed);
     return;
   }
   if (!free) throw std::invalid_argument("free: string pulling (path_mode pulled) needs the grid");

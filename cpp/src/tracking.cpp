@@ -31,11 +31,6 @@ constexpr double kUnconfirmed = 0.5;
 // Above this speed (m/s) the track is a walking person, whom a static cluster cannot be.
 constexpr double kWalking = 0.4;
 
-void check_positive(double v, const char* name) {
-  if (!std::isfinite(v) || !(v > 0.0)) {
-    throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " must be a finite number > 0");
-  }
-}
 
 // numpy's pairwise summation of n values `stride` doubles apart (npy_pairwise_sum).
 double pairwise_sum(const double* a, std::size_t n, std::size_t stride) {
@@ -86,7 +81,8 @@ class NearSet {
     nx_ = static_cast<long>(w);
     ny_ = static_cast<long>(h);
     offset_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
-    std::vector<long> cell_of(n, -1);
+    thread_local std::vector<long> cell_of;  // scratch, per thread: keeps its capacity between scans
+    cell_of.assign(n, -1);
     for (std::size_t i = 0; i < n; ++i) {
       const long c = cell_index(pts[2 * i], pts[2 * i + 1]);
       if (c < 0) continue;
@@ -95,7 +91,8 @@ class NearSet {
     }
     for (std::size_t c = 1; c < offset_.size(); ++c) offset_[c] += offset_[c - 1];
     pts_.resize(2 * offset_.back());
-    std::vector<std::size_t> fill(offset_.begin(), offset_.end() - 1);
+    thread_local std::vector<std::size_t> fill;
+    fill.assign(offset_.begin(), offset_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
       if (cell_of[i] < 0) continue;
       const std::size_t k = fill[static_cast<std::size_t>(cell_of[i])]++;
@@ -170,8 +167,8 @@ void overlaps(const double* xy, const Clusters& c, const double* other, std::siz
 void fill_clusters(const double* xy, std::size_t n, double gap, double body_radius, double ox, double oy,
                    const double* old, std::size_t old_count, const double* previous, std::size_t previous_count,
                    Clusters& out) {
-  check_positive(gap, "gap");
-  check_positive(body_radius, "body_radius");
+  check_finite_positive(gap, "gap");
+  check_finite_positive(body_radius, "body_radius");
   out.start.clear();
   out.stop.clear();
   out.centre.clear();
@@ -235,18 +232,18 @@ Clusters cluster_points(const double* xy, std::size_t count, double gap, double 
 }
 
 void check_tracker_options(const TrackerOptions& o) {
-  check_positive(o.cluster_gap, "cluster_gap");
-  check_positive(o.person_radius, "person_radius");
-  check_positive(o.person_max_width, "person_max_width");
-  check_positive(o.detector_gate, "detector_gate");
-  check_positive(o.gate_min, "gate_min");
+  check_finite_positive(o.cluster_gap, "cluster_gap");
+  check_finite_positive(o.person_radius, "person_radius");
+  check_finite_positive(o.person_max_width, "person_max_width");
+  check_finite_positive(o.detector_gate, "detector_gate");
+  check_finite_positive(o.gate_min, "gate_min");
   if (!std::isfinite(o.gate_growth) || o.gate_growth < 0.0) {
     throw std::invalid_argument("gate_growth: " + std::to_string(o.gate_growth) + " must be a finite number >= 0");
   }
-  check_positive(o.gate_max, "gate_max");
-  check_positive(o.accel_noise, "accel_noise");
-  check_positive(o.coast_time, "coast_time");
-  check_positive(o.lost_timeout, "lost_timeout");
+  check_finite_positive(o.gate_max, "gate_max");
+  check_finite_positive(o.accel_noise, "accel_noise");
+  check_finite_positive(o.coast_time, "coast_time");
+  check_finite_positive(o.lost_timeout, "lost_timeout");
 }
 
 Tracker::Tracker(const TrackerOptions& options) : options_(options) {

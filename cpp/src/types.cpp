@@ -1,5 +1,6 @@
 #include "atstar/types.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace atstar {
@@ -16,6 +17,12 @@ void check_grid_shape(Eigen::Index rows, Eigen::Index cols, const char* name) {
   if (static_cast<std::int64_t>(rows) * static_cast<std::int64_t>(cols) > kMaxGridCells) {
     throw std::invalid_argument(std::string(name) + ": grid of shape " + std::to_string(rows) + "x" +
                                 std::to_string(cols) + " has more than 2^31 - 1 cells, the most atstar indexes");
+  }
+}
+
+void check_finite_positive(double v, const char* name) {
+  if (!std::isfinite(v) || !(v > 0.0)) {
+    throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " must be a finite number > 0");
   }
 }
 

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,12 +12,6 @@
 namespace atstar {
 
 namespace {
-
-void check_positive(double v, const char* name) {
-  if (!std::isfinite(v) || !(v > 0.0)) {
-    throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " must be a finite number > 0");
-  }
-}
 
 // floor and ceil of a value well inside the int range, as ints (std::floor's results, fewer instructions).
 inline int floor_int(double v) {
@@ -57,9 +49,9 @@ void spans_near(double pr, double pc, double radius, int rows, int c_min, int c_
 
 void check_window_options(const WindowOptions& o) {
   if (o.cells < 3) throw std::invalid_argument("cells: " + std::to_string(o.cells) + " must be at least 3");
-  check_positive(o.cell, "cell");
-  check_positive(o.inflation, "inflation");
-  check_positive(o.robot_radius, "robot_radius");
+  check_finite_positive(o.cell, "cell");
+  check_finite_positive(o.inflation, "inflation");
+  check_finite_positive(o.robot_radius, "robot_radius");
   if (o.robot_radius > o.inflation) {
     throw std::invalid_argument("robot_radius: " + std::to_string(o.robot_radius) + " exceeds the inflation " +
                                 std::to_string(o.inflation) + " (radius plus margin)");

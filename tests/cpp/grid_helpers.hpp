@@ -20,6 +20,13 @@ inline std::ostream& operator<<(std::ostream& os, const std::vector<Cell>& path)
 
 namespace test {
 
+// A grid with every cell walkable.
+inline atstar::GridU8 open_grid(int rows, int cols) {
+  atstar::GridU8 g(rows, cols);
+  g.setOnes();
+  return g;
+}
+
 // '.' (or any character but '#') is walkable, '#' is an obstacle.
 inline atstar::GridU8 grid_from(const std::vector<std::string>& rows) {
   atstar::GridU8 g(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.at(0).size()));

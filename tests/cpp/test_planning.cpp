@@ -21,11 +21,6 @@ using namespace atstar;
 
 
 namespace {
-GridU8 open_grid(int rows, int cols) {
-  GridU8 g(rows, cols);
-  g.setOnes();
-  return g;
-}
 bool eq(Cell a, Cell b) { return a == b; }
 }  // namespace
 
@@ -38,7 +33,7 @@ TEST(wrap_angle_range) {
 }
 
 TEST(goal_inside_window) {
-  GridU8 g = open_grid(10, 10);
+  GridU8 g = test::open_grid(10, 10);
   CHECK(eq(*select_goal(g, {5, 0}, {3.2, 6.7}), {3, 7}));
   g(3, 7) = 0;  // the person stands inside an obstacle's inflation
   CHECK(eq(*select_goal(g, {5, 0}, {3.2, 6.7}), {3, 6}));  // nearest walkable cell
@@ -47,7 +42,7 @@ TEST(goal_inside_window) {
 }
 
 TEST(goal_outside_window_in_all_directions) {
-  const GridU8 g = open_grid(11, 11);
+  const GridU8 g = test::open_grid(11, 11);
   const Cell robot{5, 0};
   CHECK(eq(*select_goal(g, robot, {5, 40}), {5, 10}));    // straight ahead
   CHECK(eq(*select_goal(g, robot, {40, 0}), {10, 0}));    // to the left (row up)
@@ -58,14 +53,14 @@ TEST(goal_outside_window_in_all_directions) {
 }
 
 TEST(goal_blocked_border_walks_both_ways) {
-  GridU8 g = open_grid(9, 9);
+  GridU8 g = test::open_grid(9, 9);
   for (int r = 2; r <= 6; ++r) g(r, 8) = 0;  // the far edge blocked around the crossing (4, 8)
   // Counter-clockwise from (4, 8) on the last column is toward higher rows: (7, 8) is reached
   // in 3 steps that way, (1, 8) in 3 steps the other way; the counter-clockwise side wins the tie.
   CHECK(eq(*select_goal(g, {4, 0}, {4, 30}), {7, 8}));
   g(7, 8) = 0;
   CHECK(eq(*select_goal(g, {4, 0}, {4, 30}), {1, 8}));
-  GridU8 ring = open_grid(6, 6);
+  GridU8 ring = test::open_grid(6, 6);
   for (int i = 0; i < 6; ++i) ring(0, i) = ring(5, i) = ring(i, 0) = ring(i, 5) = 0;
   CHECK(!select_goal(ring, {2, 2}, {2, 40}).has_value());  // a fully blocked border
   CHECK_THROWS(select_goal(ring, {6, 0}, {1, 1}), std::out_of_range, "robot (6, 0)");
@@ -113,7 +108,7 @@ TEST(smoothing_keeps_polyline_near_obstacles) {
   // segment runs from (2, 0) to (0, 2) around the control point (0, 0), and
   // at t = 1/2 passes (0.5, 0.5): the cell (1, 1).
   const std::vector<Cell> path{{4, 0}, {3, 0}, {2, 0}, {1, 0}, {0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}};
-  GridU8 g = open_grid(5, 5);
+  GridU8 g = test::open_grid(5, 5);
   const std::vector<Point> free_curve = smooth_path(path);
   bool cuts = false;
   for (const Point& p : free_curve) cuts = cuts || (std::fabs(p.row - 0.5) < 1e-12 && std::fabs(p.col - 0.5) < 1e-12);
@@ -160,7 +155,7 @@ TEST(candidates_one_per_run) {
 }
 
 TEST(replanner_branches) {
-  GridU8 g = open_grid(30, 30);
+  GridU8 g = test::open_grid(30, 30);
   Replanner astar_only(PlannerOptions{4.0, 0.5, false});
   CHECK(astar_only.plan(g, {15, 0}, {15, 29}, 1.0) == Branch::kAStar);  // A* never re-plans
   Replanner at;
@@ -182,7 +177,7 @@ TEST(replanner_branches) {
 }
 
 TEST(connection_branch_and_no_allocation_on_reuse) {
-  GridU8 g = open_grid(50, 50);
+  GridU8 g = test::open_grid(50, 50);
   for (int r = 19; r < 32; ++r)
     for (int c = 6; c < 12; ++c) g(r, c) = 0;  // an obstacle ahead: passages fork near the robot
   Replanner at;
@@ -202,7 +197,7 @@ TEST(connection_branch_and_no_allocation_on_reuse) {
 }
 
 TEST(vfh_heading_and_histogram) {
-  GridU8 g = open_grid(21, 21);
+  GridU8 g = test::open_grid(21, 21);
   VFHOptions o;
   CHECK_NEAR(*vfh_heading(g, {10, 0}, {10, 40}, o), 5.0 * kPi / 180, 1e-12);  // free: centre of sector 0
   for (int r = 5; r <= 15; ++r) g(r, 4) = 0;  // a wall ahead

@@ -11,19 +11,12 @@
 #include "atstar/planner.hpp"
 #include "atstar/pulling.hpp"
 #include "atstar/smoothing.hpp"
-#include "alloc_counter.hpp"
 #include "check.hpp"
 #include "grid_helpers.hpp"
 
 using namespace atstar;
 
 namespace {
-
-GridU8 open_grid(int rows, int cols) {
-  GridU8 g(rows, cols);
-  g.setOnes();
-  return g;
-}
 
 bool same(Point a, Point b) { return a.row == b.row && a.col == b.col; }
 
@@ -77,12 +70,12 @@ TEST(segment_clearance_and_clear) {
   CHECK(!segment_clear(g, {1, 0}, {1, 4}, 0.0));  // crossing is never clear
   CHECK(segment_clear(g, {0.5, 0}, {0.5, 4}, 0.0));  // touching is, at zero clearance
   // Outside the grid is not an obstacle: the robot stands on the border.
-  CHECK_NEAR(segment_clearance(open_grid(3, 3), {0, 0}, {2, 2}, 1.0), 1.0, 0);
+  CHECK_NEAR(segment_clearance(test::open_grid(3, 3), {0, 0}, {2, 2}, 1.0), 1.0, 0);
   CHECK_THROWS(segment_clearance(g, {0, 0}, {0, 1}, -1.0), std::invalid_argument, "clearance");
 }
 
 TEST(pull_on_open_grid_is_the_straight_line) {
-  const GridU8 g = open_grid(50, 50);
+  const GridU8 g = test::open_grid(50, 50);
   for (int r = 0; r < 50; ++r) {
     const std::vector<Cell> path = astar_path(g, {25, 0}, {r, 49});
     const std::vector<Point> v = pull_path(g, path);
@@ -96,7 +89,7 @@ TEST(pull_on_open_grid_is_the_straight_line) {
 
 TEST(pull_around_a_corner_keeps_the_clearance) {
   // A wall from the top to row 5 at column 6; the path goes from the top left to the top right.
-  GridU8 g = open_grid(12, 13);
+  GridU8 g = test::open_grid(12, 13);
   for (int r = 0; r <= 5; ++r) g(r, 6) = 0;
   const std::vector<Cell> path = astar_path(g, {0, 0}, {0, 12});
   CHECK(!path.empty());
@@ -178,7 +171,7 @@ TEST(smooth_vertices_rounds_corners_and_falls_back) {
   for (const Point& p : s) mid = mid || (std::fabs(p.row - 1) < 1e-12 && std::fabs(p.col - 1) < 1e-12);
   CHECK(mid);
   CHECK(same(s.front(), v.front()) && same(s.back(), v.back()));
-  GridU8 g = open_grid(10, 10);
+  GridU8 g = test::open_grid(10, 10);
   g(2, 2) = 0;  // the curve would pass within 1 cell of this cell: keep the polyline
   const FreeRef ref(g);
   smooth_vertices(v.data(), v.size(), &ref, 1.0, s);
@@ -191,7 +184,7 @@ TEST(smooth_vertices_rounds_corners_and_falls_back) {
 }
 
 TEST(shape_path_modes) {
-  const GridU8 grid = open_grid(50, 50);
+  const GridU8 grid = test::open_grid(50, 50);
   const FreeRef g(grid);
   const std::vector<Cell> path = astar_path(g, {25, 0}, {30, 49});
   std::vector<Point> vertices, smoothed;
@@ -214,7 +207,7 @@ TEST(shape_path_modes) {
 }
 
 TEST(planners_heading_on_an_empty_window_is_the_bearing) {
-  const GridU8 g = open_grid(50, 50);
+  const GridU8 g = test::open_grid(50, 50);
   PlannerOptions astar_options;
   astar_options.thinning = false;
   Replanner a(astar_options), at;
@@ -237,7 +230,7 @@ TEST(planners_heading_on_an_empty_window_is_the_bearing) {
 }
 
 TEST(connection_path_is_pulled_through_the_connection_point) {
-  GridU8 g = open_grid(50, 50);
+  GridU8 g = test::open_grid(50, 50);
   for (int r = 19; r < 32; ++r)
     for (int c = 6; c < 12; ++c) g(r, c) = 0;
   Replanner at;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "atstar/raycast.hpp"
+#include "atstar/frames.hpp"
 #include "check.hpp"
 
 using namespace atstar;
@@ -17,7 +18,6 @@ using namespace atstar;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 
 double one_ray(double ox, double oy, double angle, const std::vector<double>& segments,
                const std::vector<double>& circles, double max_range = kInf) {

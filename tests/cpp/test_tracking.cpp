@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "atstar/tracking.hpp"
+#include "atstar/frames.hpp"
 #include "check.hpp"
 
 using namespace atstar;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Points along a segment from (x0, y0) to (x1, y1), n of them.
 void add_line(std::vector<double>& xy, double x0, double y0, double x1, double y1, int n) {

@@ -79,8 +79,6 @@ class BucketQueue {
     bucket.back().tie = tie;
     used_[slot >> 6] |= std::uint64_t{1} << (slot & 63);
   }
-  /// \overload
-  void push(const QueueEntry& e) { push(e.key, e.tie); }
 
   /// Remove the best entry into `out`, or return false when the queue is
   /// empty. When a new level is formed, entries whose node `stale(node)` says
