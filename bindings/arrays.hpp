@@ -124,6 +124,16 @@ inline const double* f64_rows(const py::array& a, py::ssize_t width, const char*
   return static_cast<const double*>(a.data());
 }
 
+// A new C-contiguous (rows, cols) bool array, and a view of it as a 0 / 1 grid to fill from C++.
+using OutMap = Eigen::Map<atstar::GridU8, 0, Eigen::OuterStride<>>;
+
+inline py::array_t<bool> bool_grid(py::ssize_t rows, py::ssize_t cols) { return py::array_t<bool>({rows, cols}); }
+
+inline OutMap out_view(py::array_t<bool>& a) {
+  return OutMap(reinterpret_cast<std::uint8_t*>(a.mutable_data()), a.shape(0), a.shape(1),
+                Eigen::OuterStride<>(a.shape(1)));
+}
+
 // Packed (x, y) pairs as a C-contiguous (k, 2) float64 array.
 inline py::array_t<double> pairs_array(const std::vector<double>& xy) {
   py::array_t<double> out({static_cast<py::ssize_t>(xy.size() / 2), static_cast<py::ssize_t>(2)});

@@ -47,9 +47,8 @@ class PyPerception {
       person.points = static_cast<const std::int64_t*>(person_points.data());
       person.count = static_cast<std::size_t>(person_points.shape(0));
     }
-    py::array_t<bool> out({static_cast<py::ssize_t>(cells_), static_cast<py::ssize_t>(cells_)});
-    Eigen::Map<atstar::GridU8, 0, Eigen::OuterStride<>> dst(reinterpret_cast<std::uint8_t*>(out.mutable_data()), cells_,
-                                                            cells_, Eigen::OuterStride<>(cells_));
+    py::array_t<bool> out = bool_grid(cells_, cells_);
+    OutMap dst = out_view(out);
     double nearest;
     {
       py::gil_scoped_release release;

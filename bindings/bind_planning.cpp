@@ -276,9 +276,7 @@ void init_planning(py::module_& m) {
         std::vector<double> hist;
         const auto heading =
             atstar::vfh_heading(grid, to_cell(rr, rc, "robot"), atstar::Point{tr, tc}, o, &hist, prev);
-        py::array_t<double> h(static_cast<py::ssize_t>(hist.size()));
-        if (!hist.empty()) std::memcpy(h.mutable_data(), hist.data(), hist.size() * sizeof(double));
-        return py::make_tuple(float_or_none(heading), h);
+        return py::make_tuple(float_or_none(heading), vector_array(hist));
       },
       py::arg("free"), py::arg("robot_row"), py::arg("robot_col"), py::arg("target_row"), py::arg("target_col"),
       py::arg("d_max"), py::arg("sector_deg"), py::arg("threshold"), py::arg("smoothing"), py::arg("fov_deg"),

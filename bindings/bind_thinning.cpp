@@ -15,15 +15,6 @@ namespace atstar_bind {
 
 namespace {
 
-using OutMap = Eigen::Map<atstar::GridU8, 0, Eigen::OuterStride<>>;
-
-py::array_t<bool> bool_grid(py::ssize_t rows, py::ssize_t cols) { return py::array_t<bool>({rows, cols}); }
-
-OutMap out_view(py::array_t<bool>& a) {
-  return OutMap(reinterpret_cast<std::uint8_t*>(a.mutable_data()), a.shape(0), a.shape(1),
-                Eigen::OuterStride<>(a.shape(1)));
-}
-
 class PyThinning {
  public:
   py::array_t<bool> thin(const py::array& free, const py::object& keep, bool fixed_border, int method) {

@@ -15,11 +15,8 @@ namespace atstar_bind {
 namespace {
 
 py::tuple clusters_tuple(const atstar::Clusters& c) {
-  const auto n = static_cast<py::ssize_t>(c.size());
-  py::array_t<double> span({n, static_cast<py::ssize_t>(2)});
-  if (n) std::memcpy(span.mutable_data(), c.span.data(), c.span.size() * sizeof(double));
   return py::make_tuple(vector_array(c.start), vector_array(c.stop), pairs_array(c.centre), vector_array(c.width),
-                        span, flags_array(c.is_static), flags_array(c.foreground), flags_array(c.continues));
+                        pairs_array(c.span), flags_array(c.is_static), flags_array(c.foreground), flags_array(c.continues));
 }
 
 class PyTracker {

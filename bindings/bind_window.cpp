@@ -24,9 +24,8 @@ void init_window(py::module_& m) {
         o.inflation = inflation;
         o.robot_radius = robot_radius;
         atstar::check_window_options(o);
-        py::array_t<bool> out({static_cast<py::ssize_t>(cells), static_cast<py::ssize_t>(cells)});
-        Eigen::Map<atstar::GridU8, 0, Eigen::OuterStride<>> dst(reinterpret_cast<std::uint8_t*>(out.mutable_data()),
-                                                                cells, cells, Eigen::OuterStride<>(cells));
+        py::array_t<bool> out = bool_grid(cells, cells);
+        OutMap dst = out_view(out);
         double nearest;
         {
           py::gil_scoped_release release;
