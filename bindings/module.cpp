@@ -15,6 +15,7 @@ void init_components(py::module_& m);
 void init_raycast(py::module_& m);
 void init_tracking(py::module_& m);
 void init_perception(py::module_& m);
+void init_safety(py::module_& m);
 }  // namespace atstar_bind
 
 PYBIND11_MODULE(_core, m) {
@@ -31,4 +32,5 @@ PYBIND11_MODULE(_core, m) {
   atstar_bind::init_raycast(m);
   atstar_bind::init_tracking(m);
   atstar_bind::init_perception(m);
+  atstar_bind::init_safety(m);
 }

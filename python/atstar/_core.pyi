@@ -322,3 +322,55 @@ def grid_clearance(
     map_yaw: float,
     reach: float,
 ) -> float: ...
+
+class SafetyCore:
+    def __init__(
+        self,
+        radius: float,
+        polygon: npt.NDArray[np.float64] | None,
+        mode: int,
+        horizon: float,
+        margin: float,
+        people_margin: float,
+        people_time: float,
+        reaction: float,
+        v_max: float,
+        omega_max: float,
+        accel_max: float,
+        decel_max: float,
+        alpha_max: float,
+        emergency_decel: float,
+        v_samples: int,
+        omega_samples: int,
+        vo_turn_time: float,
+        stop_margin: float,
+        slowdown_margin: float,
+        slowdown_ratio: float,
+        time_before_collision: float,
+    ) -> None: ...
+    def step(
+        self,
+        v: float,
+        omega: float,
+        v0: float,
+        omega0: float,
+        dt: float,
+        v_min: float,
+        points: _Points,
+        people_xy: npt.NDArray[np.float64],
+        people_radius: npt.NDArray[np.float64],
+        people_followed: npt.NDArray[np.bool_],
+        people_step: float,
+    ) -> tuple[float, float, bool, bool, int, int, float]: ...
+    def times(
+        self,
+        v: float,
+        omega: float,
+        points: _Points,
+        people_xy: npt.NDArray[np.float64],
+        people_radius: npt.NDArray[np.float64],
+        people_followed: npt.NDArray[np.bool_],
+        people_step: float,
+    ) -> tuple[float, float]: ...
+    def limit(self, v: float, omega: float, v0: float, omega0: float, dt: float, v_min: float) -> tuple[float, float]: ...
+    def clearance(self, x: float, y: float) -> float: ...

@@ -2,19 +2,23 @@
 of the loop, composed once in :class:`Follower`.
 
     scan -> Perception (window) -> Tracker (person) -> goal -> planner -> Controller (v, omega)
+         -> Safety (limits, check, collision monitor) -> (v, omega) sent
 
 A robot, a recorded bag and the simulator drive the same ``Follower.step``.
 """
 
-from .config import FollowerConfig
+from .config import SAFETY_CHECKS, FollowerConfig
 from .control import STATES, Controller
 from .follower import PLANNERS, Command, Follower, make_planner
 from .perception import Perception, WindowView, rasterize
+from .safety import ACTIONS, PredictedPeople, Safety, SafetyResult
 from .scan import Scan, as_scan, as_scans, scan_points, scans_points
 from .tracker import Clusters, Estimate, Tracker, cluster_points
 
 __all__ = [
+    "ACTIONS",
     "PLANNERS",
+    "SAFETY_CHECKS",
     "STATES",
     "Clusters",
     "Command",
@@ -23,6 +27,9 @@ __all__ = [
     "Follower",
     "FollowerConfig",
     "Perception",
+    "PredictedPeople",
+    "Safety",
+    "SafetyResult",
     "Scan",
     "Tracker",
     "WindowView",

@@ -11,15 +11,22 @@ from typing import Any
 from .._planning import PATH_MODES
 from ..frames import Window
 
-__all__ = ["FollowerConfig"]
+__all__ = ["SAFETY_CHECKS", "FollowerConfig"]
 
 _POSITIVE = (
     "cell", "robot_radius", "v_max", "omega_max", "accel_max", "decel_max", "follow_distance", "steer_gain",
     "speed_gain", "lost_timeout", "lookahead", "turn_delay", "cluster_gap", "person_radius", "person_max_width", "gate_min",
     "detector_gate", "accel_noise", "static_after", "memory", "gate_max", "coast_time", "atstar_threshold_deg",
+    "alpha_max", "check_horizon", "check_step", "emergency_decel", "backoff_speed", "recovery_time", "slowdown_ratio",
 )
-_NONNEGATIVE = ("look_distance", "safety_margin", "person_clear", "gate_growth", "clearance", "heading_threshold_deg")
-_ANGLES = ("turn_start_deg", "turn_stop_deg", "max_heading_error_deg")
+_NONNEGATIVE = ("look_distance", "safety_margin", "person_clear", "gate_growth", "clearance", "heading_threshold_deg",
+                "check_margin", "people_margin", "people_time", "reaction_time", "stop_margin", "slowdown_margin",
+                "time_before_collision", "wait_time", "people_spread")
+_ANGLES = ("turn_start_deg", "turn_stop_deg", "max_heading_error_deg", "face_start_deg")
+#: The safety layer's checks (docs/algorithm.md §11): "rollout" (the command held over the horizon on its
+#: arc, against the points and the people at their predicted positions), "velocity_obstacle" (straight-line
+#: velocity obstacles, people at constant velocity), "none" (the collision monitor alone).
+SAFETY_CHECKS = ("rollout", "velocity_obstacle", "none")
 
 
 def _mount(value: Any, name: str) -> tuple[float, float, float]:
@@ -85,6 +92,26 @@ class FollowerConfig:
     person's predicted speed fades with time constant ``coast_time``; the
     person's own returns are cleared within ``person_radius + person_clear``
     of a fresh estimate.
+
+    Vehicle limits and safety (docs/algorithm.md §11): ``alpha_max`` (rad/s²)
+    bounds the change of the turn rate. ``safety_check`` (one of
+    :data:`SAFETY_CHECKS`) checks the command over ``check_horizon`` s against
+    the obstacle points (every laser and the memory) and the predicted people
+    (``check_step`` s apart; the prediction's radius grows by
+    ``people_spread`` m per s): the robot must be able to stop (after
+    ``reaction_time`` s, then at ``decel_max``) ``check_margin`` m short of a
+    point or the followed person, and meet no other person (kept
+    ``people_margin`` m off) within ``people_time`` s. The collision monitor
+    then stops the robot for a body within ``stop_margin`` of it in the
+    direction of motion, caps the speed at ``slowdown_ratio`` x ``v_max``
+    within ``slowdown_margin``, and slows it so that the current command's
+    collision lies ``time_before_collision`` s ahead (approach); a stop that
+    ``decel_max`` cannot make in time brakes at ``emergency_decel``
+    (state "emergency_stop"). Blocked, the robot waits ``wait_time`` s, then
+    recovers for ``recovery_time`` s (turns toward the person, backs off at
+    ``backoff_speed`` into space a laser sees behind it or that it drove
+    through within ``memory`` s, or side-steps); a person seen beyond
+    ``face_start_deg`` (behind or beside) is turned to in place.
     """
 
     window_cells: int = 50
@@ -126,6 +153,24 @@ class FollowerConfig:
     static_after: float = 0.5
     accel_noise: float = 1.0
     coast_time: float = 2.0
+    alpha_max: float = 3.0
+    safety_check: str = "rollout"
+    check_horizon: float = 2.0
+    check_step: float = 0.1
+    check_margin: float = 0.05
+    people_margin: float = 0.15
+    people_time: float = 1.5
+    people_spread: float = 0.2
+    reaction_time: float = 0.1
+    emergency_decel: float = 6.0
+    stop_margin: float = 0.03
+    slowdown_margin: float = 0.25
+    slowdown_ratio: float = 0.5
+    time_before_collision: float = 1.0
+    wait_time: float = 1.0
+    recovery_time: float = 1.5
+    backoff_speed: float = 0.25
+    face_start_deg: float = 90.0
 
     def __post_init__(self) -> None:
         if isinstance(self.window_cells, bool) or not isinstance(self.window_cells, int) or self.window_cells < 3:
@@ -143,6 +188,15 @@ class FollowerConfig:
         if self.turn_stop_deg > self.turn_start_deg:
             raise ValueError(f"turn_stop_deg: {self.turn_stop_deg} must not exceed turn_start_deg "
                              f"{self.turn_start_deg} (the hysteresis)")
+        if self.safety_check not in SAFETY_CHECKS:
+            raise ValueError(f"safety_check: expected one of {', '.join(SAFETY_CHECKS)}, got {self.safety_check!r}")
+        if self.emergency_decel < self.decel_max:
+            raise ValueError(f"emergency_decel: {self.emergency_decel} m/s² is below decel_max {self.decel_max} "
+                             "(the emergency stop brakes harder)")
+        if self.people_time > self.check_horizon:
+            raise ValueError(f"people_time: {self.people_time} s exceeds check_horizon {self.check_horizon} s")
+        if not 0 < self.slowdown_ratio <= 1:
+            raise ValueError(f"slowdown_ratio: expected a value in (0, 1], got {self.slowdown_ratio!r}")
         if self.path_mode not in PATH_MODES:
             raise ValueError(f"path_mode: expected 'pulled' or 'grid', got {self.path_mode!r}")
         for flag in ("shadows_blocked", "commitment"):

@@ -1,6 +1,8 @@
-"""The controller (ALGORITHM.md §10, §11): a plan's heading and the tracked
-person to (v, omega), with the lost-target rules, as one named state per
-cycle."""
+"""The controller (ALGORITHM.md §10, §11; docs/algorithm.md §11): a plan's
+heading and the tracked person to a desired (v, omega), with the lost-target
+rules and the recovery from a blocked path, as one named state per cycle. The
+vehicle limits and the safety layer (:mod:`atstar.follow.safety`) come after
+it; :meth:`Controller.sent` tells it what was sent."""
 
 from __future__ import annotations
 
@@ -14,22 +16,29 @@ __all__ = ["STATES", "Controller"]
 #: What the robot is doing, one per cycle.
 #: following: driving toward the person; close: within the following distance (v = 0);
 #: searching: the person is not seen, driving to where they were last seen / are predicted;
-#: turning: turning in place toward a prediction outside the field of view;
-#: lost: not seen for lost_timeout, stopped; blocked: no path, or the robot touches an obstacle, stopped;
-#: no_target: never seen, stopped.
-STATES = ("following", "close", "searching", "turning", "lost", "blocked", "no_target")
+#: turning: turning in place toward the person (predicted outside the field of view, or seen behind or beside);
+#: waiting: blocked (no path, or the safety layer holds the robot), standing for wait_time;
+#: recovering: still blocked, turning toward the person, backing off or side-stepping for recovery_time;
+#: emergency_stop: the collision monitor brakes harder than decel_max (logged and counted);
+#: lost: not seen for lost_timeout, stopped; no_target: never seen, stopped.
+STATES = ("following", "close", "searching", "turning", "waiting", "recovering", "emergency_stop", "lost",
+          "no_target")
 
-# Below this speed (m/s) the robot turns in place; above it, braking, it still follows the plan's heading.
-_ROLLING = 0.1
+# The recovery manoeuvres, tried in turn while the robot stays blocked.
+_MANOEUVRES = ("face", "back_off", "side_step")
+# A side-step: forward at this fraction of backoff_speed x 2 on an arc of this fraction of omega_max.
+_SIDE_TURN = 0.6
 
 
 class Controller:
-    """``step(estimate, heading, ever_seen, contact, dt) -> (v, omega, state)``.
+    """``step(estimate, heading, ever_seen, dt) -> (v, omega, state)``: the desired command.
 
     ``heading`` is the plan's desired heading in the robot frame (radians;
-    None without a plan); ``contact`` is True when an obstacle point lies
-    within the robot's radius. Speeds change within ``accel_max`` /
-    ``decel_max`` (an emergency stop on contact is immediate).
+    None without a plan). The vehicle limits and the safety checks apply
+    afterwards; :meth:`sent` records the command that went to the wheels and
+    whether the safety layer held the robot back (blocked). ``may_reverse``
+    (set by the follower each cycle) says whether space behind the robot is
+    known to be free.
     """
 
     def __init__(self, config: FollowerConfig | None = None) -> None:
@@ -40,36 +49,76 @@ class Controller:
         self._turning = False
         self.v = 0.0
         self.omega = 0.0
+        self.may_reverse = False
+        self._blocked = 0.0  # seconds blocked in a row
+        self._held = False  # the safety layer held the robot back last cycle
+        self._recovery: tuple[str, float, float] | None = None  # manoeuvre, seconds left, its sign
+        self._attempt = 0
 
-    def step(self, estimate: Estimate | None, heading: float | None, ever_seen: bool, contact: bool,
+    def sent(self, v: float, omega: float, held: bool) -> None:
+        """The command sent this cycle, and whether the safety layer stopped a motion the controller wanted."""
+        self.v, self.omega, self._held = v, omega, held
+
+    def step(self, estimate: Estimate | None, heading: float | None, ever_seen: bool,
              dt: float) -> tuple[float, float, str]:
+        v, omega, state = self._target(estimate, heading, ever_seen)
+        blocked = state == "blocked" or (self._held and state in ("following", "searching"))
+        if self._recovery is not None:
+            return self._recover(estimate, dt)
+        if not blocked:
+            self._blocked = 0.0
+            return v, omega, state
+        self._blocked += dt
+        if self._blocked < self.config.wait_time:
+            return 0.0, 0.0, "waiting"
+        self._start_recovery(estimate)
+        return self._recover(estimate, dt)
+
+    def _start_recovery(self, estimate: Estimate | None) -> None:
         cfg = self.config
-        v, omega, state = self._target(estimate, heading, ever_seen, contact)
-        if state == "blocked" and contact:
-            self.v = 0.0  # touching something: stop now
-        else:
-            self.v = min(max(v, self.v - cfg.decel_max * dt), self.v + cfg.accel_max * dt)
-        if state == "turning" and self.v > _ROLLING:  # still braking: keep to the plan until slow enough to turn
-            omega = 0.0 if heading is None else self._steer(heading)
-        self.omega = omega
-        return self.v, self.omega, state
+        bearing = 0.0 if estimate is None else estimate.bearing
+        order = [m for m in _MANOEUVRES if m != "face" or abs(bearing) > math.radians(cfg.turn_stop_deg)]
+        kind = order[self._attempt % len(order)]
+        if kind == "back_off" and not self.may_reverse:
+            kind = "side_step"
+        self._attempt += 1
+        self._recovery = (kind, cfg.recovery_time, 1.0 if bearing >= 0 else -1.0)
+
+    def _recover(self, estimate: Estimate | None, dt: float) -> tuple[float, float, str]:
+        assert self._recovery is not None
+        cfg = self.config
+        kind, left, side = self._recovery
+        left -= dt
+        self._recovery = None if left <= 1e-9 else (kind, left, side)
+        if self._recovery is None:
+            self._blocked = 0.0  # then plan again; blocked still, the robot waits and tries the next manoeuvre
+        if kind == "face":
+            bearing = 0.0 if estimate is None else estimate.bearing
+            if abs(bearing) <= math.radians(cfg.turn_stop_deg):
+                self._recovery = None
+            return 0.0, math.copysign(cfg.omega_max, bearing if bearing else side), "recovering"
+        if kind == "back_off":
+            return -cfg.backoff_speed, 0.0, "recovering"
+        return 2.0 * cfg.backoff_speed, side * _SIDE_TURN * cfg.omega_max, "recovering"
 
     def _steer(self, angle: float) -> float:
         """The turn rate toward ``angle`` (radians, robot frame): ``steer_gain`` x it, within ``omega_max``."""
         cfg = self.config
         return max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * angle))
 
-    def _target(self, estimate: Estimate | None, heading: float | None, ever_seen: bool,
-                contact: bool) -> tuple[float, float, str]:
+    def _target(self, estimate: Estimate | None, heading: float | None,
+                ever_seen: bool) -> tuple[float, float, str]:
         cfg = self.config
         if estimate is None:
             self._turning = False
             return 0.0, 0.0, "lost" if ever_seen else "no_target"
-        if contact:
-            return 0.0, 0.0, "blocked"
         bearing = estimate.bearing
-        if estimate.seen or estimate.age < cfg.turn_delay:
-            # seen, or only just out of view (the robot itself may have turned away to follow its path:
+        if estimate.seen:
+            # seen behind or beside: turn in place to face them (hysteresis as for an unseen person)
+            limit = cfg.turn_stop_deg if self._turning else cfg.face_start_deg
+            self._turning = abs(bearing) > math.radians(limit)
+        elif estimate.age < cfg.turn_delay:
+            # only just out of view (the robot itself may have turned away to follow its path:
             # the fresh estimate is good enough to drive on)
             self._turning = False
         elif self._turning:
@@ -79,7 +128,7 @@ class Controller:
         if self._turning:
             return 0.0, math.copysign(cfg.omega_max, bearing), "turning"
         dist = estimate.distance
-        if heading is None:  # no goal or no path: face the person if close, else stop
+        if heading is None:  # no goal or no path: face the person if close, else blocked
             if estimate.seen and dist <= cfg.follow_distance:
                 return 0.0, self._steer(bearing), "close"
             return 0.0, 0.0, "blocked"

@@ -19,10 +19,15 @@ from ..frames import wrap
 from .config import FollowerConfig
 from .control import Controller
 from .perception import Perception
-from .scan import as_scans, scans_points
+from .safety import PredictedPeople, Safety, SafetyResult
+from .scan import Scan, as_scans, scans_points
 from .tracker import Estimate, Tracker
 
 __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
+
+#: A goal this close (cells) to the robot while the person is farther than the following distance
+#: plus look_distance means the robot cannot get nearer: blocked (it waits, then recovers).
+_STUCK_CELLS = 2.0
 
 Planner = Union[AStarPlanner, ATStarPlanner, VFHPlanner, HysteresisPlanner, BiasedAStarPlanner,
                 HeadingPenaltyPlanner, HomotopyPlanner]
@@ -71,7 +76,8 @@ class Command:
     None); ``goal`` (window cell or None); ``target`` (the tracked person,
     robot frame (x, y) m, or None); ``desired_heading`` (the plan's heading
     in the compass frame, radians, or None); ``window`` (the walkable grid
-    planned in); ``timings`` (µs per stage).
+    planned in); ``safety`` (what the check and the monitor did, a
+    :class:`~atstar.follow.SafetyResult`); ``timings`` (µs per stage).
     """
 
     v: float
@@ -84,6 +90,7 @@ class Command:
     window: npt.NDArray[np.bool_]
     estimate: Estimate | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    safety: SafetyResult | None = None
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:
@@ -127,7 +134,12 @@ class Follower:
         self.perception = Perception(self.config)
         self.tracker = Tracker(self.config)
         self.controller = Controller(self.config)
+        self.safety = Safety(self.config)
         self._mounts = self.config.mounts
+        self._rear_key: tuple[tuple[float, float, int], ...] = ()
+        self._rear = False
+        steps = int(round(self.config.check_horizon / self.config.check_step)) + 1
+        self._no_people = PredictedPeople.none(steps, self.config.check_step)
         window = self.config.window
         self._robot, self._cell, self._half = window.robot_cell, window.cell, window.cells // 2
         self.reset()
@@ -143,6 +155,7 @@ class Follower:
         self._heading: float | None = None
         self._prev_world: float | None = None  # the last accepted desired heading, compass frame
         self._command = (0.0, 0.0)
+        self._travel: list[float] = []  # forward distance (m) of each of the last memory / dt cycles
 
     @property
     def prev_heading(self) -> float | None:
@@ -204,18 +217,64 @@ class Follower:
         goal, plan = self._plan(view.free, estimate, (dx, dy, dyaw))
         t4 = time.perf_counter()
         heading_w = plan.heading if plan is not None and plan.heading is not None else None
-        contact = view.nearest < cfg.robot_radius
-        v, omega, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, contact, dt)
+        self._note_travel(dx, dt)
+        may_reverse = self._sees_behind(scans) or sum(self._travel) >= cfg.backoff_speed * dt
+        self.controller.may_reverse = may_reverse
+        v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
+        t5 = time.perf_counter()
+        people = self._safety_people(estimate)
+        safe = self.safety.step((v_d, w_d), self._command, view.points, people, dt,
+                                -cfg.backoff_speed if may_reverse else 0.0)
+        v, omega = safe.v, safe.omega
+        if safe.action == "emergency":
+            state = "emergency_stop"
+        self.controller.sent(v, omega, abs(v_d) > 0.05 and abs(v) < 0.02 and not safe.passed)
         self._command = (v, omega)
         desired = None if heading_w is None else float(wrap(yaw + heading_w))
         if desired is not None:
             self._prev_world = desired
-        t5 = time.perf_counter()
+        t6 = time.perf_counter()
         us = 1e6
         timings = {"perception": (t1 - t0 + t3 - t2) * us, "tracking": (t2 - t1) * us, "planning": (t4 - t3) * us,
-                   "control": (t5 - t4) * us, "total": (t5 - t0) * us}
+                   "control": (t5 - t4) * us, "safety": (t6 - t5) * us, "total": (t6 - t0) * us}
         return Command(v, omega, state, plan, goal, None if estimate is None else estimate.xy, desired, view.free,
-                       estimate, timings)
+                       estimate, timings, safe)
+
+    def _safety_people(self, estimate: Estimate | None) -> PredictedPeople:
+        """The people the safety layer checks against, predicted over ``check_horizon`` every ``check_step``
+        s (robot frame): the ONE adapter between the tracker and the checks. Today the tracker follows one
+        person, so this is the followed person alone, seen this cycle (their returns are out of the
+        obstacle points then), at constant velocity, the radius growing by ``people_spread`` m/s; everyone
+        else is in the obstacle points. With the multi-person tracker it is every track's prediction."""
+        cfg = self.config
+        k = int(round(cfg.check_horizon / cfg.check_step)) + 1
+        if estimate is None or not estimate.seen:
+            return self._no_people
+        t = np.arange(k) * cfg.check_step
+        xy = np.empty((1, k, 2))
+        xy[0, :, 0] = estimate.xy[0] + estimate.velocity[0] * t
+        xy[0, :, 1] = estimate.xy[1] + estimate.velocity[1] * t
+        radius = (cfg.person_radius + cfg.people_spread * t)[None, :]
+        return PredictedPeople(xy, np.ascontiguousarray(radius), np.ones(1, dtype=bool), cfg.check_step)
+
+    def _note_travel(self, dx: float, dt: float) -> None:
+        """Remember the forward travel of the last ``memory`` seconds: backing off along it stays in space
+        the robot has just driven through (seen free); reversing uses it up."""
+        keep = max(1, int(round(self.config.memory / dt)))
+        self._travel.append(dx)
+        del self._travel[:-keep]
+
+    def _sees_behind(self, scans: list[Scan]) -> bool:
+        """Some laser's field of view covers straight behind the robot (a rear laser, a 360° scanner)."""
+        key = tuple((s.angle_min, s.angle_increment, len(s.ranges)) for s in scans)
+        if key != self._rear_key:
+            self._rear_key, self._rear = key, False
+            for (lo, inc, n), (_, _, yaw) in zip(key, self._mounts):
+                span = abs(inc) * (n - 1)
+                first = min(lo, lo + inc * (n - 1))
+                back = float((math.pi - yaw - first) % (2 * math.pi))
+                self._rear = self._rear or span >= 2 * math.pi - 2 * abs(inc) or back <= span
+        return self._rear
 
     def _plan(self, free: npt.NDArray[np.bool_], estimate: Estimate | None,
               motion: tuple[float, float, float]) -> tuple[tuple[int, int] | None, Plan | None]:
@@ -227,6 +286,9 @@ class Follower:
         goal = select_goal(free, robot, (y / self._cell + self._half, x / self._cell), prev, reachable=True)
         if goal is None or goal == robot:  # nowhere to go: the robot cannot get nearer
             return goal, None
+        if math.hypot(goal[0] - robot[0], goal[1] - robot[1]) <= _STUCK_CELLS and \
+                estimate.distance > self.config.follow_distance + self.config.look_distance:
+            return goal, None  # the reachable cell nearest a person far away is beside the robot: blocked
         planner: Any = self.planner
         if getattr(planner, "uses_odometry", False):  # the baselines that carry their last path
             plan = planner.plan(free, robot, goal, prev_heading=prev, motion=motion)

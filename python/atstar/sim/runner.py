@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -74,7 +75,9 @@ class SimConfig:
     set. ``camera_range`` sends the camera's detection with its coarse
     range (from the person's apparent size) as the follower's ``target``;
     without it only the bearing goes in (the paper's method: the range comes
-    from the laser).
+    from the laser). ``latency``: the wheels apply each command this many
+    cycles late (0: in the cycle it is sent); the odometry measures the motion
+    applied.
     """
 
     dt: float = 0.1
@@ -86,8 +89,11 @@ class SimConfig:
     camera_range: bool = True
     odometry_noise: float = 0.02
     odometry_turn_noise: float = 0.02
+    latency: int = 0
 
     def __post_init__(self) -> None:
+        if isinstance(self.latency, bool) or not isinstance(self.latency, int) or self.latency < 0:
+            raise ValueError(f"latency: expected a whole number of cycles >= 0, got {self.latency!r}")
         if not (isinstance(self.dt, (int, float)) and math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt: expected a finite value > 0, got {self.dt!r}")
         for name in ("odometry_noise", "odometry_turn_noise"):
@@ -286,7 +292,8 @@ def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -
 
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
-             "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults")
+             "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults", "safety", "v_applied",
+             "omega_applied")
 
 
 def simulate(
@@ -326,6 +333,7 @@ def simulate(
     odometry: tuple[float, float, float] | None = None
     state_since: tuple[str, float] = ("", 0.0)
     inputs: list[dict[str, Any]] = []
+    pending = deque([(0.0, 0.0)] * cfg.latency)  # commands sent and not yet applied (latency)
     for k in range(steps):
         t = k * cfg.dt
         pose = (x, y, theta)
@@ -356,18 +364,20 @@ def simulate(
                cmd.v, cmd.omega, cmd.timings["planning"] / 1e3 if plan else math.nan,
                clearance, _people_gap(world, x, y, radius), plan.branch if plan else "none", cmd.state,
                bool(cmd.estimate is not None and cmd.estimate.seen), plan is not None and plan.skeleton is not None,
-               sensors.faults)
-        rows.append(row)
+               sensors.faults, "none" if cmd.safety is None else cmd.safety.action)
+        pending.append((cmd.v, cmd.omega))
+        v_applied, w_applied = pending.popleft()
+        rows.append(row + (v_applied, w_applied))
         if plan is not None and (plan.skeleton is not None or (snapshot_every and k % snapshot_every == 0)):
             snapshots.append({"t": t, "cycle": k, "pose": pose, "free": cmd.window, "plan": plan, "goal": cmd.goal,
                               "target": None if cmd.target is None else np.array(cmd.target), "prev_window":
                               None if prev_world is None else float(wrap(prev_world - heading)),
                               "state": cmd.state})
-        odometry = sensors.odometry(cmd.v, cmd.omega)
+        odometry = sensors.odometry(v_applied, w_applied)
         person_before = (world.person.x, world.person.y)
-        x, y, theta = _move(x, y, theta, cmd.v, cmd.omega, cfg.dt)
+        x, y, theta = _move(x, y, theta, v_applied, w_applied, cfg.dt)
         world.step(cfg.dt)
-        contacts.step(t, pose, cmd.v, cmd.omega, person_before, (world.person.x, world.person.y))
+        contacts.step(t, pose, v_applied, w_applied, person_before, (world.person.x, world.person.y))
         if progress:
             progress(k + 1, steps)
     columns = list(zip(*rows)) if rows else [() for _ in _LOG_KEYS]

@@ -214,6 +214,8 @@ def scenario_config(spec: dict[str, Any], base: Any = None) -> Any:
 
     cfg = base if base is not None else SimConfig()
     changes: dict[str, Any] = {}
+    if spec.get("latency") is not None:
+        changes["latency"] = spec["latency"]
     if spec.get("follower"):
         changes["follower"] = FollowerConfig.from_dict({**_fields_of(cfg.follower), **spec["follower"]}, "follower")
     for name, cls in (("laser", Laser), ("rear_laser", Laser), ("camera", Camera)):

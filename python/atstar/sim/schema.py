@@ -65,13 +65,18 @@ def _sections() -> dict[str, dict[str, Key]]:
         "candidate_radii": "cells", "atstar_threshold_deg": "°",
         "laser_pose": "m, m, rad", "lasers": "m, m, rad", "memory": "s", "cluster_gap": "m", "person_radius": "m",
         "person_max_width": "m", "person_clear": "m", "gate_min": "m", "gate_growth": "m/s", "gate_max": "m",
-        "detector_gate": "m", "static_after": "s", "accel_noise": "m/s²", "coast_time": "s"},
+        "detector_gate": "m", "static_after": "s", "accel_noise": "m/s²", "coast_time": "s", "alpha_max": "rad/s²",
+        "check_horizon": "s", "check_step": "s", "check_margin": "m", "people_margin": "m", "people_time": "s",
+        "people_spread": "m/s", "reaction_time": "s", "emergency_decel": "m/s²", "stop_margin": "m",
+        "slowdown_margin": "m", "time_before_collision": "s", "wait_time": "s", "recovery_time": "s",
+        "backoff_speed": "m/s", "face_start_deg": "°"},
         {"window_cells": "window side (cells)", "path_mode": "pulled or grid (§4, §12)",
          "candidate_radii": "AT*'s candidate circles (cells)", "commitment": "AT* keeps the last connection's side",
          "atstar_threshold_deg": "the recommended AT*'s heading threshold",
          "laser_pose": "the laser's mount in the robot frame; the simulator casts from it",
          "lasers": "several lasers' mounts [[x, y, yaw], ...] (front first; a rear_laser is the second)",
-         "heading_threshold_deg": "the paper's AT*'s threshold; changes above it are counted"})
+         "heading_threshold_deg": "the paper's AT*'s threshold; changes above it are counted",
+         "safety_check": "rollout, velocity_obstacle or none (docs/algorithm.md §11)"})
     laser = dataclass_keys(Laser, {"fov_deg": "°", "resolution_deg": "°", "max_range": "m", "noise": "m"},
                            {"fov_deg": "field of view, centred ahead", "resolution_deg": "angle between beams",
                             "max_range": "farthest return", "noise": "range noise σ"})
@@ -94,6 +99,7 @@ def _sections() -> dict[str, dict[str, Key]]:
             "rear_laser": Key("section", None, "", "a second laser looking backwards, the laser's keys (below); "
                                                    "its mount is follower.lasers[1], by default [-0.2, 0, π]"),
             "camera": Key("section", None, "", "the camera's parameters (below)"),
+            "latency": Key("count", 0, "cycles", "the wheels apply each command this many cycles late"),
             "description": Key("str", "", "", "free text"),
         },
         "robot": {

@@ -1,0 +1,460 @@
+#include "atstar/safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace atstar {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTwoPi = 6.283185307179586;
+// Below this turn rate (rad/s), or a radius above this (m), an arc is a straight line.
+constexpr double kStraightOmega = 1e-9;
+constexpr double kStraightRadius = 1e6;
+// The polygon footprint's sampled rollout: at most this far (m) and this much turn (rad) apart.
+constexpr double kSampleDistance = 0.02;
+constexpr double kSampleTurn = 0.02;
+// The monitor stops a robot it would let move slower than this (m/s).
+constexpr double kCreep = 0.05;
+
+void finite(double v, const char* name) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string(name) + ": expected a finite number, got " + std::to_string(v));
+}
+
+void positive(double v, const char* name) {
+  if (!(std::isfinite(v) && v > 0)) {
+    throw std::invalid_argument(std::string(name) + ": expected a finite value > 0, got " + std::to_string(v));
+  }
+}
+
+void nonnegative(double v, const char* name) {
+  if (!(std::isfinite(v) && v >= 0)) {
+    throw std::invalid_argument(std::string(name) + ": expected a finite value >= 0, got " + std::to_string(v));
+  }
+}
+
+// The robot's pose after t seconds of (v, omega) from the origin, heading 0 (an exact arc).
+void arc_pose(double v, double omega, double t, double& x, double& y, double& th) {
+  th = omega * t;
+  if (std::fabs(omega) > kStraightOmega) {
+    x = v / omega * std::sin(th);
+    y = v / omega * (1.0 - std::cos(th));
+  } else {
+    x = v * t;
+    y = 0.0;
+  }
+}
+
+// First time (s, within `horizon`) the centre of a robot driving (v, omega) from the origin comes within
+// `rho` of the point (px, py); +inf when it does not. Closed form: the centre moves on a circle (or a line).
+// A point already within rho counts at 0 only when the motion brings the robot closer.
+double disc_point_time(double v, double omega, double px, double py, double rho, double horizon) {
+  if (px * px + py * py <= rho * rho) return v * px > 0 ? 0.0 : kInf;
+  if (v == 0.0) return kInf;  // turning in place: a disc stays where it is
+  if (v < 0) {  // reversing is the forward motion seen through the origin
+    v = -v;
+    px = -px;
+    py = -py;
+  }
+  if (omega < 0) {  // turning right is turning left seen in a mirror
+    omega = -omega;
+    py = -py;
+  }
+  const double radius = v / std::max(omega, 1e-300);
+  if (omega <= kStraightOmega || radius > kStraightRadius) {
+    if (std::fabs(py) >= rho) return kInf;
+    const double u = px - std::sqrt(rho * rho - py * py);
+    if (u < 0) return kInf;  // behind
+    const double t = u / v;
+    return t <= horizon ? t : kInf;
+  }
+  // The centre is at C + R (sin phi, -cos phi), C = (0, R), phi = omega t; the point at angle psi from C.
+  const double a = px, b = radius - py;
+  const double d = std::hypot(a, b);
+  if (d < 1e-12) return kInf;
+  const double k = (radius * radius + d * d - rho * rho) / (2.0 * radius * d);
+  if (k >= 1.0 || k <= -1.0) return kInf;  // never within rho (k <= -1 would put the start within it)
+  const double beta = std::acos(k);
+  double phi = std::atan2(a, b) - beta;
+  phi = std::fmod(phi, kTwoPi);
+  if (phi < 0) phi += kTwoPi;
+  const double t = phi / omega;
+  return t <= horizon ? t : kInf;
+}
+
+// The first moment (0..1 of the piece) two points moving linearly come within `reach`, or -1.
+double linear_onset(double dx, double dy, double vx, double vy, double reach) {
+  // |d + s v| = reach, s in [0, 1]
+  const double a = vx * vx + vy * vy, b = dx * vx + dy * vy, c = dx * dx + dy * dy - reach * reach;
+  if (c <= 0) return 0.0;
+  if (a <= 0) return -1.0;
+  const double disc = b * b - a * c;
+  if (disc < 0) return -1.0;
+  const double s = (-b - std::sqrt(disc)) / a;
+  return s >= 0 && s <= 1 ? s : -1.0;
+}
+
+// Person i's predicted position and radius at step k (clamped to the last).
+void person_at(const PeopleView& p, std::size_t i, std::size_t k, double& x, double& y, double& r) {
+  const std::size_t j = std::min(k, p.steps - 1);
+  x = p.xy[2 * (i * p.steps + j)];
+  y = p.xy[2 * (i * p.steps + j) + 1];
+  r = p.radius[i * p.steps + j];
+}
+
+// Rollout: the command's arc against the points (a disc in closed form, a polygon sampled).
+double rollout_points(const Footprint& fp, const SafetyOptions& o, double v, double omega, const PointsView& pts) {
+  const double horizon = o.horizon;
+  const double travel = std::fabs(v) * horizon;
+  const double far = travel + fp.reach() + o.margin;
+  const double far2 = far * far;
+  double best = kInf;
+  if (fp.is_disc()) {
+    const double rho = fp.reach() + o.margin;
+    for (std::size_t i = 0; i < pts.count; ++i) {
+      const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
+      if (px * px + py * py > far2) continue;
+      best = std::min(best, disc_point_time(v, omega, px, py, rho, std::min(best, horizon)));
+    }
+    return best;
+  }
+  const int n = static_cast<int>(std::ceil(std::max(travel / kSampleDistance, std::fabs(omega) * horizon / kSampleTurn)));
+  const int samples = std::max(1, n);
+  for (int s = 0; s <= samples; ++s) {
+    const double t = horizon * s / samples;
+    double x, y, th;
+    arc_pose(v, omega, t, x, y, th);
+    const double c = std::cos(th), sn = std::sin(th);
+    for (std::size_t i = 0; i < pts.count; ++i) {
+      const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
+      if (px * px + py * py > far2) continue;
+      const double qx = c * (px - x) + sn * (py - y), qy = -sn * (px - x) + c * (py - y);
+      if (fp.clearance(qx, qy) < o.margin) {
+        if (s > 0) return t;
+        // within the margin already: counts only if the motion brings the robot closer
+        double x1, y1, th1;
+        arc_pose(v, omega, horizon / samples, x1, y1, th1);
+        const double c1 = std::cos(th1), s1 = std::sin(th1);
+        if (fp.clearance(c1 * (px - x1) + s1 * (py - y1), -s1 * (px - x1) + c1 * (py - y1)) < fp.clearance(qx, qy)) {
+          return 0.0;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+// Rollout: the command's arc against each person at their predicted positions, piece by piece between
+// prediction steps (both moving linearly within a piece; the robot on the chord of its arc).
+void rollout_people(const Footprint& fp, const SafetyOptions& o, double v, double omega, const PeopleView& p,
+                    CollisionTimes& out) {
+  if (p.tracks == 0) return;
+  const std::size_t pieces = static_cast<std::size_t>(std::ceil(o.horizon / p.step - 1e-9));
+  const double body = fp.reach();
+  double th = 0;
+  std::vector<double> robot(2 * (pieces + 1));
+  for (std::size_t k = 0; k <= pieces; ++k) {
+    arc_pose(v, omega, std::min(static_cast<double>(k) * p.step, o.horizon), robot[2 * k], robot[2 * k + 1], th);
+  }
+  for (std::size_t i = 0; i < p.tracks; ++i) {
+    const bool followed = p.followed[i] != 0;
+    const double margin = followed ? o.margin : o.people_margin;
+    double& slot = followed ? out.stop : out.people;
+    double x0, y0, r0;
+    person_at(p, i, 0, x0, y0, r0);
+    const double rx0 = robot[0], ry0 = robot[1];
+    {  // already within reach: counts only if the robot's own motion brings it closer
+      const double dx = x0 - rx0, dy = y0 - ry0, reach = body + r0 + margin;
+      if (dx * dx + dy * dy <= reach * reach) {
+        if (v * dx > 0) slot = 0.0;
+        continue;
+      }
+    }
+    for (std::size_t k = 0; k < pieces; ++k) {
+      const double t0 = static_cast<double>(k) * p.step;
+      if (t0 >= slot) break;
+      double x1, y1, r1;
+      person_at(p, i, k + 1, x1, y1, r1);
+      const double ax = robot[2 * k], ay = robot[2 * k + 1], bx = robot[2 * k + 2], by = robot[2 * k + 3];
+      const double s = linear_onset(x0 - ax, y0 - ay, (x1 - x0) - (bx - ax), (y1 - y0) - (by - ay),
+                                    body + std::max(r0, r1) + margin);
+      if (s >= 0) {
+        const double t = t0 + s * (std::min(static_cast<double>(k + 1) * p.step, o.horizon) - t0);
+        slot = std::min(slot, t);
+        break;
+      }
+      x0 = x1;
+      y0 = y1;
+      r0 = r1;
+    }
+  }
+}
+
+// Straight-line time to come within `reach` of a body at `d` (relative position) moving at `w`, the robot
+// moving at u; +inf beyond the horizon. Already within reach: 0 only if the robot's motion brings it closer.
+double linear_time(double dx, double dy, double ux, double uy, double wx, double wy, double reach, double horizon) {
+  const double vx = wx - ux, vy = wy - uy;
+  const double a = vx * vx + vy * vy, b = dx * vx + dy * vy, c = dx * dx + dy * dy - reach * reach;
+  if (c <= 0) return ux * dx + uy * dy > 0 ? 0.0 : kInf;
+  if (a <= 0) return kInf;
+  const double disc = b * b - a * c;
+  if (disc < 0) return kInf;
+  const double t = (-b - std::sqrt(disc)) / a;
+  return t >= 0 && t <= horizon ? t : kInf;
+}
+
+CollisionTimes vo_times(const Footprint& fp, const SafetyOptions& o, double v, double omega, const PointsView& pts,
+                        const PeopleView& p) {
+  CollisionTimes out;
+  const double turn = omega * o.vo_turn_time;
+  const double ux = v * std::cos(turn), uy = v * std::sin(turn);
+  const double body = fp.reach();
+  const double far = std::fabs(v) * o.horizon + body + o.margin, far2 = far * far;
+  for (std::size_t i = 0; i < pts.count; ++i) {
+    const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
+    if (px * px + py * py > far2) continue;
+    out.stop = std::min(out.stop, linear_time(px, py, ux, uy, 0.0, 0.0, body + o.margin, o.horizon));
+  }
+  for (std::size_t i = 0; i < p.tracks; ++i) {
+    double x0, y0, r0, x1, y1, r1;
+    person_at(p, i, 0, x0, y0, r0);
+    person_at(p, i, 1, x1, y1, r1);
+    const double wx = p.steps > 1 ? (x1 - x0) / p.step : 0.0, wy = p.steps > 1 ? (y1 - y0) / p.step : 0.0;
+    const bool followed = p.followed[i] != 0;
+    const double t = linear_time(x0, y0, ux, uy, wx, wy, body + r0 + (followed ? o.margin : o.people_margin),
+                                 o.horizon);
+    double& slot = followed ? out.stop : out.people;
+    slot = std::min(slot, t);
+  }
+  return out;
+}
+
+// The stopping requirement (s): the command holds for the reaction time, then the robot brakes at decel_max.
+double stop_time(const SafetyOptions& o, double v) { return o.reaction + std::fabs(v) / (2.0 * o.decel_max); }
+
+// The largest speed (m/s) from which the robot stops (reaction, then decel_max) within `distance` m.
+double stoppable_speed(const SafetyOptions& o, double distance) {
+  if (!std::isfinite(distance)) return kInf;
+  const double d = std::max(0.0, distance);
+  return o.decel_max * (-o.reaction + std::sqrt(o.reaction * o.reaction + 2.0 * d / o.decel_max));
+}
+
+void check_call(double v, double omega, double v0, double omega0, double dt) {
+  finite(v, "v");
+  finite(omega, "omega");
+  finite(v0, "v0");
+  finite(omega0, "omega0");
+  positive(dt, "dt");
+}
+
+}  // namespace
+
+Footprint::Footprint(double radius) : radius_(radius), reach_(radius) { positive(radius, "footprint radius"); }
+
+Footprint::Footprint(const double* xy, std::size_t count) : radius_(0.0), reach_(0.0) {
+  if (count < 3 || xy == nullptr) {
+    throw std::invalid_argument("footprint: expected a polygon of at least 3 vertices, got " + std::to_string(count));
+  }
+  polygon_.assign(xy, xy + 2 * count);
+  for (std::size_t i = 0; i < 2 * count; ++i) finite(polygon_[i], "footprint vertex");
+  for (std::size_t i = 0; i < count; ++i) reach_ = std::max(reach_, std::hypot(polygon_[2 * i], polygon_[2 * i + 1]));
+  if (clearance(0.0, 0.0) >= 0) throw std::invalid_argument("footprint: the robot's centre (0, 0) is not inside the polygon");
+}
+
+double Footprint::clearance(double x, double y) const {
+  if (polygon_.empty()) return std::hypot(x, y) - radius_;
+  const std::size_t n = polygon_.size() / 2;
+  double best = kInf;
+  bool inside = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double ax = polygon_[2 * j], ay = polygon_[2 * j + 1], bx = polygon_[2 * i], by = polygon_[2 * i + 1];
+    const double ex = bx - ax, ey = by - ay, len2 = ex * ex + ey * ey;
+    const double s = len2 > 0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(x - ax - s * ex, y - ay - s * ey));
+    if ((ay > y) != (by > y) && x < ax + (y - ay) * ex / ey) inside = !inside;
+  }
+  return inside ? -best : best;
+}
+
+void check_people(const PeopleView& p) {
+  if (p.tracks == 0) return;
+  if (p.xy == nullptr || p.radius == nullptr || p.followed == nullptr) {
+    throw std::invalid_argument("people: positions, radii and followed flags are required for " +
+                                std::to_string(p.tracks) + " tracks");
+  }
+  if (p.steps == 0) throw std::invalid_argument("people: steps: expected at least one prediction per track, got 0");
+  positive(p.step, "people step");
+  for (std::size_t i = 0; i < 2 * p.tracks * p.steps; ++i) finite(p.xy[i], "people positions");
+  for (std::size_t i = 0; i < p.tracks * p.steps; ++i) nonnegative(p.radius[i], "people radii");
+}
+
+void check_safety_options(const SafetyOptions& o) {
+  if (o.mode != CheckMode::rollout && o.mode != CheckMode::velocity_obstacle && o.mode != CheckMode::none) {
+    throw std::invalid_argument("mode: expected rollout, velocity_obstacle or none, got " +
+                                std::to_string(static_cast<int>(o.mode)));
+  }
+  positive(o.horizon, "horizon");
+  nonnegative(o.margin, "margin");
+  nonnegative(o.people_margin, "people_margin");
+  nonnegative(o.people_time, "people_time");
+  if (o.people_time > o.horizon) {
+    throw std::invalid_argument("people_time: " + std::to_string(o.people_time) + " s exceeds the horizon " +
+                                std::to_string(o.horizon) + " s");
+  }
+  nonnegative(o.reaction, "reaction");
+  positive(o.v_max, "v_max");
+  positive(o.omega_max, "omega_max");
+  positive(o.accel_max, "accel_max");
+  positive(o.decel_max, "decel_max");
+  positive(o.alpha_max, "alpha_max");
+  positive(o.emergency_decel, "emergency_decel");
+  if (o.emergency_decel < o.decel_max) {
+    throw std::invalid_argument("emergency_decel: " + std::to_string(o.emergency_decel) +
+                                " m/s² is below decel_max " + std::to_string(o.decel_max));
+  }
+  if (o.v_samples < 2) throw std::invalid_argument("v_samples: expected >= 2, got " + std::to_string(o.v_samples));
+  if (o.omega_samples < 2) {
+    throw std::invalid_argument("omega_samples: expected >= 2, got " + std::to_string(o.omega_samples));
+  }
+  nonnegative(o.vo_turn_time, "vo_turn_time");
+  nonnegative(o.stop_margin, "stop_margin");
+  nonnegative(o.slowdown_margin, "slowdown_margin");
+  if (!(std::isfinite(o.slowdown_ratio) && o.slowdown_ratio > 0 && o.slowdown_ratio <= 1)) {
+    throw std::invalid_argument("slowdown_ratio: expected a value in (0, 1], got " + std::to_string(o.slowdown_ratio));
+  }
+  nonnegative(o.time_before_collision, "time_before_collision");
+}
+
+CollisionTimes collision_times(const Footprint& fp, const SafetyOptions& o, double v, double omega,
+                               const PointsView& points, const PeopleView& people) {
+  if (o.mode == CheckMode::velocity_obstacle) return vo_times(fp, o, v, omega, points, people);
+  CollisionTimes out;
+  out.stop = rollout_points(fp, o, v, omega, points);
+  rollout_people(fp, o, v, omega, people, out);
+  return out;
+}
+
+void limit_command(const SafetyOptions& o, double v, double omega, double v0, double omega0, double dt, double v_min,
+                   double& v_out, double& omega_out) {
+  double lo, hi;
+  if (v0 >= 0) {
+    hi = v0 + o.accel_max * dt;
+    lo = v0 > o.decel_max * dt ? v0 - o.decel_max * dt : -o.accel_max * (dt - v0 / o.decel_max);
+  } else {
+    lo = v0 - o.accel_max * dt;
+    hi = -v0 > o.decel_max * dt ? v0 + o.decel_max * dt : o.accel_max * (dt + v0 / o.decel_max);
+  }
+  const double top = std::min(hi, o.v_max), bottom = std::max(lo, std::min(v_min, 0.0));
+  v_out = top >= bottom ? std::clamp(v, bottom, top) : (v0 > 0 ? lo : hi);  // beyond a limit: brake within decel
+  const double wlo = omega0 - o.alpha_max * dt, whi = omega0 + o.alpha_max * dt;
+  const double wtop = std::min(whi, o.omega_max), wbottom = std::max(wlo, -o.omega_max);
+  omega_out = wtop >= wbottom ? std::clamp(omega, wbottom, wtop) : (omega0 > 0 ? wlo : whi);
+}
+
+CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v, double omega, double v0,
+                          double omega0, double dt, double v_min, const PointsView& points, const PeopleView& people) {
+  check_call(v, omega, v0, omega0, dt);
+  finite(v_min, "v_min");
+  CheckResult r;
+  limit_command(o, v, omega, v0, omega0, dt, v_min, r.v, r.omega);
+  if (o.mode == CheckMode::none) return r;
+  const double horizon = o.horizon;
+  auto slack = [&](double cv, const CollisionTimes& t) {
+    return std::min(std::min(t.stop, horizon) - stop_time(o, cv), std::min(t.people, horizon) - o.people_time);
+  };
+  auto cost = [&](double cv, double cw) {
+    const double dv = (cv - v) / o.v_max, dw = (cw - omega) / o.omega_max;
+    return dv * dv + dw * dw;
+  };
+  r.times = collision_times(fp, o, r.v, r.omega, points, people);
+  r.evaluated = 1;
+  const double first = slack(r.v, r.times);
+  if (first >= 0) return r;
+  r.passed = false;
+  // The dynamic window: the speeds and turn rates reachable within one cycle.
+  double vlo, vhi, wlo, whi;
+  limit_command(o, -1e9, -1e9, v0, omega0, dt, v_min, vlo, wlo);
+  limit_command(o, 1e9, 1e9, v0, omega0, dt, v_min, vhi, whi);
+  double best_slack = first, best_cost = cost(r.v, r.omega);
+  bool best_safe = false;
+  for (int i = 0; i < o.v_samples; ++i) {
+    const double cv = vlo + (vhi - vlo) * i / (o.v_samples - 1);
+    for (int j = 0; j < o.omega_samples; ++j) {
+      const double cw = wlo + (whi - wlo) * j / (o.omega_samples - 1);
+      const CollisionTimes t = collision_times(fp, o, cv, cw, points, people);
+      ++r.evaluated;
+      const double s = slack(cv, t), c = cost(cv, cw);
+      const bool safe = s >= 0;
+      const bool better = safe ? (!best_safe || c < best_cost)
+                               : (!best_safe && (s > best_slack + 1e-9 || (s > best_slack - 1e-9 && c < best_cost)));
+      if (better) {
+        best_safe = safe;
+        best_slack = s;
+        best_cost = c;
+        r.v = cv;
+        r.omega = cw;
+        r.times = t;
+      }
+    }
+  }
+  r.feasible = best_safe;
+  return r;
+}
+
+MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, double v, double omega, double v0,
+                              double dt, const PointsView& points, const PeopleView& people) {
+  check_call(v, omega, v0, 0.0, dt);
+  MonitorResult r;
+  r.v = v;
+  r.omega = omega;
+  if (v == 0.0) return r;  // turning in place or standing: nothing to run into (the disc)
+  const double sign = v > 0 ? 1.0 : -1.0, speed = std::fabs(v);
+  // Zones, in the direction of motion.
+  bool stop = false, slow = false;
+  for (std::size_t i = 0; i < points.count && !stop; ++i) {
+    const double px = points.xy[2 * i], py = points.xy[2 * i + 1];
+    if (sign * px <= 0) continue;
+    const double c = fp.clearance(px, py);
+    stop = c < o.stop_margin;
+    slow = slow || c < o.slowdown_margin;
+  }
+  for (std::size_t i = 0; i < people.tracks && !stop; ++i) {
+    double x, y, rad;
+    person_at(people, i, 0, x, y, rad);
+    if (sign * x <= 0) continue;
+    const double c = fp.clearance(x, y) - rad;
+    stop = c < o.stop_margin;
+    slow = slow || (people.followed[i] == 0 && c < o.slowdown_margin);
+  }
+  // Approach: the time before collision of this command, on its exact arc.
+  SafetyOptions ro = o;
+  ro.mode = CheckMode::rollout;
+  const CollisionTimes t = collision_times(fp, ro, v, omega, points, people);
+  r.time_to_collision = std::min(t.stop, t.people);
+  const double d_stop = speed * t.stop, d_people = speed * t.people;
+  double hard = std::min(stoppable_speed(o, d_stop), stoppable_speed(o, d_people));
+  if (stop) hard = 0.0;
+  const double comfort = r.time_to_collision < o.time_before_collision && o.time_before_collision > 0
+                             ? std::min(d_stop, d_people) / o.time_before_collision
+                             : kInf;
+  const double cap = slow ? o.slowdown_ratio * o.v_max : kInf;
+  double soft = std::min(hard, std::min(comfort, cap));
+  if (soft < kCreep) soft = 0.0;  // the approach would creep toward the body for ever: stop
+  MonitorAction why = stop ? MonitorAction::stop : MonitorAction::approach;
+  if (!stop && cap <= std::min(hard, comfort)) why = MonitorAction::slowdown;
+  if (speed <= soft) return r;
+  const double braked = std::max(0.0, std::fabs(v0) - o.decel_max * dt);  // the most decel_max allows
+  double out = std::max(soft, braked);
+  r.action = why;
+  if (out > hard + 1e-12) {  // decel_max cannot stop it in time: brake harder
+    out = std::max(hard, std::max(0.0, std::fabs(v0) - o.emergency_decel * dt));
+    r.action = MonitorAction::emergency;
+  }
+  r.v = sign * std::min(out, speed);
+  return r;
+}
+
+}  // namespace atstar
