@@ -17,6 +17,10 @@ constexpr double kStraightRadius = 1e6;
 // The polygon footprint's sampled rollout: at most this far (m) and this much turn (rad) apart.
 constexpr double kSampleDistance = 0.02;
 constexpr double kSampleTurn = 0.02;
+// Unsafe candidates whose collision times differ by less than this (s), or predicted gaps by less than
+// this (m), rank alike on that key.
+constexpr double kSlackTie = 0.05;
+constexpr double kGapTie = 0.02;
 // The monitor stops a robot it would let move slower than this (m/s).
 constexpr double kCreep = 0.05;
 
@@ -46,6 +50,28 @@ void arc_pose(double v, double omega, double t, double& x, double& y, double& th
     x = v * t;
     y = 0.0;
   }
+}
+
+// The robot's motion over the check: (v0, w0) for tau s, then (v1, w1) (a ramp to the target command
+// taken as a step at its middle, which puts the robot where the ramp does on a straight line).
+struct Motion {
+  double v0 = 0.0, w0 = 0.0, tau = 0.0, v1 = 0.0, w1 = 0.0;
+};
+
+Motion constant(double v, double omega) { return Motion{v, omega, 0.0, v, omega}; }
+
+void motion_pose(const Motion& m, double t, double& x, double& y, double& th) {
+  if (t <= m.tau) {
+    arc_pose(m.v0, m.w0, t, x, y, th);
+    return;
+  }
+  double x1, y1, th1, dx, dy, dth;
+  arc_pose(m.v0, m.w0, m.tau, x1, y1, th1);
+  arc_pose(m.v1, m.w1, t - m.tau, dx, dy, dth);
+  const double c = std::cos(th1), sn = std::sin(th1);
+  x = x1 + c * dx - sn * dy;
+  y = y1 + sn * dx + c * dy;
+  th = th1 + dth;
 }
 
 // First time (s, within `horizon`) the centre of a robot driving (v, omega) from the origin comes within
@@ -85,6 +111,19 @@ double disc_point_time(double v, double omega, double px, double py, double rho,
   return t <= horizon ? t : kInf;
 }
 
+// disc_point_time over a two-piece Motion: the first piece from the origin, the second from where it ends.
+double motion_point_time(const Motion& m, double px, double py, double rho, double horizon) {
+  if (m.tau <= 0) return disc_point_time(m.v1, m.w1, px, py, rho, horizon);
+  const double first = disc_point_time(m.v0, m.w0, px, py, rho, std::min(m.tau, horizon));
+  if (std::isfinite(first) || m.tau >= horizon) return first;
+  double x1, y1, th1;
+  arc_pose(m.v0, m.w0, m.tau, x1, y1, th1);
+  const double c = std::cos(th1), sn = std::sin(th1);
+  const double qx = c * (px - x1) + sn * (py - y1), qy = -sn * (px - x1) + c * (py - y1);
+  const double second = disc_point_time(m.v1, m.w1, qx, qy, rho, horizon - m.tau);
+  return m.tau + second;
+}
+
 // The first moment (0..1 of the piece) two points moving linearly come within `reach`, or -1.
 double linear_onset(double dx, double dy, double vx, double vy, double reach) {
   // |d + s v| = reach, s in [0, 1]
@@ -106,9 +145,10 @@ void person_at(const PeopleView& p, std::size_t i, std::size_t k, double& x, dou
 }
 
 // Rollout: the command's arc against the points (a disc in closed form, a polygon sampled).
-double rollout_points(const Footprint& fp, const SafetyOptions& o, double v, double omega, const PointsView& pts) {
+double rollout_points(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PointsView& pts) {
   const double horizon = o.horizon;
-  const double travel = std::fabs(v) * horizon;
+  const double travel = std::max(std::fabs(m.v0), std::fabs(m.v1)) * horizon;
+  const double omega = std::max(std::fabs(m.w0), std::fabs(m.w1));
   const double far = travel + fp.reach() + o.margin;
   const double far2 = far * far;
   double best = kInf;
@@ -117,7 +157,7 @@ double rollout_points(const Footprint& fp, const SafetyOptions& o, double v, dou
     for (std::size_t i = 0; i < pts.count; ++i) {
       const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
       if (px * px + py * py > far2) continue;
-      best = std::min(best, disc_point_time(v, omega, px, py, rho, std::min(best, horizon)));
+      best = std::min(best, motion_point_time(m, px, py, rho, std::min(best, horizon)));
     }
     return best;
   }
@@ -126,7 +166,7 @@ double rollout_points(const Footprint& fp, const SafetyOptions& o, double v, dou
   for (int s = 0; s <= samples; ++s) {
     const double t = horizon * s / samples;
     double x, y, th;
-    arc_pose(v, omega, t, x, y, th);
+    motion_pose(m, t, x, y, th);
     const double c = std::cos(th), sn = std::sin(th);
     for (std::size_t i = 0; i < pts.count; ++i) {
       const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
@@ -136,7 +176,7 @@ double rollout_points(const Footprint& fp, const SafetyOptions& o, double v, dou
         if (s > 0) return t;
         // within the margin already: counts only if the motion brings the robot closer
         double x1, y1, th1;
-        arc_pose(v, omega, horizon / samples, x1, y1, th1);
+        motion_pose(m, horizon / samples, x1, y1, th1);
         const double c1 = std::cos(th1), s1 = std::sin(th1);
         if (fp.clearance(c1 * (px - x1) + s1 * (py - y1), -s1 * (px - x1) + c1 * (py - y1)) < fp.clearance(qx, qy)) {
           return 0.0;
@@ -149,7 +189,7 @@ double rollout_points(const Footprint& fp, const SafetyOptions& o, double v, dou
 
 // Rollout: the command's arc against each person at their predicted positions, piece by piece between
 // prediction steps (both moving linearly within a piece; the robot on the chord of its arc).
-void rollout_people(const Footprint& fp, const SafetyOptions& o, double v, double omega, const PeopleView& p,
+void rollout_people(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PeopleView& p,
                     CollisionTimes& out) {
   if (p.tracks == 0) return;
   const std::size_t pieces = static_cast<std::size_t>(std::ceil(o.horizon / p.step - 1e-9));
@@ -157,7 +197,7 @@ void rollout_people(const Footprint& fp, const SafetyOptions& o, double v, doubl
   double th = 0;
   std::vector<double> robot(2 * (pieces + 1));
   for (std::size_t k = 0; k <= pieces; ++k) {
-    arc_pose(v, omega, std::min(static_cast<double>(k) * p.step, o.horizon), robot[2 * k], robot[2 * k + 1], th);
+    motion_pose(m, std::min(static_cast<double>(k) * p.step, o.horizon), robot[2 * k], robot[2 * k + 1], th);
   }
   for (std::size_t i = 0; i < p.tracks; ++i) {
     const bool followed = p.followed[i] != 0;
@@ -169,22 +209,25 @@ void rollout_people(const Footprint& fp, const SafetyOptions& o, double v, doubl
     {  // already within reach: counts only if the robot's own motion brings it closer
       const double dx = x0 - rx0, dy = y0 - ry0, reach = body + r0 + margin;
       if (dx * dx + dy * dy <= reach * reach) {
-        if (v * dx > 0) slot = 0.0;
+        if (m.v0 * dx > 0) slot = 0.0;
+        if (!followed) out.gap = std::min(out.gap, std::hypot(dx, dy) - body - r0);
         continue;
       }
     }
     for (std::size_t k = 0; k < pieces; ++k) {
       const double t0 = static_cast<double>(k) * p.step;
-      if (t0 >= slot) break;
       double x1, y1, r1;
       person_at(p, i, k + 1, x1, y1, r1);
       const double ax = robot[2 * k], ay = robot[2 * k + 1], bx = robot[2 * k + 2], by = robot[2 * k + 3];
-      const double s = linear_onset(x0 - ax, y0 - ay, (x1 - x0) - (bx - ax), (y1 - y0) - (by - ay),
-                                    body + std::max(r0, r1) + margin);
-      if (s >= 0) {
-        const double t = t0 + s * (std::min(static_cast<double>(k + 1) * p.step, o.horizon) - t0);
-        slot = std::min(slot, t);
-        break;
+      const double dx = x0 - ax, dy = y0 - ay, vx = (x1 - x0) - (bx - ax), vy = (y1 - y0) - (by - ay);
+      if (!followed) {  // the least predicted gap, for ranking commands that are all unsafe
+        const double a = vx * vx + vy * vy;
+        const double s = a > 0 ? std::clamp(-(dx * vx + dy * vy) / a, 0.0, 1.0) : 0.0;
+        out.gap = std::min(out.gap, std::hypot(dx + s * vx, dy + s * vy) - body - std::max(r0, r1));
+      }
+      if (t0 < slot) {
+        const double s = linear_onset(dx, dy, vx, vy, body + std::max(r0, r1) + margin);
+        if (s >= 0) slot = std::min(slot, t0 + s * (std::min(static_cast<double>(k + 1) * p.step, o.horizon) - t0));
       }
       x0 = x1;
       y0 = y1;
@@ -320,6 +363,7 @@ void check_safety_options(const SafetyOptions& o) {
     throw std::invalid_argument("omega_samples: expected >= 2, got " + std::to_string(o.omega_samples));
   }
   nonnegative(o.vo_turn_time, "vo_turn_time");
+  nonnegative(o.window_time, "window_time");
   nonnegative(o.stop_margin, "stop_margin");
   nonnegative(o.slowdown_margin, "slowdown_margin");
   if (!(std::isfinite(o.slowdown_ratio) && o.slowdown_ratio > 0 && o.slowdown_ratio <= 1)) {
@@ -328,13 +372,22 @@ void check_safety_options(const SafetyOptions& o) {
   nonnegative(o.time_before_collision, "time_before_collision");
 }
 
+namespace {
+
+CollisionTimes times_of(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PointsView& points,
+                        const PeopleView& people) {
+  if (o.mode == CheckMode::velocity_obstacle) return vo_times(fp, o, m.v1, m.w1, points, people);
+  CollisionTimes out;
+  out.stop = rollout_points(fp, o, m, points);
+  rollout_people(fp, o, m, people, out);
+  return out;
+}
+
+}  // namespace
+
 CollisionTimes collision_times(const Footprint& fp, const SafetyOptions& o, double v, double omega,
                                const PointsView& points, const PeopleView& people) {
-  if (o.mode == CheckMode::velocity_obstacle) return vo_times(fp, o, v, omega, points, people);
-  CollisionTimes out;
-  out.stop = rollout_points(fp, o, v, omega, points);
-  rollout_people(fp, o, v, omega, people, out);
-  return out;
+  return times_of(fp, o, constant(v, omega), points, people);
 }
 
 void limit_command(const SafetyOptions& o, double v, double omega, double v0, double omega0, double dt, double v_min,
@@ -362,6 +415,13 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   limit_command(o, v, omega, v0, omega0, dt, v_min, r.v, r.omega);
   if (o.mode == CheckMode::none) return r;
   const double horizon = o.horizon;
+  const double delay = std::max(0.0, o.reaction - dt);  // latency beyond the cycle
+  // A candidate is a target command, reached at the limits within window_time and then held.
+  auto motion = [&](double tv, double tw) {
+    const double rate = std::fabs(tv) > std::fabs(v0) && tv * v0 >= 0 ? o.accel_max : o.decel_max;
+    const double ramp = std::max(std::fabs(tv - v0) / rate, std::fabs(tw - omega0) / o.alpha_max);
+    return Motion{v0, omega0, delay + 0.5 * ramp, tv, tw};
+  };
   auto slack = [&](double cv, const CollisionTimes& t) {
     return std::min(std::min(t.stop, horizon) - stop_time(o, cv), std::min(t.people, horizon) - o.people_time);
   };
@@ -369,38 +429,52 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
     const double dv = (cv - v) / o.v_max, dw = (cw - omega) / o.omega_max;
     return dv * dv + dw * dw;
   };
-  r.times = collision_times(fp, o, r.v, r.omega, points, people);
-  r.evaluated = 1;
-  const double first = slack(r.v, r.times);
-  if (first >= 0) return r;
-  r.passed = false;
-  // The dynamic window: the speeds and turn rates reachable within one cycle.
+  // The window of targets: what the limits reach within window_time.
+  const double w = std::max(o.window_time, dt);
   double vlo, vhi, wlo, whi;
-  limit_command(o, -1e9, -1e9, v0, omega0, dt, v_min, vlo, wlo);
-  limit_command(o, 1e9, 1e9, v0, omega0, dt, v_min, vhi, whi);
-  double best_slack = first, best_cost = cost(r.v, r.omega);
+  limit_command(o, -1e9, -1e9, v0, omega0, w, v_min, vlo, wlo);
+  limit_command(o, 1e9, 1e9, v0, omega0, w, v_min, vhi, whi);
+  const double tv0 = std::clamp(v, vlo, vhi), tw0 = std::clamp(omega, wlo, whi);
+  r.times = times_of(fp, o, motion(tv0, tw0), points, people);
+  r.evaluated = 1;
+  double best_slack = slack(tv0, r.times);
+  if (best_slack >= 0) return r;
+  r.passed = false;
+  double best_cost = cost(tv0, tw0), best_gap = r.times.gap, best_v = tv0, best_w = tw0;
   bool best_safe = false;
   for (int i = 0; i < o.v_samples; ++i) {
     const double cv = vlo + (vhi - vlo) * i / (o.v_samples - 1);
     for (int j = 0; j < o.omega_samples; ++j) {
       const double cw = wlo + (whi - wlo) * j / (o.omega_samples - 1);
-      const CollisionTimes t = collision_times(fp, o, cv, cw, points, people);
+      const CollisionTimes t = times_of(fp, o, motion(cv, cw), points, people);
       ++r.evaluated;
       const double s = slack(cv, t), c = cost(cv, cw);
       const bool safe = s >= 0;
-      const bool better = safe ? (!best_safe || c < best_cost)
-                               : (!best_safe && (s > best_slack + 1e-9 || (s > best_slack - 1e-9 && c < best_cost)));
+      bool better;
+      if (safe) {
+        better = !best_safe || c < best_cost;
+      } else if (best_safe) {
+        better = false;
+      } else if (std::fabs(s - best_slack) > kSlackTie) {  // the later collision first,
+        better = s > best_slack;
+      } else if (std::fabs(t.gap - best_gap) > kGapTie) {  // then the wider predicted gap,
+        better = t.gap > best_gap;
+      } else {  // then the nearer to the desired command
+        better = c < best_cost;
+      }
       if (better) {
         best_safe = safe;
         best_slack = s;
         best_cost = c;
-        r.v = cv;
-        r.omega = cw;
+        best_gap = t.gap;
+        best_v = cv;
+        best_w = cw;
         r.times = t;
       }
     }
   }
   r.feasible = best_safe;
+  limit_command(o, best_v, best_w, v0, omega0, dt, v_min, r.v, r.omega);
   return r;
 }
 
@@ -432,7 +506,9 @@ MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, doubl
   // Approach: the time before collision of this command, on its exact arc.
   SafetyOptions ro = o;
   ro.mode = CheckMode::rollout;
-  const CollisionTimes t = collision_times(fp, ro, v, omega, points, people);
+  PeopleView now = people;  // as Nav2's monitor takes its sources: where the people are, not where they go
+  now.steps = std::min<std::size_t>(people.steps, 1);
+  const CollisionTimes t = collision_times(fp, ro, v, omega, points, now);
   r.time_to_collision = std::min(t.stop, t.people);
   const double d_stop = speed * t.stop, d_people = speed * t.people;
   double hard = std::min(stoppable_speed(o, d_stop), stoppable_speed(o, d_people));

@@ -94,7 +94,7 @@ struct SafetyOptions {
   /// Kept beyond the footprint from other people (m).
   double people_margin = 0.15;
   /// A command that meets another person sooner than this (s) is unsafe.
-  double people_time = 1.5;
+  double people_time = 2.0;
   /// A command holds this long (s) before braking can begin: one control
   /// cycle plus the actuation latency.
   double reaction = 0.1;
@@ -106,10 +106,13 @@ struct SafetyOptions {
   double alpha_max = 3.0;
   /// The emergency stop's deceleration (m/s²), above decel_max.
   double emergency_decel = 6.0;
-  /// Samples of the dynamic window (speeds x turn rates) when the desired
-  /// command is unsafe.
+  /// Samples of the window of target commands (speeds x turn rates) when the
+  /// desired command is unsafe; a target is what the limits reach within
+  /// window_time s, reached at the limits and then held (the command sent is
+  /// the first cycle toward it).
   int v_samples = 7;
   int omega_samples = 9;
+  double window_time = 0.5;
   /// Velocity obstacles: the command turns this long (s) before going straight.
   double vo_turn_time = 0.5;
   /// Monitor: a body within stop_margin of the footprint in the direction of
@@ -133,6 +136,8 @@ void check_safety_options(const SafetyOptions& options);
 struct CollisionTimes {
   double stop = std::numeric_limits<double>::infinity();
   double people = std::numeric_limits<double>::infinity();
+  /// The least predicted surface gap (m) to another person over the horizon (rollout only).
+  double gap = std::numeric_limits<double>::infinity();
 };
 
 /// The times before collision of the command (v, omega), computed as
@@ -160,9 +165,13 @@ struct CheckResult {
 };
 
 /// The check: the desired command (v, omega), within the limits from the
-/// current (v0, omega0), if it is safe; else the safe command of the dynamic
-/// window nearest to it (speed and turn-rate differences, each over its
-/// maximum, squared); when none is safe, the least unsafe. Safe: the robot
+/// current (v0, omega0), if it is safe; else the first cycle toward the safe
+/// target of the window nearest to it (speed and turn-rate differences, each
+/// over its maximum, squared); when none is safe, toward the least unsafe (the
+/// latest collision, then the widest predicted gap to other people, then the
+/// nearest to the desired command). A target is checked as the motion that
+/// ramps to it at the limits (a step at the ramp's middle) after the latency
+/// (reaction - dt) and holds it. Safe: the robot
 /// can stop (reaction, then decel_max) before the points and the followed
 /// person (`stop` time), and meets no other person within people_time.
 /// `v_min` (<= 0, m/s) is how fast the robot may reverse now (0: not at all).
@@ -185,7 +194,8 @@ struct MonitorResult {
 /// The collision monitor on the command (v, omega) about to be sent, the robot
 /// moving at v0 now: stop and slow-down zones around the footprint in the
 /// direction of motion, and the approach check (the time before collision of
-/// the command against the points and every person). It only slows the
+/// the command against the points and every person where they are now, as
+/// Nav2's monitor takes its sources; where people go is the check's). It only slows the
 /// robot, within decel_max; where decel_max cannot stop the robot before the
 /// collision, it brakes at emergency_decel (action `emergency`).
 /// \throws std::invalid_argument for a non-finite argument or dt <= 0.

@@ -159,7 +159,7 @@ class FollowerConfig:
     check_step: float = 0.1
     check_margin: float = 0.05
     people_margin: float = 0.15
-    people_time: float = 1.5
+    people_time: float = 2.0
     people_spread: float = 0.2
     reaction_time: float = 0.1
     emergency_decel: float = 6.0
