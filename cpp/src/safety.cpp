@@ -506,9 +506,17 @@ MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, doubl
   // Approach: the time before collision of this command, on its exact arc.
   SafetyOptions ro = o;
   ro.mode = CheckMode::rollout;
-  PeopleView now = people;  // as Nav2's monitor takes its sources: where the people are, not where they go
-  now.steps = std::min<std::size_t>(people.steps, 1);
-  const CollisionTimes t = collision_times(fp, ro, v, omega, points, now);
+  // Other people where they are now, as Nav2's monitor takes its sources (where they go is the check's);
+  // the followed person as predicted (a person walking away ahead is no obstacle to slow for).
+  CollisionTimes t = collision_times(fp, ro, v, omega, points, PeopleView{});
+  for (std::size_t i = 0; i < people.tracks; ++i) {
+    const bool followed = people.followed[i] != 0;
+    const PeopleView one{people.xy + 2 * i * people.steps, people.radius + i * people.steps, people.followed + i, 1,
+                         followed ? people.steps : std::min<std::size_t>(people.steps, 1), people.step};
+    const CollisionTimes ti = collision_times(fp, ro, v, omega, PointsView{}, one);
+    t.stop = std::min(t.stop, ti.stop);
+    t.people = std::min(t.people, ti.people);
+  }
   r.time_to_collision = std::min(t.stop, t.people);
   const double d_stop = speed * t.stop, d_people = speed * t.people;
   double hard = std::min(stoppable_speed(o, d_stop), stoppable_speed(o, d_people));
