@@ -24,6 +24,10 @@ constexpr double kGapTie = 0.02;
 // The monitor stops a robot it would let move slower than this (m/s).
 constexpr double kCreep = 0.05;
 
+// Euclidean norm (m): the values here are metres, far from overflow, and std::hypot's exact rounding
+// cost 100x in the people's rollout (measured).
+inline double norm2(double x, double y) { return std::sqrt(x * x + y * y); }
+
 void finite(double v, const char* name) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string(name) + ": expected a finite number, got " + std::to_string(v));
 }
@@ -56,9 +60,21 @@ void arc_pose(double v, double omega, double t, double& x, double& y, double& th
 // taken as a step at its middle, which puts the robot where the ramp does on a straight line).
 struct Motion {
   double v0 = 0.0, w0 = 0.0, tau = 0.0, v1 = 0.0, w1 = 0.0;
+  // the pose where the first piece ends (x, y, cos and sin of its heading), set by `at`
+  double x1 = 0.0, y1 = 0.0, c1 = 1.0, s1 = 0.0;
 };
 
-Motion constant(double v, double omega) { return Motion{v, omega, 0.0, v, omega}; }
+
+Motion at(double v0, double w0, double tau, double v1, double w1) {
+  Motion m{v0, w0, tau, v1, w1};
+  double th;
+  arc_pose(v0, w0, tau, m.x1, m.y1, th);
+  m.c1 = std::cos(th);
+  m.s1 = std::sin(th);
+  return m;
+}
+
+Motion constant(double v, double omega) { return at(v, omega, 0.0, v, omega); }
 
 void motion_pose(const Motion& m, double t, double& x, double& y, double& th) {
   if (t <= m.tau) {
@@ -99,7 +115,7 @@ double disc_point_time(double v, double omega, double px, double py, double rho,
   }
   // The centre is at C + R (sin phi, -cos phi), C = (0, R), phi = omega t; the point at angle psi from C.
   const double a = px, b = radius - py;
-  const double d = std::hypot(a, b);
+  const double d = norm2(a, b);
   if (d < 1e-12) return kInf;
   const double k = (radius * radius + d * d - rho * rho) / (2.0 * radius * d);
   if (k >= 1.0 || k <= -1.0) return kInf;  // never within rho (k <= -1 would put the start within it)
@@ -116,10 +132,7 @@ double motion_point_time(const Motion& m, double px, double py, double rho, doub
   if (m.tau <= 0) return disc_point_time(m.v1, m.w1, px, py, rho, horizon);
   const double first = disc_point_time(m.v0, m.w0, px, py, rho, std::min(m.tau, horizon));
   if (std::isfinite(first) || m.tau >= horizon) return first;
-  double x1, y1, th1;
-  arc_pose(m.v0, m.w0, m.tau, x1, y1, th1);
-  const double c = std::cos(th1), sn = std::sin(th1);
-  const double qx = c * (px - x1) + sn * (py - y1), qy = -sn * (px - x1) + c * (py - y1);
+  const double qx = m.c1 * (px - m.x1) + m.s1 * (py - m.y1), qy = -m.s1 * (px - m.x1) + m.c1 * (py - m.y1);
   const double second = disc_point_time(m.v1, m.w1, qx, qy, rho, horizon - m.tau);
   return m.tau + second;
 }
@@ -210,7 +223,7 @@ void rollout_people(const Footprint& fp, const SafetyOptions& o, const Motion& m
       const double dx = x0 - rx0, dy = y0 - ry0, reach = body + r0 + margin;
       if (dx * dx + dy * dy <= reach * reach) {
         if (m.v0 * dx > 0) slot = 0.0;
-        if (!followed) out.gap = std::min(out.gap, std::hypot(dx, dy) - body - r0);
+        if (!followed) out.gap = std::min(out.gap, norm2(dx, dy) - body - r0);
         continue;
       }
     }
@@ -223,7 +236,8 @@ void rollout_people(const Footprint& fp, const SafetyOptions& o, const Motion& m
       if (!followed) {  // the least predicted gap, for ranking commands that are all unsafe
         const double a = vx * vx + vy * vy;
         const double s = a > 0 ? std::clamp(-(dx * vx + dy * vy) / a, 0.0, 1.0) : 0.0;
-        out.gap = std::min(out.gap, std::hypot(dx + s * vx, dy + s * vy) - body - std::max(r0, r1));
+        const double ex = dx + s * vx, ey = dy + s * vy;
+        out.gap = std::min(out.gap, std::sqrt(ex * ex + ey * ey) - body - std::max(r0, r1));
       }
       if (t0 < slot) {
         const double s = linear_onset(dx, dy, vx, vy, body + std::max(r0, r1) + margin);
@@ -303,12 +317,12 @@ Footprint::Footprint(const double* xy, std::size_t count) : radius_(0.0), reach_
   }
   polygon_.assign(xy, xy + 2 * count);
   for (std::size_t i = 0; i < 2 * count; ++i) finite(polygon_[i], "footprint vertex");
-  for (std::size_t i = 0; i < count; ++i) reach_ = std::max(reach_, std::hypot(polygon_[2 * i], polygon_[2 * i + 1]));
+  for (std::size_t i = 0; i < count; ++i) reach_ = std::max(reach_, norm2(polygon_[2 * i], polygon_[2 * i + 1]));
   if (clearance(0.0, 0.0) >= 0) throw std::invalid_argument("footprint: the robot's centre (0, 0) is not inside the polygon");
 }
 
 double Footprint::clearance(double x, double y) const {
-  if (polygon_.empty()) return std::hypot(x, y) - radius_;
+  if (polygon_.empty()) return norm2(x, y) - radius_;
   const std::size_t n = polygon_.size() / 2;
   double best = kInf;
   bool inside = false;
@@ -316,7 +330,7 @@ double Footprint::clearance(double x, double y) const {
     const double ax = polygon_[2 * j], ay = polygon_[2 * j + 1], bx = polygon_[2 * i], by = polygon_[2 * i + 1];
     const double ex = bx - ax, ey = by - ay, len2 = ex * ex + ey * ey;
     const double s = len2 > 0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, std::hypot(x - ax - s * ex, y - ay - s * ey));
+    best = std::min(best, norm2(x - ax - s * ex, y - ay - s * ey));
     if ((ay > y) != (by > y) && x < ax + (y - ay) * ex / ey) inside = !inside;
   }
   return inside ? -best : best;
@@ -420,7 +434,7 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   auto motion = [&](double tv, double tw) {
     const double rate = std::fabs(tv) > std::fabs(v0) && tv * v0 >= 0 ? o.accel_max : o.decel_max;
     const double ramp = std::max(std::fabs(tv - v0) / rate, std::fabs(tw - omega0) / o.alpha_max);
-    return Motion{v0, omega0, delay + 0.5 * ramp, tv, tw};
+    return at(v0, omega0, delay + 0.5 * ramp, tv, tw);
   };
   auto slack = [&](double cv, const CollisionTimes& t) {
     return std::min(std::min(t.stop, horizon) - stop_time(o, cv), std::min(t.people, horizon) - o.people_time);
