@@ -226,6 +226,7 @@ TEST(monitor_zones_approach_and_emergency) {
   m = monitor_command(fp, o, 0.2, 0.0, 0.2, 0.1, view(std::vector<double>{-0.27, 0.0}), PeopleView{});
   CHECK(m.action == MonitorAction::none);
   // another person beside ahead within the slow-down zone caps the speed; the followed person does not
+  o.slowdown_margin = 0.25;
   People other, followed;
   other.add(0.1, 0.75, 0.0, 0.0, 0.3, false);
   followed.add(0.1, 0.75, 0.0, 0.0, 0.3, true);

@@ -227,37 +227,50 @@ def test_searching_near_the_prediction_stops_to_look():
     c = Controller(CFG)
     x, y = 1.3 * math.cos(math.radians(50)), 1.3 * math.sin(math.radians(50))
     est = Estimate((x, y), (0.0, 0.0), False, 0.5, np.zeros(0, dtype=np.intp))
-    v, w, state = c.step(est, 0.0, True, False, 0.1)  # the plan says straight ahead
+    v, w, state = c.step(est, 0.0, True, 0.1)  # the plan says straight ahead
     assert state == "searching" and v == 0.0 and w == pytest.approx(CFG.omega_max)
     # farther than follow_distance + look_distance: drive along the plan
     est = Estimate((2.0 * x, 2.0 * y), (0.0, 0.0), False, 0.5, np.zeros(0, dtype=np.intp))
-    v, w, state = Controller(CFG).step(est, 0.0, True, False, 0.1)
+    v, w, state = Controller(CFG).step(est, 0.0, True, 0.1)
     assert state == "searching" and v > 0 and w == 0.0
 
 
-def test_controller_states_and_limits():
+def test_controller_states():
+    # the controller gives the desired command; the limits and the checks come after it (test_safety.py)
     c = Controller(CFG)
-    assert c.step(None, None, False, False, 0.1)[2] == "no_target"
-    assert c.step(None, None, True, False, 0.1)[2] == "lost"
-    assert c.step(estimate(3.0, 0.0), 0.0, True, True, 0.1) == (0.0, 0.0, "blocked")  # contact: stop at once
-    assert c.step(estimate(3.0, 0.0), None, True, False, 0.1)[2] == "blocked"  # no path
-    v, w, state = c.step(estimate(0.8, 0.1), 0.1, True, False, 0.1)
+    assert c.step(None, None, False, 0.1)[2] == "no_target"
+    assert c.step(None, None, True, 0.1)[2] == "lost"
+    assert c.step(estimate(3.0, 0.0), None, True, 0.1) == (0.0, 0.0, "waiting")  # no path: wait first
+    v, w, state = c.step(estimate(0.8, 0.1), 0.1, True, 0.1)
     assert state == "close" and v == 0.0 and w > 0
     c.reset()
-    v, _, state = c.step(estimate(4.0, 0.0), 0.0, True, False, 0.1)
-    assert state == "following" and v == pytest.approx(CFG.accel_max * 0.1)  # speeds up within accel_max
-    for _ in range(20):
-        v, _, _ = c.step(estimate(4.0, 0.0), 0.0, True, False, 0.1)
-    assert v == pytest.approx(CFG.v_max)
-    v, w, _ = c.step(estimate(4.0, 0.0), math.radians(50), True, False, 0.1)  # beyond the heading-error limit
-    assert v == pytest.approx(CFG.v_max - CFG.decel_max * 0.1) and w == CFG.omega_max
+    v, _, state = c.step(estimate(4.0, 0.0), 0.0, True, 0.1)
+    assert state == "following" and v == pytest.approx(CFG.v_max)  # the desired speed; the ramp is the limits'
+    v, w, _ = c.step(estimate(4.0, 0.0), math.radians(50), True, 0.1)  # beyond the heading-error limit
+    assert v == 0.0 and w == CFG.omega_max
     c.reset()
     # not seen: turning starts beyond 60 deg, stops within 30 deg (hysteresis)
-    assert c.step(estimate(0.5, 1.5, seen=False), 0.2, True, False, 0.1)[2] == "turning"  # 72 deg
-    assert c.step(estimate(2.0, 1.5, seen=False), 0.2, True, False, 0.1)[2] == "turning"  # 37 deg: still turning
-    assert c.step(estimate(2.0, 0.5, seen=False), 0.2, True, False, 0.1)[2] == "searching"  # 14 deg: drives
-    assert c.step(estimate(2.0, 1.5, seen=False), 0.2, True, False, 0.1)[2] == "searching"  # 37 deg: no turn yet
-    assert set(STATES) == {"following", "close", "searching", "turning", "lost", "blocked", "no_target"}
+    assert c.step(estimate(0.5, 1.5, seen=False), 0.2, True, 0.1)[2] == "turning"  # 72 deg
+    assert c.step(estimate(2.0, 1.5, seen=False), 0.2, True, 0.1)[2] == "turning"  # 37 deg: still turning
+    assert c.step(estimate(2.0, 0.5, seen=False), 0.2, True, 0.1)[2] == "searching"  # 14 deg: drives
+    assert c.step(estimate(2.0, 1.5, seen=False), 0.2, True, 0.1)[2] == "searching"  # 37 deg: no turn yet
+    # seen behind or beside (beyond face_start_deg): turned to in place, until within turn_stop_deg
+    c.reset()
+    assert c.step(estimate(-2.0, 1.5), 0.0, True, 0.1) == (0.0, CFG.omega_max, "turning")
+    assert c.step(estimate(1.0, 1.0), 0.0, True, 0.1)[2] == "turning"  # 45 deg: still turning
+    assert c.step(estimate(2.0, 0.5), 0.0, True, 0.1)[2] == "following"
+    # blocked: wait for wait_time, then recover (back off only where the space behind is known free)
+    c.reset()
+    states = [c.step(estimate(3.0, 0.0), None, True, 0.1)[2] for _ in range(12)]
+    assert states[:10] == ["waiting"] * 10 and states[10] == "recovering"
+    c.reset()
+    c.may_reverse = True
+    for _ in range(10):
+        c.step(estimate(3.0, 0.0), None, True, 0.1)
+    v, w, state = c.step(estimate(3.0, 0.0), None, True, 0.1)
+    assert state == "recovering" and v == -CFG.backoff_speed and w == 0.0
+    assert set(STATES) == {"following", "close", "searching", "turning", "waiting", "recovering", "emergency_stop",
+                           "lost", "no_target"}
 
 
 def test_follower_turns_toward_a_person_who_left_the_field_of_view():
@@ -316,7 +329,8 @@ def test_follower_step_input_errors():
         Follower("astar", config={"v_max": 1})
     cmd = f.step(scan, 0.0, target=(3.0, 0.2))
     assert cmd.state == "following" and cmd.goal is not None and cmd.plan is not None
-    assert set(cmd.timings) == {"perception", "tracking", "planning", "control", "total"}
+    assert set(cmd.timings) == {"perception", "tracking", "planning", "control", "safety", "total"}
+    assert cmd.safety is not None and cmd.safety.action == "none"
 
 
 # ------------------------------------------------------------------ the composed loop

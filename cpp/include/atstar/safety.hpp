@@ -119,7 +119,7 @@ struct SafetyOptions {
   /// motion stops the robot; within slowdown_margin caps |v| at
   /// slowdown_ratio x v_max (m, m, ratio).
   double stop_margin = 0.03;
-  double slowdown_margin = 0.25;
+  double slowdown_margin = 0.10;
   double slowdown_ratio = 0.5;
   /// Monitor's approach: the robot slows so that a collision of the current
   /// command with a point or another person lies at least this far ahead (s).

@@ -164,7 +164,7 @@ class FollowerConfig:
     reaction_time: float = 0.1
     emergency_decel: float = 6.0
     stop_margin: float = 0.03
-    slowdown_margin: float = 0.25
+    slowdown_margin: float = 0.10
     slowdown_ratio: float = 0.5
     time_before_collision: float = 1.0
     wait_time: float = 1.0
