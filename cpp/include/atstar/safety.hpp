@@ -103,7 +103,7 @@ struct SafetyOptions {
   double omega_max = 1.5;
   double accel_max = 1.5;
   double decel_max = 3.0;
-  double alpha_max = 3.0;
+  double alpha_max = 6.0;
   /// The emergency stop's deceleration (m/s²), above decel_max.
   double emergency_decel = 6.0;
   /// Samples of the window of target commands (speeds x turn rates) when the

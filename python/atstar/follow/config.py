@@ -153,7 +153,7 @@ class FollowerConfig:
     static_after: float = 0.5
     accel_noise: float = 1.0
     coast_time: float = 2.0
-    alpha_max: float = 3.0
+    alpha_max: float = 6.0
     safety_check: str = "rollout"
     check_horizon: float = 2.0
     check_step: float = 0.1

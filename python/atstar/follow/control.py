@@ -102,9 +102,16 @@ class Controller:
         return 2.0 * cfg.backoff_speed, side * _SIDE_TURN * cfg.omega_max, "recovering"
 
     def _steer(self, angle: float) -> float:
-        """The turn rate toward ``angle`` (radians, robot frame): ``steer_gain`` x it, within ``omega_max``."""
+        """The turn rate toward ``angle`` (radians, robot frame): ``steer_gain`` x it, within ``omega_max``
+        and slow enough to stop turning there within ``alpha_max`` (else the robot overshoots and swings)."""
         cfg = self.config
-        return max(-cfg.omega_max, min(cfg.omega_max, cfg.steer_gain * angle))
+        rate = min(cfg.omega_max, cfg.steer_gain * abs(angle), math.sqrt(2.0 * cfg.alpha_max * abs(angle)))
+        return math.copysign(rate, angle)
+
+    def _turn(self, angle: float) -> float:
+        """Turning in place toward ``angle``: ``omega_max``, braking within ``alpha_max`` to stop there."""
+        cfg = self.config
+        return math.copysign(min(cfg.omega_max, math.sqrt(2.0 * cfg.alpha_max * abs(angle))), angle)
 
     def _target(self, estimate: Estimate | None, heading: float | None,
                 ever_seen: bool) -> tuple[float, float, str]:
@@ -126,7 +133,7 @@ class Controller:
         else:
             self._turning = abs(bearing) > math.radians(cfg.turn_start_deg)
         if self._turning:
-            return 0.0, math.copysign(cfg.omega_max, bearing), "turning"
+            return 0.0, self._turn(bearing), "turning"
         dist = estimate.distance
         if heading is None:  # no goal or no path: face the person if close, else blocked
             if estimate.seen and dist <= cfg.follow_distance:
