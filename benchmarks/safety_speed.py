@@ -2,8 +2,8 @@
 (``Safety.step``, one call into C++) on front + rear laser points and 10
 predicted people over 2 s, when the desired command passes and when the check
 has to search the dynamic window; and ``Follower.step`` with it, replayed from
-a simulated run with a rear laser. Medians of repeated calls; nothing here is
-asserted in a test.
+a simulated run with a rear laser. Medians of repeated calls, in CPU time (the
+follower's own timings are wall-clock); nothing here is asserted in a test.
 
     python benchmarks/safety_speed.py [--repeat 2000]
 """
@@ -41,12 +41,14 @@ def people(n: int = 10, k: int = 21, rng: np.random.Generator | None = None) -> 
 
 
 def median_us(fn, repeat: int) -> float:
+    """Median CPU time (µs) of a call: process time, so that other processes on a shared machine do
+    not count (wall-clock medians moved 40x between two runs on two busy cores)."""
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time_ns()
         fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times) * 1e6)
+        times.append(time.process_time_ns() - t0)
+    return float(np.median(times) / 1e3)
 
 
 def main() -> None:

@@ -184,10 +184,12 @@ def test_blocked_waits_then_recovers_instead_of_standing():
             "obstacles": [{"type": "box", "x": 1.6, "y": 0.0, "width": 0.2, "height": 12.0, "low": True}]}
     run = sim.simulate(spec, "atstar", seed=0)
     states = run.log["state"].tolist()
-    assert "waiting" in states and "recovering" in states and "blocked" not in states
+    assert "waiting" in states and "blocked" not in states
     assert run.metrics["collisions"] == 0
     stuck = "".join("1" if s == "waiting" else "0" for s in states)
     assert max(len(r) for r in stuck.split("0")) * 0.1 <= CFG.wait_time + 0.1  # waits, then does something
+    still = "".join("1" if v == 0 and w == 0 else "0" for v, w in zip(run.log["v"], run.log["omega"]))
+    assert max(len(r) for r in still.split("0")) * 0.1 <= 2.0  # never standing motionless for long
 
 
 def test_latency_applies_commands_late_and_the_loop_stays_safe():

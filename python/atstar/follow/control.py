@@ -28,6 +28,8 @@ STATES = ("following", "close", "searching", "turning", "waiting", "recovering",
 _MANOEUVRES = ("face", "back_off", "side_step")
 # A side-step: forward at this fraction of backoff_speed x 2 on an arc of this fraction of omega_max.
 _SIDE_TURN = 0.6
+# Slower than this (m/s), a robot with a body within check_margin of it is not driving away: it evades.
+_CREEP = 0.1
 
 
 class Controller:
@@ -50,6 +52,7 @@ class Controller:
         self.v = 0.0
         self.omega = 0.0
         self.may_reverse = False
+        self.crowded: float | None = None  # bearing (rad) of a body within check_margin of the robot, or None
         self._blocked = 0.0  # seconds blocked in a row
         self._held = False  # the safety layer held the robot back last cycle
         self._recovery: tuple[str, float, float] | None = None  # manoeuvre, seconds left, its sign
@@ -63,6 +66,13 @@ class Controller:
              dt: float) -> tuple[float, float, str]:
         v, omega, state = self._target(estimate, heading, ever_seen)
         blocked = state == "blocked" or (self._held and state in ("following", "searching"))
+        if self.crowded is not None and abs(v) < _CREEP and state not in ("lost", "no_target") and \
+                (self._recovery is None or not self._recovery[0].startswith("evade")):
+            # a body within the margin of a robot that is not driving away from it (something closing in
+            # on a robot that stands): step away from it now, without waiting
+            b = self.crowded
+            kind = "evade_forward" if abs(b) > math.pi / 3 else "evade_back" if self.may_reverse else "evade_turn"
+            self._recovery = (kind, self.config.recovery_time / 2, -1.0 if b > 0 else 1.0)
         if self._recovery is not None:
             return self._recover(estimate, dt)
         if not blocked:
@@ -99,6 +109,14 @@ class Controller:
             return 0.0, math.copysign(cfg.omega_max, bearing if bearing else side), "recovering"
         if kind == "back_off":
             return -cfg.backoff_speed, 0.0, "recovering"
+        if kind == "evade_forward":  # away from a body beside or behind: toward the opposite bearing
+            away = math.atan2(-math.sin(self.crowded), -math.cos(self.crowded)) if self.crowded is not None \
+                else side * math.pi / 4
+            return 2.0 * cfg.backoff_speed * max(0.0, math.cos(away)), self._steer(away), "recovering"
+        if kind == "evade_back":
+            return -cfg.backoff_speed, 0.0, "recovering"
+        if kind == "evade_turn":  # a body ahead, nothing known behind: turn away (then drive away)
+            return 0.0, side * cfg.omega_max, "recovering"
         return 2.0 * cfg.backoff_speed, side * _SIDE_TURN * cfg.omega_max, "recovering"
 
     def _steer(self, angle: float) -> float:

@@ -28,6 +28,9 @@ __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
 #: A goal this close (cells) to the robot while the person is farther than the following distance
 #: plus look_distance means the robot cannot get nearer: blocked (it waits, then recovers).
 _STUCK_CELLS = 2.0
+#: A body that came this much nearer (m) over this many steps to a standing robot is closing in on it.
+_CLOSING = 0.02
+_CLOSING_CYCLES = 5
 
 Planner = Union[AStarPlanner, ATStarPlanner, VFHPlanner, HysteresisPlanner, BiasedAStarPlanner,
                 HeadingPenaltyPlanner, HomotopyPlanner]
@@ -156,6 +159,7 @@ class Follower:
         self._prev_world: float | None = None  # the last accepted desired heading, compass frame
         self._command = (0.0, 0.0)
         self._travel: list[float] = []  # forward distance (m) of each of the last memory / dt cycles
+        self._nearest: list[float] = []  # the nearest obstacle point's distance (m), the last few steps
 
     @property
     def prev_heading(self) -> float | None:
@@ -220,6 +224,7 @@ class Follower:
         self._note_travel(dx, dt)
         may_reverse = self._sees_behind(scans) or sum(self._travel) >= cfg.backoff_speed * dt
         self.controller.may_reverse = may_reverse
+        self.controller.crowded = self._crowded(view.points, view.nearest)
         v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
         t5 = time.perf_counter()
         people = self._safety_people(estimate)
@@ -256,6 +261,21 @@ class Follower:
         xy[0, :, 1] = estimate.xy[1] + estimate.velocity[1] * t
         radius = (cfg.person_radius + cfg.people_spread * t)[None, :]
         return PredictedPeople(xy, np.ascontiguousarray(radius), np.ones(1, dtype=bool), cfg.check_step)
+
+    def _crowded(self, points: npt.NDArray[np.float64], nearest: float) -> float | None:
+        """The bearing (rad) of the nearest obstacle point when it lies within people_margin of the
+        footprint and came nearer since the last step while the robot stood (a body closing in on it),
+        else None."""
+        cfg = self.config
+        history = self._nearest
+        history.append(nearest)
+        del history[:-_CLOSING_CYCLES]
+        standing = abs(self._command[0]) < 0.05
+        closing = len(history) == _CLOSING_CYCLES and nearest < history[0] - _CLOSING
+        if not (standing and closing and nearest < self.safety.footprint[0] + cfg.people_margin) or not len(points):
+            return None
+        k = int(np.argmin(np.einsum("ij,ij->i", points, points)))
+        return math.atan2(float(points[k, 1]), float(points[k, 0]))
 
     def _note_travel(self, dx: float, dt: float) -> None:
         """Remember the forward travel of the last ``memory`` seconds: backing off along it stays in space
