@@ -141,8 +141,13 @@ class Follower:
         self._mounts = self.config.mounts
         self._rear_key: tuple[tuple[float, float, int], ...] = ()
         self._rear = False
-        steps = int(round(self.config.check_horizon / self.config.check_step)) + 1
-        self._no_people = PredictedPeople.none(steps, self.config.check_step)
+        cfg = self.config
+        steps = int(round(cfg.check_horizon / cfg.check_step)) + 1
+        self._no_people = PredictedPeople.none(steps, cfg.check_step)
+        self._people_t = np.arange(steps) * cfg.check_step
+        self._people_xy = np.zeros((1, steps, 2))
+        self._followed_person = PredictedPeople(self._people_xy, (cfg.person_radius + cfg.people_spread * self._people_t)
+                                                [None, :].copy(), np.ones(1, dtype=bool), cfg.check_step)
         window = self.config.window
         self._robot, self._cell, self._half = window.robot_cell, window.cell, window.cells // 2
         self.reset()
@@ -251,16 +256,14 @@ class Follower:
         person, so this is the followed person alone, seen this cycle (their returns are out of the
         obstacle points then), at constant velocity, the radius growing by ``people_spread`` m/s; everyone
         else is in the obstacle points. With the multi-person tracker it is every track's prediction."""
-        cfg = self.config
-        k = int(round(cfg.check_horizon / cfg.check_step)) + 1
         if estimate is None or not estimate.seen:
             return self._no_people
-        t = np.arange(k) * cfg.check_step
-        xy = np.empty((1, k, 2))
-        xy[0, :, 0] = estimate.xy[0] + estimate.velocity[0] * t
-        xy[0, :, 1] = estimate.xy[1] + estimate.velocity[1] * t
-        radius = (cfg.person_radius + cfg.people_spread * t)[None, :]
-        return PredictedPeople(xy, np.ascontiguousarray(radius), np.ones(1, dtype=bool), cfg.check_step)
+        t, xy = self._people_t, self._people_xy  # buffers: the checks read them within this step only
+        np.multiply(t, estimate.velocity[0], out=xy[0, :, 0])
+        xy[0, :, 0] += estimate.xy[0]
+        np.multiply(t, estimate.velocity[1], out=xy[0, :, 1])
+        xy[0, :, 1] += estimate.xy[1]
+        return self._followed_person
 
     def _crowded(self, points: npt.NDArray[np.float64], nearest: float) -> float | None:
         """The bearing (rad) of the nearest obstacle point when it lies within people_margin of the
@@ -282,7 +285,8 @@ class Follower:
         the robot has just driven through (seen free); reversing uses it up."""
         keep = max(1, int(round(self.config.memory / dt)))
         self._travel.append(dx)
-        del self._travel[:-keep]
+        if len(self._travel) > keep:
+            del self._travel[:-keep]
 
     def _sees_behind(self, scans: list[Scan]) -> bool:
         """Some laser's field of view covers straight behind the robot (a rear laser, a 360° scanner)."""
