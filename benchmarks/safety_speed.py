@@ -31,10 +31,16 @@ def corridor_points(n: int = 361) -> np.ndarray:
     return np.ascontiguousarray(np.vstack(out))
 
 
-def people(n: int = 10, k: int = 21, rng: np.random.Generator | None = None) -> PredictedPeople:
+def people(n: int = 10, k: int = 21, rng: np.random.Generator | None = None, clear: bool = False) -> PredictedPeople:
+    """10 people ahead in the corridor walking every way (the desired command meets some: the check
+    searches), or (``clear``) 3-6 m behind the robot walking away (it passes)."""
     rng = rng or np.random.default_rng(0)
-    start = np.column_stack([rng.uniform(1.0, 6.0, n), rng.uniform(-1.0, 1.0, n)])
-    vel = rng.uniform(-1.2, 1.2, (n, 2))
+    if clear:
+        start = np.column_stack([rng.uniform(-6.0, -3.0, n), rng.uniform(-1.0, 1.0, n)])
+        vel = np.column_stack([rng.uniform(-1.2, -0.8, n), np.zeros(n)])
+    else:
+        start = np.column_stack([rng.uniform(1.0, 6.0, n), rng.uniform(-1.0, 1.0, n)])
+        vel = rng.uniform(-1.2, 1.2, (n, 2))
     t = np.arange(k) * 0.1
     xy = start[:, None, :] + vel[:, None, :] * t[None, :, None]
     return PredictedPeople.of(xy, 0.3 + 0.2 * t[None, :].repeat(n, 0), np.arange(n) == 0, 0.1)
@@ -57,15 +63,17 @@ def main() -> None:
     args = ap.parse_args()
     pts = corridor_points()
     crowd = people()
+    behind = people(clear=True)
     none = PredictedPeople.none(21)
     print(f"{len(pts)} points, {len(crowd)} predicted people x 21 steps")
     for check in ("rollout", "velocity_obstacle", "none"):
         s = Safety(FollowerConfig(safety_check=check))
         free = median_us(lambda: s.step((1.0, 0.05), (1.0, 0.05), pts, none, 0.1), args.repeat)
+        clear = median_us(lambda: s.step((1.0, 0.05), (1.0, 0.05), pts, behind, 0.1), args.repeat)
         busy = median_us(lambda: s.step((1.0, 0.05), (1.0, 0.05), pts, crowd, 0.1), args.repeat)
         r = s.step((1.0, 0.05), (1.0, 0.05), pts, crowd, 0.1)
-        print(f"{check:<18} points only {free:7.1f} µs   + 10 people {busy:7.1f} µs "
-              f"({r.evaluated} candidates checked, monitor: {r.action})")
+        print(f"{check:<18} points only {free:7.1f} µs   + 10 people, passes {clear:7.1f} µs   + 10 people in the "
+              f"way {busy:7.1f} µs ({r.evaluated} candidates checked)")
     spec = sim.scenario("crossing")
     for rear in (False, True):
         cfg = sim.SimConfig(rear_laser=Laser() if rear else None)
