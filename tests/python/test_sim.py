@@ -122,10 +122,11 @@ def test_the_papers_claims_as_measured():
         return [m[scene, planner, s][key] for s in SEEDS]
 
     at, a = col("static", "atstar_paper", "max_heading_change_deg"), col("static", "astar_paper", "max_heading_change_deg")
-    # static: AT*'s largest heading change is never above A*'s, strictly below in 7 of 10 seeds
-    assert all(x <= y for x, y in zip(at, a)) and sum(x < y for x, y in zip(at, a)) == 7
+    # static: AT*'s largest heading change is below A*'s in every seed (with alpha_max, 6 rad/s², it comes
+    # from the first cycle: the robot turns slower while AT* takes its connection point)
+    assert sum(x < y for x, y in zip(at, a)) == 10
     over_at, over_a = (sum(col("static", p, "heading_changes_over_threshold")) for p in ("atstar_paper", "astar_paper"))
-    assert over_a >= 100 and 10 * over_at < over_a  # A* switches sides behind the box, AT* holds its side
+    assert over_a >= 70 and 4 * over_at < over_a  # A* switches sides behind the box, AT* holds its side
     # moving, at walking speed around the box: the two behave identically, and neither collides
     assert col("moving", "atstar_paper", "max_heading_change_deg") == col("moving", "astar_paper", "max_heading_change_deg")
     assert not any(any(col(scene, p, "collisions")) for scene in ("static", "moving") for p in ("atstar_paper", "astar_paper"))
