@@ -144,7 +144,10 @@ def test_lost_target_stops_after_the_timeout():
     assert seen[:5].all() and not seen[-10:].any()
     last_seen = run.log["t"][np.nonzero(seen)[0][-1]]
     lost = run.log["t"] > last_seen + 2.0 + 1e-9
-    assert (run.log["state"][lost] == "lost").all() and (run.log["omega"][lost] == 0).all()
+    assert (run.log["state"][lost] == "lost").all()
+    cfg = FollowerConfig()
+    unturned = run.log["t"] > last_seen + 2.0 + cfg.omega_max / cfg.alpha_max + 1e-9  # braking the turn in alpha_max
+    assert (run.log["omega"][unturned] == 0).all()
     stopped = run.log["t"] > last_seen + 2.0 + 0.5 + 1e-9  # braking within decel_max
     assert (run.log["v"][stopped] == 0).all()
     assert run.end_reason.startswith("lost since t = ")
