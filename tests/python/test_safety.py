@@ -266,3 +266,22 @@ def test_fifty_door_passages_run_without_contact():
         if m["collisions"]:
             contacts.append((spec["name"], spec["description"]))
     assert not contacts
+
+
+def test_backing_off_needs_space_seen_behind():
+    front = Scan(np.full(361, np.inf), -math.pi / 2, math.radians(0.5), 0.0, 8.0)
+    f = Follower("atstar")
+    f.step(front, 0.0, odometry=(0.0, 0.0, 0.0))
+    assert not f.controller.may_reverse  # a front laser, and the robot has not driven: nothing known behind
+    for _ in range(3):
+        f.step(front, 0.0, odometry=(0.05, 0.0, 0.0))
+    assert f.controller.may_reverse  # it drove through the space behind it within memory
+    for _ in range(12):
+        f.step(front, 0.0, odometry=(0.0, 0.0, 0.0))
+    assert not f.controller.may_reverse  # longer ago than memory
+    rear = Follower("atstar", FollowerConfig(lasers=((0.2, 0.0, 0.0), (-0.2, 0.0, math.pi))))
+    rear.step([front, front], 0.0, odometry=(0.0, 0.0, 0.0))
+    assert rear.controller.may_reverse  # a rear laser sees behind
+    full = Follower("atstar")
+    full.step(Scan(np.full(720, np.inf), -math.pi, math.radians(0.5), 0.0, 8.0), 0.0, odometry=(0.0, 0.0, 0.0))
+    assert full.controller.may_reverse  # so does a 360 degree scanner
