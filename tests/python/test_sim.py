@@ -122,10 +122,11 @@ def test_the_papers_claims_as_measured():
         return [m[scene, planner, s][key] for s in SEEDS]
 
     at, a = col("static", "atstar_paper", "max_heading_change_deg"), col("static", "astar_paper", "max_heading_change_deg")
-    # static: AT*'s largest heading change is never above A*'s, strictly below in 7 of 10 seeds
-    assert all(x <= y for x, y in zip(at, a)) and sum(x < y for x, y in zip(at, a)) == 7
+    # static: AT*'s largest heading change is below A*'s in every seed (with alpha_max, 6 rad/s², it comes
+    # from the first cycle: the robot turns slower while AT* takes its connection point)
+    assert sum(x < y for x, y in zip(at, a)) == 10
     over_at, over_a = (sum(col("static", p, "heading_changes_over_threshold")) for p in ("atstar_paper", "astar_paper"))
-    assert over_a >= 100 and 10 * over_at < over_a  # A* switches sides behind the box, AT* holds its side
+    assert over_a >= 70 and 4 * over_at < over_a  # A* switches sides behind the box, AT* holds its side
     # moving, at walking speed around the box: the two behave identically, and neither collides
     assert col("moving", "atstar_paper", "max_heading_change_deg") == col("moving", "astar_paper", "max_heading_change_deg")
     assert not any(any(col(scene, p, "collisions")) for scene in ("static", "moving") for p in ("atstar_paper", "astar_paper"))
@@ -143,7 +144,10 @@ def test_lost_target_stops_after_the_timeout():
     assert seen[:5].all() and not seen[-10:].any()
     last_seen = run.log["t"][np.nonzero(seen)[0][-1]]
     lost = run.log["t"] > last_seen + 2.0 + 1e-9
-    assert (run.log["state"][lost] == "lost").all() and (run.log["omega"][lost] == 0).all()
+    assert (run.log["state"][lost] == "lost").all()
+    cfg = FollowerConfig()
+    unturned = run.log["t"] > last_seen + 2.0 + cfg.omega_max / cfg.alpha_max + 1e-9  # braking the turn in alpha_max
+    assert (run.log["omega"][unturned] == 0).all()
     stopped = run.log["t"] > last_seen + 2.0 + 0.5 + 1e-9  # braking within decel_max
     assert (run.log["v"][stopped] == 0).all()
     assert run.end_reason.startswith("lost since t = ")

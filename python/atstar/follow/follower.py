@@ -19,10 +19,18 @@ from ..frames import wrap
 from .config import FollowerConfig
 from .control import Controller
 from .perception import Perception
-from .scan import as_scans, scans_points
+from .safety import PredictedPeople, Safety, SafetyResult
+from .scan import Scan, as_scans, scans_points
 from .tracker import Estimate, Tracker
 
 __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
+
+#: A goal this close (cells) to the robot while the person is farther than the following distance
+#: plus look_distance means the robot cannot get nearer: blocked (it waits, then recovers).
+_STUCK_CELLS = 2.0
+#: A body that came this much nearer (m) over this many steps to a standing robot is closing in on it.
+_CLOSING = 0.02
+_CLOSING_CYCLES = 5
 
 Planner = Union[AStarPlanner, ATStarPlanner, VFHPlanner, HysteresisPlanner, BiasedAStarPlanner,
                 HeadingPenaltyPlanner, HomotopyPlanner]
@@ -71,7 +79,8 @@ class Command:
     None); ``goal`` (window cell or None); ``target`` (the tracked person,
     robot frame (x, y) m, or None); ``desired_heading`` (the plan's heading
     in the compass frame, radians, or None); ``window`` (the walkable grid
-    planned in); ``timings`` (µs per stage).
+    planned in); ``safety`` (what the check and the monitor did, a
+    :class:`~atstar.follow.SafetyResult`); ``timings`` (µs per stage).
     """
 
     v: float
@@ -84,6 +93,7 @@ class Command:
     window: npt.NDArray[np.bool_]
     estimate: Estimate | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    safety: SafetyResult | None = None
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:
@@ -127,7 +137,17 @@ class Follower:
         self.perception = Perception(self.config)
         self.tracker = Tracker(self.config)
         self.controller = Controller(self.config)
+        self.safety = Safety(self.config)
         self._mounts = self.config.mounts
+        self._rear_key: tuple[tuple[float, float, int], ...] = ()
+        self._rear = False
+        cfg = self.config
+        steps = int(round(cfg.check_horizon / cfg.check_step)) + 1
+        self._no_people = PredictedPeople.none(steps, cfg.check_step)
+        self._people_t = np.arange(steps) * cfg.check_step
+        self._people_xy = np.zeros((1, steps, 2))
+        self._followed_person = PredictedPeople(self._people_xy, (cfg.person_radius + cfg.people_spread * self._people_t)
+                                                [None, :].copy(), np.ones(1, dtype=bool), cfg.check_step)
         window = self.config.window
         self._robot, self._cell, self._half = window.robot_cell, window.cell, window.cells // 2
         self.reset()
@@ -143,6 +163,8 @@ class Follower:
         self._heading: float | None = None
         self._prev_world: float | None = None  # the last accepted desired heading, compass frame
         self._command = (0.0, 0.0)
+        self._travel: list[float] = []  # forward distance (m) of each of the last memory / dt cycles
+        self._nearest: list[float] = []  # the nearest obstacle point's distance (m), the last few steps
 
     @property
     def prev_heading(self) -> float | None:
@@ -204,18 +226,79 @@ class Follower:
         goal, plan = self._plan(view.free, estimate, (dx, dy, dyaw))
         t4 = time.perf_counter()
         heading_w = plan.heading if plan is not None and plan.heading is not None else None
-        contact = view.nearest < cfg.robot_radius
-        v, omega, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, contact, dt)
+        self._note_travel(dx, dt)
+        may_reverse = self._sees_behind(scans) or sum(self._travel) >= cfg.backoff_speed * dt
+        self.controller.may_reverse = may_reverse
+        self.controller.crowded = self._crowded(view.points, view.nearest)
+        v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
+        t5 = time.perf_counter()
+        people = self._safety_people(estimate)
+        safe = self.safety.step((v_d, w_d), self._command, view.points, people, dt,
+                                -cfg.backoff_speed if may_reverse else 0.0)
+        v, omega = safe.v, safe.omega
+        if safe.action == "emergency":
+            state = "emergency_stop"
+        self.controller.sent(v, omega, abs(v_d) > 0.05 and abs(v) < 0.02 and not safe.passed)
         self._command = (v, omega)
         desired = None if heading_w is None else float(wrap(yaw + heading_w))
         if desired is not None:
             self._prev_world = desired
-        t5 = time.perf_counter()
+        t6 = time.perf_counter()
         us = 1e6
         timings = {"perception": (t1 - t0 + t3 - t2) * us, "tracking": (t2 - t1) * us, "planning": (t4 - t3) * us,
-                   "control": (t5 - t4) * us, "total": (t5 - t0) * us}
+                   "control": (t5 - t4) * us, "safety": (t6 - t5) * us, "total": (t6 - t0) * us}
         return Command(v, omega, state, plan, goal, None if estimate is None else estimate.xy, desired, view.free,
-                       estimate, timings)
+                       estimate, timings, safe)
+
+    def _safety_people(self, estimate: Estimate | None) -> PredictedPeople:
+        """The people the safety layer checks against, predicted over ``check_horizon`` every ``check_step``
+        s (robot frame): the ONE adapter between the tracker and the checks. Today the tracker follows one
+        person, so this is the followed person alone, seen this cycle (their returns are out of the
+        obstacle points then), at constant velocity, the radius growing by ``people_spread`` m/s; everyone
+        else is in the obstacle points. With the multi-person tracker it is every track's prediction."""
+        if estimate is None or not estimate.seen:
+            return self._no_people
+        t, xy = self._people_t, self._people_xy  # buffers: the checks read them within this step only
+        np.multiply(t, estimate.velocity[0], out=xy[0, :, 0])
+        xy[0, :, 0] += estimate.xy[0]
+        np.multiply(t, estimate.velocity[1], out=xy[0, :, 1])
+        xy[0, :, 1] += estimate.xy[1]
+        return self._followed_person
+
+    def _crowded(self, points: npt.NDArray[np.float64], nearest: float) -> float | None:
+        """The bearing (rad) of the nearest obstacle point when it lies within people_margin of the
+        footprint and came nearer since the last step while the robot stood (a body closing in on it),
+        else None."""
+        cfg = self.config
+        history = self._nearest
+        history.append(nearest)
+        del history[:-_CLOSING_CYCLES]
+        standing = abs(self._command[0]) < 0.05
+        closing = len(history) == _CLOSING_CYCLES and nearest < history[0] - _CLOSING
+        if not (standing and closing and nearest < self.safety.footprint[0] + cfg.people_margin) or not len(points):
+            return None
+        k = int(np.argmin(np.einsum("ij,ij->i", points, points)))
+        return math.atan2(float(points[k, 1]), float(points[k, 0]))
+
+    def _note_travel(self, dx: float, dt: float) -> None:
+        """Remember the forward travel of the last ``memory`` seconds: backing off along it stays in space
+        the robot has just driven through (seen free); reversing uses it up."""
+        keep = max(1, int(round(self.config.memory / dt)))
+        self._travel.append(dx)
+        if len(self._travel) > keep:
+            del self._travel[:-keep]
+
+    def _sees_behind(self, scans: list[Scan]) -> bool:
+        """Some laser's field of view covers straight behind the robot (a rear laser, a 360° scanner)."""
+        key = tuple((s.angle_min, s.angle_increment, len(s.ranges)) for s in scans)
+        if key != self._rear_key:
+            self._rear_key, self._rear = key, False
+            for (lo, inc, n), (_, _, yaw) in zip(key, self._mounts):
+                span = abs(inc) * (n - 1)
+                first = min(lo, lo + inc * (n - 1))
+                back = float((math.pi - yaw - first) % (2 * math.pi))
+                self._rear = self._rear or span >= 2 * math.pi - 2 * abs(inc) or back <= span
+        return self._rear
 
     def _plan(self, free: npt.NDArray[np.bool_], estimate: Estimate | None,
               motion: tuple[float, float, float]) -> tuple[tuple[int, int] | None, Plan | None]:
@@ -227,6 +310,9 @@ class Follower:
         goal = select_goal(free, robot, (y / self._cell + self._half, x / self._cell), prev, reachable=True)
         if goal is None or goal == robot:  # nowhere to go: the robot cannot get nearer
             return goal, None
+        if math.hypot(goal[0] - robot[0], goal[1] - robot[1]) <= _STUCK_CELLS and \
+                estimate.distance > self.config.follow_distance + self.config.look_distance:
+            return goal, None  # the reachable cell nearest a person far away is beside the robot: blocked
         planner: Any = self.planner
         if getattr(planner, "uses_odometry", False):  # the baselines that carry their last path
             plan = planner.plan(free, robot, goal, prev_heading=prev, motion=motion)

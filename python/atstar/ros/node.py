@@ -333,6 +333,7 @@ class FollowerNode(LifecycleNode):
             "goal_col": None if cmd.goal is None else int(cmd.goal[1]),
             "seen": bool(cmd.estimate is not None and cmd.estimate.seen),
             "thinned": plan is not None and plan.skeleton is not None,
+            "safety": "none" if cmd.safety is None else cmd.safety.action,
             "planner_ms": cmd.timings["planning"] / 1e3 if plan is not None else math.nan,
             **{f"{k}_us": float(v) for k, v in cmd.timings.items()},
             "scan_to_cmd_us": to_cmd_us,

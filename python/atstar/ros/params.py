@@ -100,6 +100,24 @@ FOLLOWER_DESCRIPTIONS = {
     "static_after": "a cluster where obstacles were this long ago is static (s)",
     "accel_noise": "person filter process noise (m/s^2)",
     "coast_time": "an unseen person's predicted speed fades with this time constant (s)",
+    "alpha_max": "largest change of the turn rate (rad/s^2)",
+    "safety_check": "how a command is checked over the horizon",
+    "check_horizon": "the command is checked this far ahead (s)",
+    "check_step": "time between the checked poses (s)",
+    "check_margin": "stop at least this short of an obstacle point (m)",
+    "people_margin": "keep other people this far off (m)",
+    "people_time": "meet no other person within this time (s)",
+    "people_spread": "a predicted person's radius grows this much per second (m/s)",
+    "reaction_time": "time before braking starts (s)",
+    "emergency_decel": "braking of an emergency stop (m/s^2)",
+    "stop_margin": "collision monitor: stop for a body this close ahead (m)",
+    "slowdown_margin": "collision monitor: slow down for a body this close (m)",
+    "slowdown_ratio": "collision monitor: speed cap within slowdown_margin (x v_max)",
+    "time_before_collision": "collision monitor: the next collision at least this far ahead (s)",
+    "wait_time": "blocked: wait this long before recovering (s)",
+    "recovery_time": "recovery lasts this long (s)",
+    "backoff_speed": "recovery: backing-off speed (m/s)",
+    "face_start_deg": "a person seen beyond this bearing is turned to in place (deg)",
 }
 
 #: The follower fields that are not single parameters: the mounts come from laser_poses.
@@ -126,6 +144,8 @@ def _follower_params() -> list[Param]:
             low, high = 3, 10_000
         elif f.name == "path_mode":
             choices = ("pulled", "grid")
+        elif f.name == "safety_check":
+            choices = _config.SAFETY_CHECKS
         description = FOLLOWER_DESCRIPTIONS.get(f.name, f"FollowerConfig.{f.name}")
         if f.name in _config._POSITIVE:
             description += ", > 0"

@@ -37,6 +37,24 @@ atstar_follower:
     static_after: 0.5
     accel_noise: 1.0
     coast_time: 2.0
+    alpha_max: 6.0
+    safety_check: rollout
+    check_horizon: 2.0
+    check_step: 0.1
+    check_margin: 0.05
+    people_margin: 0.15
+    people_time: 2.0
+    people_spread: 0.2
+    reaction_time: 0.1
+    emergency_decel: 6.0
+    stop_margin: 0.03
+    slowdown_margin: 0.1
+    slowdown_ratio: 0.5
+    time_before_collision: 1.0
+    wait_time: 1.0
+    recovery_time: 1.5
+    backoff_speed: 0.25
+    face_start_deg: 90.0
     planner: atstar
     scan_topics: [scan]
     laser_poses: [0.0, 0.0, 0.0]

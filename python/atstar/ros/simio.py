@@ -118,4 +118,4 @@ def cycle_from_state(values: dict[str, str], v: float, omega: float) -> Any:
     goal = None if not values.get("goal_row") else (int(values["goal_row"]), int(values["goal_col"]))
     return Cycle(v, omega, values["state"], values["branch"], target, goal, number("desired_heading"),
                  number("window_heading"), number("planner_ms"), values.get("seen") == "True",
-                 values.get("thinned") == "True")
+                 values.get("thinned") == "True", values.get("safety", "none"))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -74,7 +75,9 @@ class SimConfig:
     set. ``camera_range`` sends the camera's detection with its coarse
     range (from the person's apparent size) as the follower's ``target``;
     without it only the bearing goes in (the paper's method: the range comes
-    from the laser).
+    from the laser). ``latency``: the wheels apply each command this many
+    cycles late (0: in the cycle it is sent); the odometry measures the motion
+    applied.
     """
 
     dt: float = 0.1
@@ -86,8 +89,11 @@ class SimConfig:
     camera_range: bool = True
     odometry_noise: float = 0.02
     odometry_turn_noise: float = 0.02
+    latency: int = 0
 
     def __post_init__(self) -> None:
+        if isinstance(self.latency, bool) or not isinstance(self.latency, int) or self.latency < 0:
+            raise ValueError(f"latency: expected a whole number of cycles >= 0, got {self.latency!r}")
         if not (isinstance(self.dt, (int, float)) and math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt: expected a finite value > 0, got {self.dt!r}")
         for name in ("odometry_noise", "odometry_turn_noise"):
@@ -286,7 +292,8 @@ def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -
 
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
-             "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults")
+             "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults", "safety", "v_applied",
+             "omega_applied")
 
 
 @dataclass(frozen=True)
@@ -315,6 +322,7 @@ class Cycle:
     planner_ms: float = math.nan
     seen: bool = False
     thinned: bool = False
+    safety: str = "none"
     command: Any = None
     prev_heading: float | None = None
 
@@ -326,7 +334,8 @@ class Cycle:
                    math.nan if plan is None or plan.heading is None else plan.heading,
                    cmd.timings["planning"] / 1e3 if plan else math.nan,
                    bool(cmd.estimate is not None and cmd.estimate.seen),
-                   plan is not None and plan.skeleton is not None, cmd, prev_heading)
+                   plan is not None and plan.skeleton is not None,
+                   "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading)
 
 
 class Simulation:
@@ -356,6 +365,7 @@ class Simulation:
         self.snapshots: list[dict[str, Any]] = []
         self.inputs: list[dict[str, Any]] = []
         self.contacts = Contacts(world, cfg.follower.robot_radius, cfg.dt)
+        self.pending = deque([(0.0, 0.0)] * cfg.latency)  # commands sent and not yet applied (latency)
         self.odometry: tuple[float, float, float] | None = None
         self.state_since: tuple[str, float] = ("", 0.0)
         self._sensed: dict[str, Any] | None = None
@@ -407,7 +417,7 @@ class Simulation:
                           goal[0] if goal else -1, goal[1] if goal else -1, cycle.desired_heading,
                           cycle.window_heading, cycle.v, cycle.omega, cycle.planner_ms, clearance,
                           _people_gap(world, x, y, radius), cycle.branch, cycle.state, cycle.seen, cycle.thinned,
-                          self.sensors.faults))
+                          self.sensors.faults, cycle.safety) + self._apply(cycle))
         cmd = cycle.command
         plan = None if cmd is None else cmd.plan
         if plan is not None and (plan.skeleton is not None or (self.snapshot_every and k % self.snapshot_every == 0)):
@@ -416,13 +426,20 @@ class Simulation:
                                    "goal": cmd.goal, "target": None if cmd.target is None else np.array(cmd.target),
                                    "prev_window": None if prev is None else float(wrap(prev - self._sensed["heading"])),
                                    "state": cmd.state})
-        self.odometry = self.sensors.odometry(cycle.v, cycle.omega)
+        v, omega = self.rows[-1][-2:]  # what the wheels do this cycle (the command sent latency cycles ago)
+        self.odometry = self.sensors.odometry(v, omega)
         person_before = (world.person.x, world.person.y)
-        self.x, self.y, self.theta = _move(x, y, theta, cycle.v, cycle.omega, cfg.dt)
+        self.x, self.y, self.theta = _move(x, y, theta, v, omega, cfg.dt)
         world.step(cfg.dt)
-        self.contacts.step(t, (x, y, theta), cycle.v, cycle.omega, person_before, (world.person.x, world.person.y))
+        self.contacts.step(t, (x, y, theta), v, omega, person_before, (world.person.x, world.person.y))
         self.k += 1
         self._sensed = None
+
+    def _apply(self, cycle: Cycle) -> tuple[float, float]:
+        """The command the wheels apply this cycle: ``cycle``'s after ``latency`` cycles."""
+        self.pending.append((cycle.v, cycle.omega))
+        v, omega = self.pending.popleft()
+        return (v, omega)
 
     def result(self, planner: str) -> RunResult:
         """The run so far as a :class:`RunResult` (its metrics over the cycles logged)."""
