@@ -356,3 +356,23 @@ def test_a_map_scene_rejects_impossible_paths_and_runs(tmp_path):
     assert run.metrics["collisions_at_fault"] == 0 and run.metrics["collisions_struck"] == 0
     assert run.log["clearance"].min() > 0.0
     assert run.log["robot_x"].max() > 3.0  # it went round the wall's end, not through it
+
+
+def test_a_person_reaching_the_robot_on_a_map_is_a_collision_not_a_crash(tmp_path):
+    """The person walks into the robot: with a map the camera's occlusion cast got a negative range
+    (the person's centre closer than their radius) and the run stopped with an error; it is a contact,
+    as without a map."""
+    _wall_map(tmp_path)
+    into = "duration: 4\nperson: {kind: waypoints, x: 2.0, y: 0.0, speed: 1.0, points: [[0.1, 0.0]]}\n"
+    runs = {}
+    for name, text in (("map", "map: room.yaml\n" + into), ("open", into)):
+        spec = sim.load_scenario(write(tmp_path, text, f"{name}.yaml"))
+        runs[name] = sim.simulate(spec, "atstar", seed=0)
+    for run in runs.values():
+        assert run.metrics["collisions"] >= 1
+    assert runs["map"].metrics["collisions"] == runs["open"].metrics["collisions"]
+    # and the camera itself, the person's body over the robot's centre
+    world = sim.build_world(sim.load_scenario(tmp_path / "map.yaml"))
+    world.person.x, world.person.y = 0.1, 0.0
+    assert sim.Camera(noise_deg=0.0).observe(world, (0.0, 0.0, 0.0), np.random.default_rng(0)) is not None
+

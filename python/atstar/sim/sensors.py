@@ -169,13 +169,13 @@ class Camera:
         b = float(wrap(world_bearing - pose[2]))
         if abs(b) > math.radians(self.fov_deg) / 2 or dist < 1e-9 or dist > self.max_range:
             return None
-        ray = np.array([world_bearing])
+        ray, reach = np.array([world_bearing]), max(0.0, dist - p.radius)  # 0: the person's body reaches the camera
         seg, circ = world.segments(tall_only=True), world.circles(tall_only=True)
         if (len(seg) or len(circ)) and np.isfinite(_core.cast_rays(float(pose[0]), float(pose[1]), ray, seg, circ,
-                                                                    float(dist - p.radius))[0]):
+                                                                    reach)[0]):
             return None
         if world.map is not None and world.map.tall and np.isfinite(world.map.cast((pose[0], pose[1]), ray,
-                                                                                   dist - p.radius)[0]):
+                                                                                   reach)[0]):
             return None
         n_bearing, n_range = rng.normal(size=2).tolist()  # the same draws as two normal() calls
         return (b + math.radians(self.noise_deg) * n_bearing, dist * (1.0 + self.range_noise * n_range))
