@@ -570,15 +570,15 @@ def load_ros_map(path: PathLike, *, unknown: str = "obstacle") -> GridMap:
     whether unknown cells (-1) are walkable; a cell is walkable when its value
     is below 50 (:func:`occupancy_to_free`).
     """
-    import yaml
+    from . import _yaml
 
     if unknown not in UNKNOWN_POLICIES:
         raise ValueError(f"unknown: expected one of {UNKNOWN_POLICIES}, got {unknown!r}")
     where = os.fspath(path)
     with open(path, encoding="utf-8") as fh:
         try:
-            meta = yaml.safe_load(fh)
-        except yaml.YAMLError as exc:
+            meta = _yaml.load(fh)  # 5e-2 is a number, as map_server's yaml-cpp reads it
+        except _yaml.YAMLError as exc:
             raise ValueError(f"{where}: not valid YAML: {exc}") from None
     image, resolution, origin, negate, occ_t, free_t, mode = _ros_metadata(where, meta)
     image_path = os.path.join(os.path.dirname(where), image)

@@ -376,3 +376,24 @@ def test_a_person_reaching_the_robot_on_a_map_is_a_collision_not_a_crash(tmp_pat
     world.person.x, world.person.y = 0.1, 0.0
     assert sim.Camera(noise_deg=0.0).observe(world, (0.0, 0.0, 0.0), np.random.default_rng(0)) is not None
 
+
+def test_numbers_in_exponent_form_are_numbers(tmp_path, capsys):
+    """PyYAML (YAML 1.1) reads 1e-2 as a string; a scenario (and a map) reads it as YAML 1.2 does: 0.01."""
+    text = ("duration: 2e0\nlaser: {noise: 1e-2, max_range: 8E+0}\nfollower: {v_max: 12e-1}\n"
+            "person: {kind: static, x: 3e0, y: -5e-1}\n")
+    spec = sim.load_scenario(write(tmp_path, text))
+    assert spec["laser"] == {"noise": 0.01, "max_range": 8.0} and spec["duration"] == 2.0
+    assert spec["person"]["y"] == -0.5 and spec["follower"]["v_max"] == pytest.approx(1.2)
+    assert sim.scenarios.scenario_config(spec).laser.noise == 0.01
+    assert cli.main(["scenario", "check", str(tmp_path / "scene.yaml")]) == 0
+    capsys.readouterr()
+    # a quoted string stays a string, and the message says what it got
+    with pytest.raises(ScenarioError, match=r"laser.noise: expected a number \(m\), got '1e-2' \(a string\)"):
+        sim.load_scenario(write(tmp_path, "laser: {noise: '1e-2'}\nperson: {kind: static, x: 3, y: 0}\n"))
+    # ROS map YAML files too (map_server reads them with yaml-cpp, as YAML 1.2)
+    from atstar.maps import load_map, save_ros_map
+
+    save_ros_map(tmp_path / "m.yaml", np.ones((4, 4), bool), resolution=0.05)
+    meta = (tmp_path / "m.yaml").read_text().replace("resolution: 0.05", "resolution: 5e-2")
+    (tmp_path / "m.yaml").write_text(meta)
+    assert load_map(tmp_path / "m.yaml").resolution == 0.05

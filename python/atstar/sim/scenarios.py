@@ -123,11 +123,11 @@ def load_scenario(path: str | os.PathLike[str]) -> dict[str, Any]:
         except json.JSONDecodeError as exc:
             raise ScenarioError(f"{where}: line {exc.lineno}: JSON syntax error: {exc.msg}") from None
     else:
-        import yaml
+        from .. import _yaml
 
         try:
-            data = yaml.safe_load(text)
-        except yaml.YAMLError as exc:
+            data = _yaml.load(text)  # 1e-2 is a number, as in YAML 1.2
+        except _yaml.YAMLError as exc:
             mark = getattr(exc, "problem_mark", None)
             line = f"line {mark.line + 1}: " if mark is not None else ""
             problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
