@@ -218,13 +218,16 @@ class GridMap:
     ``occupancy`` holds nav_msgs/OccupancyGrid-style values (0..100, -1
     unknown) when the map has them. ``resolution`` is metres per cell;
     ``origin = (x, y, yaw)`` is the world pose of the lower-left corner of the
-    lower-left cell, as in ROS map_server.
+    lower-left cell, as in ROS map_server. ``has_resolution`` is False for a
+    map whose format has no resolution (MovingAI, .npy, plain images): its
+    ``resolution`` 1.0 and zero origin then count cells, not metres.
     """
 
     free: npt.NDArray[np.bool_]
     resolution: float = 1.0
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
     occupancy: npt.NDArray[np.int8] | None = None
+    has_resolution: bool = True
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -254,6 +257,8 @@ class GridMap:
         """The extent as text, e.g. ``"x -5.00..10.00 m, y -3.00..4.50 m (300x150 cells of 0.05 m)"``."""
         x0, x1, y0, y1 = self.extent()
         rows, cols = self.shape
+        if not self.has_resolution:
+            return f"x {x0:g}..{x1:g}, y {y0:g}..{y1:g} in cells ({cols}x{rows} cells; the map has no resolution)"
         return f"x {x0:.2f}..{x1:.2f} m, y {y0:.2f}..{y1:.2f} m ({cols}x{rows} cells of {self.resolution:g} m)"
 
     def _raw_cells(self, xy: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -617,9 +622,13 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
     """Any supported map by its extension.
 
     .yaml/.yml: ROS map_server; .map: MovingAI; .npy: an array (nonzero =
-    walkable); .png/.pgm/other images: grey values >= ``threshold`` walkable
-    (white = free), resolution 1 m per cell.
+    walkable; NaN or infinite cells are an error naming the file and the
+    cell, as :func:`atstar.astar` has them); .png/.pgm/other images: grey
+    values >= ``threshold`` walkable (white = free). Only map_server maps have
+    a resolution; the others come with ``has_resolution=False``.
     """
+    from ._convert import as_free_grid
+
     where = os.fspath(path)
     ext = os.path.splitext(where)[1].lower()
     if not os.path.isfile(where):
@@ -627,7 +636,7 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
     if ext in (".yaml", ".yml"):
         return load_ros_map(path, unknown=unknown)
     if ext == ".map":
-        return GridMap(free=load_movingai(path))
+        return GridMap(free=load_movingai(path), has_resolution=False)
     if ext == ".npy":
         try:
             arr = np.load(where, allow_pickle=False)
@@ -635,5 +644,5 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
             raise ValueError(f"{where}: not a numeric .npy array: {exc}") from None
         if arr.ndim != 2 or arr.size == 0:
             raise ValueError(f"{where}: expected a non-empty 2-D array, got shape {arr.shape}")
-        return GridMap(free=np.asarray(arr != 0))
-    return GridMap(free=read_image(path) >= threshold)
+        return GridMap(free=np.asarray(as_free_grid(arr, where), dtype=bool), has_resolution=False)
+    return GridMap(free=read_image(path) >= threshold, has_resolution=False)

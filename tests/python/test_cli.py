@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 
 import numpy as np
@@ -225,3 +226,29 @@ def test_sweep_help_and_progress_eta(capsys):
     lines = capsys.readouterr().err.strip().splitlines()
     assert lines[-1].startswith("work: 100%  10/10") and lines[-1].endswith("done")
     assert any("ETA" in line for line in lines[:-1])
+
+
+def test_plan_refuses_nan_cells_and_reports_cells_without_a_resolution(tmp_path, capsys):
+    from atstar import data
+
+    grid = np.ones((10, 10))
+    grid[5, 5] = np.nan
+    np.save(tmp_path / "nan.npy", grid)
+    assert cli.main(["plan", str(tmp_path / "nan.npy"), "--start", "0,0", "--goal", "9,9", "--cells",
+                     "--out", str(tmp_path / "p.png")]) == 2
+    err = _one_line_error(capsys)
+    assert "nan.npy" in err and "nan at cell (5, 5)" in err and "not finite" in err, err
+    with pytest.raises(ValueError, match=r"nan\.npy: value nan at cell \(5, 5\)"):
+        maps.load_map(tmp_path / "nan.npy")
+    # a MovingAI map has no resolution: lengths in cells only, none in metres
+    rooms = data.path("rooms.map")
+    assert cli.main(["plan", rooms, "--start", "1,1", "--goal", "62,62", "--cells", "--out",
+                     str(tmp_path / "r.png")]) == 0
+    out = capsys.readouterr().out
+    assert "length 113.40 cells," in out and " m," not in out and "113.40 m" not in out, out
+    assert cli.main(["plan", rooms, "--start", "1,1", "--goal", "62,62", "--cells", "--out",
+                     str(tmp_path / "r.png"), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["length_cells"] == pytest.approx(113.40, abs=0.01)
+    assert result["length_m"] is None and result["resolution_m"] is None and result["path_m"] is None
+    assert not maps.load_map(rooms).has_resolution and maps.load_map(data.path("office.yaml")).has_resolution

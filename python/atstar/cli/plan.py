@@ -57,7 +57,8 @@ def _endpoint(text: str, option: str, grid: Any, free: Any, args: argparse.Names
 
 
 def _world_points(grid: Any, points: Any) -> list[list[float]] | None:
-    if points is None:
+    """Cell-unit points as world metres (None without points, or on a map without a resolution)."""
+    if points is None or not grid.has_resolution:
         return None
     xy = grid.cell_to_world(np.asarray(points, dtype=float))
     return [[round(float(x), 6), round(float(y), 6)] for x, y in xy]
@@ -87,10 +88,10 @@ def _plan(args: argparse.Namespace) -> int:
     length_cells = None if plan.path is None else path_length(plan.path)
     path_m = _world_points(grid, plan.path)
     result = {
-        "map": args.map, "shape": list(free.shape), "resolution_m": grid.resolution, "origin": list(grid.origin),
+        "map": args.map, "shape": list(free.shape), "resolution_m": grid.resolution if grid.has_resolution else None, "origin": list(grid.origin),
         "start_cell": list(start), "goal_cell": list(goal), "planner": args.planner, "found": plan.found,
         "branch": plan.branch, "length_cells": length_cells,
-        "length_m": None if length_cells is None else length_cells * grid.resolution,
+        "length_m": None if length_cells is None or not grid.has_resolution else length_cells * grid.resolution,
         "cells": None if plan.path is None else len(plan.path), "expansions": searcher.expansions,
         "time_ms": round(elapsed_ms, 3),
         "heading_deg": None if plan.heading is None else math.degrees(grid.grid_heading_to_world(plan.heading)),
@@ -101,19 +102,23 @@ def _plan(args: argparse.Namespace) -> int:
         paths.append(("A* path", plan.astar_path))
     plot.save_map(args.out, grid, free=free, paths=paths, start=start, goal=goal, skeleton=skeleton,
                   title=f"{os.path.basename(args.map)}: {args.planner} ({plan.branch})",
-                  units="cells" if args.cells else "m")
+                  units="cells" if args.cells or not grid.has_resolution else "m")
     if args.path_csv:
         with open(args.path_csv, "w", newline="") as fh:
             writer = csv.writer(fh)
-            writer.writerow(["x_m", "y_m"])
-            writer.writerows(path_m or [])
+            if grid.has_resolution:
+                writer.writerow(["x_m", "y_m"])
+                writer.writerows(path_m or [])
+            else:  # no metres to give: the cells
+                writer.writerow(["row", "col"])
+                writer.writerows([] if plan.path is None else plan.path.tolist())
     if args.json:
         print(json.dumps(result, indent=2))
     elif plan.found:
         extra = f" and {args.path_csv}" if args.path_csv else ""
-        print(f"{args.planner}: {plan.branch}, {result['cells']} cells, length {length_cells:.2f} cells = "
-              f"{result['length_m']:.2f} m, {searcher.expansions} A* expansions, {elapsed_ms:.3f} ms; "
-              f"wrote {args.out}{extra}")
+        metres = f" = {result['length_m']:.2f} m" if result["length_m"] is not None else ""
+        print(f"{args.planner}: {plan.branch}, {result['cells']} cells, length {length_cells:.2f} cells{metres}, "
+              f"{searcher.expansions} A* expansions, {elapsed_ms:.3f} ms; wrote {args.out}{extra}")
     else:
         print(f"{args.planner}: no path from {start} to {goal}; wrote {args.out}")
     return 0
@@ -130,7 +135,7 @@ def _thin(args: argparse.Namespace) -> int:
     skeleton = thin(free)
     ms = (time.perf_counter() - t0) * 1e3
     plot.save_map(args.out, grid, free=free, skeleton=skeleton, title=f"{os.path.basename(args.map)}: skeleton",
-                  units=args.units)
+                  units=args.units if grid.has_resolution else "cells")
     result = {"map": args.map, "shape": list(free.shape), "skeleton_cells": int(skeleton.sum()), "time_ms": round(ms, 3)}
     if args.json:
         print(json.dumps(result, indent=2))
@@ -143,7 +148,8 @@ def register(sub: Any) -> None:
     def map_options(p: argparse.ArgumentParser) -> None:
         p.add_argument("map", help="map file: ROS map_server .yaml, MovingAI .map, .png/.pgm image or .npy")
         p.add_argument("--inflate", type=float, default=0.0, metavar="M",
-                       help="grow obstacles by M metres (an exact Euclidean radius) first")
+                       help="grow obstacles by M metres (an exact Euclidean radius) first; cells on a map without a "
+                       "resolution (MovingAI .map, .npy, images)")
         p.add_argument("--unknown", choices=["obstacle", "free"], default="obstacle",
                        help="how unknown cells of a ROS map count (default: obstacle)")
         p.add_argument("--json", action="store_true", help="print the results as JSON")
