@@ -252,3 +252,22 @@ def test_plan_refuses_nan_cells_and_reports_cells_without_a_resolution(tmp_path,
     assert result["length_cells"] == pytest.approx(113.40, abs=0.01)
     assert result["length_m"] is None and result["resolution_m"] is None and result["path_m"] is None
     assert not maps.load_map(rooms).has_resolution and maps.load_map(data.path("office.yaml")).has_resolution
+
+
+def test_no_path_has_its_own_exit_code(tmp_path, capsys):
+    from atstar.cli._common import EXIT_NO_PATH, EXIT_USAGE
+
+    assert EXIT_NO_PATH not in (0, EXIT_USAGE, 130)
+    free = np.ones((20, 30), bool)
+    free[:, 14:16] = False  # a wall from top to bottom
+    maps.save_ros_map(tmp_path / "split.yaml", free, resolution=0.1)
+    argv = ["plan", str(tmp_path / "split.yaml"), "--start", "5,5", "--goal", "5,25", "--cells", "--out",
+            str(tmp_path / "p.png")]
+    assert cli.main(argv) == EXIT_NO_PATH
+    assert "no path" in capsys.readouterr().out and (tmp_path / "p.png").exists()  # still drawn
+    assert cli.main([*argv, "--json", "--planner", "atstar"]) == EXIT_NO_PATH
+    assert json.loads(capsys.readouterr().out)["found"] is False
+    with pytest.raises(SystemExit):
+        cli.main(["plan", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"{EXIT_NO_PATH} no path" in text and f"{EXIT_USAGE} bad input" in text, text

@@ -18,7 +18,8 @@ A command module exposes ``register(subparsers)``, which adds its commands
 with ``set_defaults(func=handler)``; :func:`main` runs the handler through
 :func:`~atstar.cli._common.run_command`, so that every command answers bad
 input with one line on stderr and exit code 2, and Ctrl-C with one line and
-exit code 130.
+exit code 130. ``atstar plan`` exits with 1 when there is no path (a result,
+not an error: the picture is written), so that a script can tell.
 """
 
 from __future__ import annotations

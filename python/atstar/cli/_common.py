@@ -14,7 +14,9 @@ import time
 from collections.abc import Sequence
 from typing import Any, Callable, NoReturn
 
-#: Exit codes: bad input (argparse's own code), and interrupted by Ctrl-C (128 + SIGINT).
+#: Exit codes: no path (atstar plan: the search found none, the picture is still written), bad input
+#: (argparse's own code), and interrupted by Ctrl-C (128 + SIGINT).
+EXIT_NO_PATH = 1
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 

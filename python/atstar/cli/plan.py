@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ._common import pair, writable_file
+from ._common import EXIT_INTERRUPTED, EXIT_NO_PATH, EXIT_USAGE, pair, writable_file
 
 
 def _load_for_cli(args: argparse.Namespace) -> tuple[Any, Any]:
@@ -114,13 +114,15 @@ def _plan(args: argparse.Namespace) -> int:
                 writer.writerows([] if plan.path is None else plan.path.tolist())
     if args.json:
         print(json.dumps(result, indent=2))
-    elif plan.found:
+        return 0 if plan.found else EXIT_NO_PATH
+    if plan.found:
         extra = f" and {args.path_csv}" if args.path_csv else ""
         metres = f" = {result['length_m']:.2f} m" if result["length_m"] is not None else ""
         print(f"{args.planner}: {plan.branch}, {result['cells']} cells, length {length_cells:.2f} cells{metres}, "
               f"{searcher.expansions} A* expansions, {elapsed_ms:.3f} ms; wrote {args.out}{extra}")
     else:
         print(f"{args.planner}: no path from {start} to {goal}; wrote {args.out}")
+        return EXIT_NO_PATH
     return 0
 
 
@@ -161,6 +163,8 @@ def register(sub: Any) -> None:
         "path and (with --thin) the skeleton. Coordinates are world metres X,Y (from the map's resolution and "
         "origin; negative values as in --start -2.5,-1.0) or, with --cells, ROW,COL. Prints the length, A* "
         "expansions and planning time; --json adds the path in metres, --path-csv writes it.",
+        epilog=f"Exit status: 0 a path was found; {EXIT_NO_PATH} no path (the picture and --json are still written); "
+        f"{EXIT_USAGE} bad input (a message names the option and the value); {EXIT_INTERRUPTED} interrupted (Ctrl-C).",
     )
     map_options(plan)
     plan.add_argument("--start", required=True, help="X,Y in metres (or ROW,COL with --cells)")
