@@ -10,7 +10,7 @@ uses) read them as numbers, and so does this loader. Everything else is
 from __future__ import annotations
 
 import re
-from typing import IO, Any, Union
+from typing import IO, Any
 
 import yaml
 
@@ -28,7 +28,7 @@ _EXPONENT = re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float", _EXPONENT, list("-+0123456789."))
 
 
-def load(stream: Union[str, bytes, IO[str], IO[bytes]]) -> Any:
+def load(stream: str | bytes | IO[str] | IO[bytes]) -> Any:
     """The document in ``stream`` (text or a file), as ``yaml.safe_load`` gives it but with
     ``1e-2``-style numbers as floats. Raises ``yaml.YAMLError`` on a syntax error."""
     return yaml.load(stream, Loader=_Loader)  # a SafeLoader subclass: plain data only

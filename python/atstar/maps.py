@@ -19,6 +19,8 @@ from typing import Any, NamedTuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from ._files import open_replacing
+
 __all__ = [
     "GridMap",
     "Scenario",
@@ -402,7 +404,7 @@ def _read_pgm(path: PathLike) -> npt.NDArray[np.uint8]:
 
 def _write_pgm(path: PathLike, image: npt.NDArray[np.uint8]) -> None:
     h, w = image.shape
-    with open(path, "wb") as fh:
+    with open_replacing(path, "wb") as fh:
         fh.write(f"P5\n# written by atstar\n{w} {h}\n255\n".encode("ascii"))
         fh.write(np.ascontiguousarray(image, dtype=np.uint8).tobytes())
 
@@ -612,7 +614,7 @@ def save_ros_map(path: PathLike, grid: GridMap | npt.ArrayLike, *, resolution: f
     where = os.fspath(path)
     stem = os.path.splitext(os.path.basename(where))[0]
     _write_pgm(os.path.join(os.path.dirname(where), stem + ".pgm"), image)
-    with open(path, "w", encoding="utf-8") as fh:
+    with open_replacing(path, "w", encoding="utf-8") as fh:
         fh.write(f"image: {stem}.pgm\nmode: trinary\nresolution: {resolution}\n"
                  f"origin: [{origin[0]}, {origin[1]}, {origin[2]}]\nnegate: 0\n"
                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n")

@@ -16,6 +16,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ._files import replacing
+
 #: Cell colours of map pictures (RGB in 0..1).
 FREE_RGB = (1.0, 1.0, 1.0)
 OBSTACLE_RGB = (0.18, 0.18, 0.20)
@@ -46,10 +48,14 @@ def _pyplot() -> Any:
 
 
 def _finish(fig: Any, filename: str, dpi: float | None = None) -> str:
-    """Write and close a figure (tight bounding box: no label is clipped); returns the file name."""
+    """Write and close a figure (tight bounding box: no label is clipped), whole or not at all
+    (:func:`atstar._files.replacing`); returns the file name."""
     plt = _pyplot()
-    fig.savefig(filename, bbox_inches="tight", pad_inches=0.08, dpi=dpi or "figure")
-    plt.close(fig)
+    try:
+        with replacing(filename) as part:
+            fig.savefig(part, bbox_inches="tight", pad_inches=0.08, dpi=dpi or "figure")
+    finally:
+        plt.close(fig)
     return filename
 
 
@@ -485,7 +491,7 @@ def save_animation(filename: str, run: Any, *, every: int = 2, fps: int = 10,
     ``progress(frame, frames)`` is called as each frame is encoded.
     """
     plt = _pyplot()
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.animation import FuncAnimation
     from matplotlib.patches import Circle
 
     snaps = _animation_snapshots(run, every)
@@ -513,9 +519,20 @@ def save_animation(filename: str, run: Any, *, every: int = 2, fps: int = 10,
         draw_window(ax, s, title=f"window: {s['plan'].branch}", legend="none")
 
     anim = FuncAnimation(fig, frame, frames=len(snaps))
-    anim.save(filename, writer=PillowWriter(fps=fps),
-              progress_callback=None if progress is None else (lambda i, n: progress(i + 1, n)))
-    plt.close(fig)
+    try:
+        _save_animation(anim, filename, fps, progress)
+    finally:
+        plt.close(fig)
+
+
+def _save_animation(anim: Any, filename: str, fps: int, progress: Callable[[int, int], None] | None) -> None:
+    """Encode a GIF whole or not at all: Pillow writes the frames so far when the encoding is stopped
+    (Ctrl-C), and that partial GIF is removed here rather than left under ``filename``."""
+    from matplotlib.animation import PillowWriter
+
+    with replacing(filename) as part:
+        anim.save(part, writer=PillowWriter(fps=fps),
+                  progress_callback=None if progress is None else (lambda i, n: progress(i + 1, n)))
 
 
 def save_window_animation(filename: str, snapshots: Sequence[dict[str, Any]], *, fps: int = 5,
@@ -527,7 +544,7 @@ def save_window_animation(filename: str, snapshots: Sequence[dict[str, Any]], *,
     ``target_cell`` (the tracked person in window cells).
     """
     plt = _pyplot()
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.animation import FuncAnimation
 
     if not snapshots:
         raise ValueError("snapshots: expected at least one window to draw")
@@ -557,9 +574,10 @@ def save_window_animation(filename: str, snapshots: Sequence[dict[str, Any]], *,
                     markeredgewidth=0.5)
 
     anim = FuncAnimation(fig, frame, frames=len(snapshots))
-    anim.save(filename, writer=PillowWriter(fps=fps),
-              progress_callback=None if progress is None else (lambda i, n: progress(i + 1, n)))
-    plt.close(fig)
+    try:
+        _save_animation(anim, filename, fps, progress)
+    finally:
+        plt.close(fig)
 
 
 # ---------------------------------------------------------------------------

@@ -228,6 +228,21 @@ def test_sweep_help_and_progress_eta(capsys):
     assert any("ETA" in line for line in lines[:-1])
 
 
+def test_output_file_names_are_safe_on_every_system(tmp_path, capsys):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text('name: "biwi hotel:5/b"\nduration: 1.0\nperson: {kind: static, x: 3.0, y: 0.0}\n')
+    out = tmp_path / "out"
+    assert cli.main(["run", "--scenario", str(scene), "--gif", "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["scenario"] == "biwi hotel:5/b"  # the id itself is kept
+    names = sorted(p.name for p in out.iterdir())
+    assert "trajectory_biwi_hotel_5_b_atstar.png" in names, names
+    assert all(re.fullmatch(r"[A-Za-z0-9._-]+", n) for n in names), names
+    from atstar._files import safe_file_name
+
+    assert safe_file_name("trajectory_biwi_hotel:5_atstar.png") == "trajectory_biwi_hotel_5_atstar.png"
+    assert safe_file_name('a<b>c"d|e?f*g\\h') == "a_b_c_d_e_f_g_h"
+
+
 def test_plan_refuses_nan_cells_and_reports_cells_without_a_resolution(tmp_path, capsys):
     from atstar import data
 
@@ -271,3 +286,38 @@ def test_no_path_has_its_own_exit_code(tmp_path, capsys):
         cli.main(["plan", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert f"{EXIT_NO_PATH} no path" in text and f"{EXIT_USAGE} bad input" in text, text
+
+
+def test_ctrl_c_while_writing_leaves_no_partial_file(tmp_path, capsys, monkeypatch):
+    """Ctrl-C during the GIF of atstar demo: no atstar_moving.gif with some of its frames, no temporary file."""
+    from atstar import plot
+
+    write_gif = plot.save_animation
+
+    def interrupted_half_way(filename, run, *, every=2, fps=10, progress=None):
+        def stop(i, n):
+            if i == n // 2:
+                raise KeyboardInterrupt
+        write_gif(filename, run, every=every, fps=fps, progress=stop)
+
+    monkeypatch.setattr(plot, "save_animation", interrupted_half_way)
+    assert cli.main(["demo", "--out", str(tmp_path), "--json"]) == 130
+    assert not (tmp_path / "atstar_moving.gif").exists()
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")], list(tmp_path.iterdir())
+    assert (tmp_path / "trajectories_static.png").exists()  # what was finished before stays
+
+
+def test_every_writer_replaces_its_file_whole(tmp_path):
+    from atstar._files import replacing
+
+    target = tmp_path / "metrics.json"
+    target.write_text("old")
+    with pytest.raises(KeyboardInterrupt), replacing(target) as part:
+        assert os.path.dirname(part) == str(tmp_path) and part.endswith(".json")
+        with open(part, "w") as fh:
+            fh.write("half")
+        raise KeyboardInterrupt
+    assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["metrics.json"]
+    with replacing(target) as part, open(part, "w") as fh:
+        fh.write("new")
+    assert target.read_text() == "new" and sorted(os.listdir(tmp_path)) == ["metrics.json"]

@@ -8,6 +8,7 @@ import os
 import time
 from typing import Any
 
+from .._files import open_replacing
 from ._common import writable_dir
 
 
@@ -66,7 +67,7 @@ def _astar_demo(args: argparse.Namespace) -> int:
         "modes": rows,
         "prepared_grid": {"build_ms": round(build_ms, 2), "nbytes": prepared.nbytes, "landmarks": len(prepared.landmarks)},
     }
-    with open(os.path.join(args.out, "astar.json"), "w") as fh:
+    with open_replacing(os.path.join(args.out, "astar.json")) as fh:
         json.dump(result, fh, indent=2)
     if args.json:
         print(json.dumps(result, indent=2))

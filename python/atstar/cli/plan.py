@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from .._files import open_replacing
 from ._common import EXIT_INTERRUPTED, EXIT_NO_PATH, EXIT_USAGE, pair, writable_file
 
 
@@ -104,7 +105,7 @@ def _plan(args: argparse.Namespace) -> int:
                   title=f"{os.path.basename(args.map)}: {args.planner} ({plan.branch})",
                   units="cells" if args.cells or not grid.has_resolution else "m")
     if args.path_csv:
-        with open(args.path_csv, "w", newline="") as fh:
+        with open_replacing(args.path_csv, "w", newline="") as fh:
             writer = csv.writer(fh)
             if grid.has_resolution:
                 writer.writerow(["x_m", "y_m"])

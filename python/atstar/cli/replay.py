@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from .._files import open_replacing
 from ..ros import (
     path_to_msg,
     point_from_msg,
@@ -579,7 +580,7 @@ def _replay(args: argparse.Namespace) -> int:
     summary["outputs"] = {"commands_csv": "commands.csv", "metrics": "metrics.json", "headings": "headings.png",
                           "gif": "windows.gif" if args.gif else None, "bag": bag_name,
                           "bag_topics": [topic for topic, _ in CommandBag.TOPICS], "path_frame": frame_id}
-    with open(os.path.join(out, "metrics.json"), "w") as fh:
+    with open_replacing(os.path.join(out, "metrics.json")) as fh:
         json.dump(summary, fh, indent=2)
     if args.json:
         print(json.dumps(summary, indent=2))

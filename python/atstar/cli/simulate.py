@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from .._files import open_replacing, safe_file_name
 from ._common import Progress, metrics_table, writable_dir
 
 #: What demo runs: the recommended AT* and plain A* (string-pulled headings), the paper's literal pair,
@@ -32,10 +33,15 @@ def scenario_spec(text: str) -> dict[str, Any]:
         raise ValueError(f"--scenario: {exc}") from None
 
 
+def run_file(out: str, kind: str, run: Any, ext: str) -> str:
+    """``out/KIND_SCENARIO_PLANNER.EXT`` with the scene id made a safe file name (``biwi_hotel:5`` ->
+    ``biwi_hotel_5``); the id itself stays as it is in tables and JSON."""
+    return os.path.join(out, safe_file_name(f"{kind}{'_' if kind else ''}{run.scenario}_{run.planner}{ext}"))
+
+
 def _write_run_logs(out: str, run: Any) -> None:
-    base = os.path.join(out, f"log_{run.scenario}_{run.planner}")
-    run.save_npz(base + ".npz")
-    run.save_csv(base + ".csv")
+    run.save_npz(run_file(out, "log", run, ".npz"))
+    run.save_csv(run_file(out, "log", run, ".csv"))
 
 
 def _steps(spec: dict[str, Any], dt: float) -> int:
@@ -96,7 +102,7 @@ def _demo(args: argparse.Namespace) -> int:
     if args.gif:
         plot.save_animation(os.path.join(args.out, "atstar_moving.gif"), gif_run, every=4,
                             progress=drawing.callback())
-    with open(os.path.join(args.out, "metrics.json"), "w") as fh:
+    with open_replacing(os.path.join(args.out, "metrics.json")) as fh:
         json.dump({"seed": args.seed, "metrics": results}, fh, indent=2)
     if args.json:
         print(json.dumps({"seed": args.seed, "metrics": results}, indent=2))
@@ -136,18 +142,18 @@ def _run(args: argparse.Namespace) -> int:
     frames = plot.animation_frames(run, every=4) if args.gif else 0
     drawing = Progress(2 + frames, "drawing", quiet=args.json, unit="pictures and frames")
     _write_run_logs(args.out, run)
-    plot.save_trajectories(os.path.join(args.out, f"trajectory_{run.scenario}_{run.planner}.png"), [run],
+    plot.save_trajectories(run_file(args.out, "trajectory", run, ".png"), [run],
                            title=f"{run.scenario} / {run.planner}")
     drawing.advance()
-    plot.save_headings(os.path.join(args.out, f"headings_{run.scenario}_{run.planner}.png"), [run],
+    plot.save_headings(run_file(args.out, "headings", run, ".png"), [run],
                        threshold_deg=cfg.follower.heading_threshold_deg, title=f"{run.scenario} / {run.planner}")
     drawing.advance()
     if args.gif:
-        plot.save_animation(os.path.join(args.out, f"{run.scenario}_{run.planner}.gif"), run, every=4,
+        plot.save_animation(run_file(args.out, "", run, ".gif"), run, every=4,
                             progress=drawing.callback())
     result = {"scenario": run.scenario, "planner": run.planner, "seed": run.seed, "end": run.end_reason,
               "metrics": run.metrics}
-    with open(os.path.join(args.out, f"metrics_{run.scenario}_{run.planner}.json"), "w") as fh:
+    with open_replacing(run_file(args.out, "metrics", run, ".json")) as fh:
         json.dump(result, fh, indent=2)
     if args.json:
         print(json.dumps(result, indent=2))

@@ -9,6 +9,7 @@ import json
 import os
 from typing import Any
 
+from .._files import open_replacing, replacing
 from ._common import Progress, writable_dir
 
 
@@ -56,12 +57,13 @@ def _sweep(args: argparse.Namespace) -> int:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        pq.write_table(pa.Table.from_pylist(rows), os.path.join(args.out, "rows.parquet"))
+        with replacing(os.path.join(args.out, "rows.parquet")) as part:
+            pq.write_table(pa.Table.from_pylist(rows), part)
     except ImportError:
         pass
     by = ["planner"] + [k for k, v in grid.items() if len(v) > 1]
     summary = summarize(rows, by=by)
-    with open(os.path.join(args.out, "summary.csv"), "w", newline="") as fh:
+    with open_replacing(os.path.join(args.out, "summary.csv"), "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(summary[0]))
         writer.writeheader()
         writer.writerows(summary)

@@ -14,6 +14,7 @@ from typing import Any, Callable
 import numpy as np
 import numpy.typing as npt
 
+from .._files import open_replacing, replacing
 from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
 from ..frames import wrap
 from ..stats import heading_change_stats
@@ -112,11 +113,13 @@ class RunResult:
     inputs: list[dict[str, Any]] = field(default_factory=list)
 
     def save_npz(self, path: str) -> None:
-        np.savez_compressed(path, **self.log)  # type: ignore[arg-type]  # numpy's stub types **kwds oddly
+        path = path if str(path).endswith(".npz") else f"{path}.npz"  # as numpy names it
+        with replacing(path) as part:  # whole or not at all
+            np.savez_compressed(part, **self.log)  # type: ignore[arg-type]  # numpy's stub types **kwds oddly
 
     def save_csv(self, path: str) -> None:
         keys = [k for k, v in self.log.items() if v.ndim == 1]
-        with open(path, "w", newline="") as fh:
+        with open_replacing(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(keys)
             for i in range(len(self.log["t"])):
