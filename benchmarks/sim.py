@@ -70,12 +70,15 @@ def scene_costs(names):
               f"{cam:>11.1f}{clear:>14.1f}{statistics.median(steps) / 1e3:>9.1f}{cycle:>10.0f}{speed:>7.0f}x")
 
 
-def realtime_table(names):
+def realtime_table(names, measure=realtime):
+    """Simulated seconds per wall second, best of 3 runs of ``measure(scene, planner)``, per scene and planner;
+    every column as wide as its name (heading_penalty does not run into astar_paper)."""
     print("\nsimulated seconds per wall second (seed 0, best of 3 runs):")
-    print(f"{'scene':<16}" + "".join(f"{p:>13}" for p in sim.PLANNERS))
-    for name in names:
-        cells = [max(realtime(name, p)[0] for _ in range(3)) for p in sim.PLANNERS]
-        print(f"{name:<16}" + "".join(f"{c:>12.0f}x" for c in cells))
+    rows = [[name, *(f"{max(measure(name, p)[0] for _ in range(3)):.0f}x" for p in sim.PLANNERS)] for name in names]
+    table = [["scene", *sim.PLANNERS], *rows]
+    widths = [max(len(r[i]) for r in table) + 2 for i in range(len(table[0]))]
+    for r in table:
+        print(f"{r[0]:<{widths[0]}}" + "".join(f"{c:>{w}}" for c, w in zip(r[1:], widths[1:])))
 
 
 def grid_casting():

@@ -228,6 +228,23 @@ def test_sweep_help_and_progress_eta(capsys):
     assert any("ETA" in line for line in lines[:-1])
 
 
+def test_tables_size_their_columns_from_the_content():
+    from atstar.cli._common import metrics_table, text_table
+    from atstar.sim import METRIC_KEYS
+
+    metrics = dict.fromkeys(METRIC_KEYS, 12.9)
+    table = metrics_table([("biwi_hotel:231", "heading_penalty", metrics), ("static", "atstar", metrics)])
+    head, rule, *rows = table.splitlines()
+    assert rows[0].split()[:3] == ["biwi_hotel:231", "heading_penalty", "12.9"], rows[0]
+    assert rows[1].split()[:2] == ["static", "atstar"]
+    assert len({len(head), len(rule), *map(len, rows)}) == 1  # every line as wide: the columns line up
+    assert head.index("planner") == rows[0].index("heading_penalty") == rows[1].index("atstar")
+    wide = text_table(["group", "runs"], [["heading_penalty 20.0 1.5 0.5 0.01", "12"], ["vfh", "3"]], "lr")
+    lines = wide.splitlines()
+    assert lines[2].split() == ["heading_penalty", "20.0", "1.5", "0.5", "0.01", "12"]
+    assert len({len(line) for line in lines}) == 1 and lines[3].endswith(" 3")
+
+
 def test_output_file_names_are_safe_on_every_system(tmp_path, capsys):
     scene = tmp_path / "scene.yaml"
     scene.write_text('name: "biwi hotel:5/b"\nduration: 1.0\nperson: {kind: static, x: 3.0, y: 0.0}\n')

@@ -195,12 +195,27 @@ TABLE = [
 ]
 
 
+def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], align: str, gap: int = 2) -> str:
+    """An aligned text table: a header line, a rule, a line per row.
+
+    Each column is as wide as its widest cell (header included) and columns
+    are ``gap`` spaces apart, so long scene ids and planner names never run
+    into their neighbours; ``align`` gives each column "l" (left) or "r"
+    (right), e.g. ``"llrr"``.
+    """
+    if len(align) != len(header) or any(a not in "lr" for a in align):
+        raise ValueError(f"align: expected one of 'l' or 'r' per column ({len(header)}), got {align!r}")
+    widths = [max([len(str(h))] + [len(str(r[i])) for r in rows]) for i, h in enumerate(header)]
+
+    def line(cells: Sequence[Any]) -> str:
+        return (" " * gap).join(f"{str(c):{'<' if a == 'l' else '>'}{w}}" for c, a, w in zip(cells, align, widths))
+
+    head = line(header)
+    return "\n".join([head, "-" * len(head), *(line(r) for r in rows)])
+
+
 def metrics_table(rows: list[tuple[str, str, dict[str, Any]]]) -> str:
-    """Rows of (scenario, planner, metrics) as an aligned text table."""
-    width = max([8] + [len(p) + 2 for _, p, _ in rows])
-    head = f"{'scenario':<10}{'planner':<{width}}" + "".join(f"{h:>10}" for h, _, _ in TABLE)
-    lines = [head, "-" * len(head)]
-    for scen, planner, m in rows:
-        cells = "".join(f"{('-' if m[k] is None else fmt.format(m[k])):>10}" for _, k, fmt in TABLE)
-        lines.append(f"{scen:<10}{planner:<{width}}{cells}")
-    return "\n".join(lines)
+    """Rows of (scenario, planner, metrics) as an aligned text table (:func:`text_table`)."""
+    cells = [[scen, planner, *("-" if m[k] is None else fmt.format(m[k]) for _, k, fmt in TABLE)]
+             for scen, planner, m in rows]
+    return text_table(["scenario", "planner", *(h for h, _, _ in TABLE)], cells, "ll" + "r" * len(TABLE))

@@ -10,7 +10,7 @@ import os
 from typing import Any
 
 from .._files import open_replacing, replacing
-from ._common import Progress, writable_dir
+from ._common import Progress, text_table, writable_dir
 
 
 def _grid(items: list[str] | None) -> dict[str, list[float]]:
@@ -71,17 +71,14 @@ def _sweep(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"tasks": len(rows), "summary": summary}, indent=2))
         return 0
-    head = (f"{'group':<28}{'runs':>6}{'max|Δγ|°':>11}{'±95%':>7}{'p95°':>7}{'>thr':>7}{'at fault':>9}"
-            f"{'success':>9}{'follow m':>9}{'visible':>8}{'path m':>8}")
-    print(head)
-    print("-" * len(head))
-    for s in summary:
-        group = " ".join(str(s[b]) for b in by)
-        print(f"{group:<28}{s['runs']:>6}{_num(s['max_heading_change_deg'], 11, 1)}"
-              f"{_num(s['max_heading_change_deg_ci95'], 7, 1)}{_num(s['p95_heading_change_deg'], 7, 1)}"
-              f"{_num(s['heading_changes_over_threshold'], 7, 2)}{s['at_fault_rate']:>9.3f}{s['success_rate']:>9.3f}"
-              f"{_num(s['mean_follow_distance_m'], 9, 2)}{_num(s['target_visible_ratio'], 8, 2)}"
-              f"{_num(s['path_length_m'], 8, 2)}")
+    columns = [("max|Δγ|°", "max_heading_change_deg", 1), ("±95%", "max_heading_change_deg_ci95", 1),
+               ("p95°", "p95_heading_change_deg", 1), (">thr", "heading_changes_over_threshold", 2),
+               ("at fault", "at_fault_rate", 3), ("success", "success_rate", 3),
+               ("follow m", "mean_follow_distance_m", 2), ("visible", "target_visible_ratio", 2),
+               ("path m", "path_length_m", 2)]
+    cells = [[" ".join(str(s[b]) for b in by), str(s["runs"]), *(_num(s[k], d) for _, k, d in columns)]
+             for s in summary]
+    print(text_table(["group", "runs", *(h for h, _, _ in columns)], cells, "l" + "r" * (1 + len(columns))))
     print(f"\nwrote rows.csv ({len(COLUMNS)} columns), summary.csv and plots to {args.out}/")
     return 0
 
@@ -93,8 +90,8 @@ def _ids(text: str) -> list[int]:
         raise ValueError(f"--follow: expected a comma list of pedestrian ids, got {text!r}") from None
 
 
-def _num(value: Any, width: int, digits: int) -> str:
-    return f"{'-':>{width}}" if value is None else f"{value:>{width}.{digits}f}"
+def _num(value: Any, digits: int) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
 
 
 def register(sub: Any) -> None:

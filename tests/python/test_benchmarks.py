@@ -1,0 +1,29 @@
+"""The benchmark scripts as a user runs them: without the test dependencies, with the
+shared data folders wherever the environment says. (What they measure is in the
+README, never asserted here.)"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from conftest import REPO
+
+BENCHMARKS = sorted(p.name for p in (REPO / "benchmarks").glob("*.py") if not p.name.startswith("_"))
+
+
+def test_the_simulator_benchmark_table_fits_every_planner_name(capsys):
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    try:
+        import sim as bench_sim
+    finally:
+        sys.path.remove(str(REPO / "benchmarks"))
+    from atstar.sim import PLANNERS
+
+    bench_sim.realtime_table(["moving"], measure=lambda name, planner: (1234.0, 81.0))
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[-2].split() == ["scene", *PLANNERS], lines[-2]
+    assert lines[-1].split() == ["moving", *["1234x"] * len(PLANNERS)]
+    assert len(lines[-2]) == len(lines[-1])
