@@ -21,7 +21,7 @@ import atstar.sim as sim
 from atstar import data, maps
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
-from test_raycast import numpy_cast_rays  # noqa: E402  (the former numpy caster, the peer here)
+from raycast_reference import numpy_cast_rays  # noqa: E402  (the former numpy caster, the peer here)
 
 
 def median_us(fn, n=300):

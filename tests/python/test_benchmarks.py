@@ -14,6 +14,15 @@ from conftest import REPO
 BENCHMARKS = sorted(p.name for p in (REPO / "benchmarks").glob("*.py") if not p.name.startswith("_"))
 
 
+@pytest.mark.parametrize("script", BENCHMARKS)
+def test_benchmark_scripts_import_without_pytest(script):
+    """`python benchmarks/X.py` must not need the test extra: pytest is blocked while the script is imported."""
+    code = (f"import sys, runpy; sys.modules['pytest'] = None; sys.path.insert(0, 'benchmarks'); "
+            f"runpy.run_path('benchmarks/{script}', run_name='imported')")
+    done = _python(code)
+    assert done.returncode == 0, done.stderr[-2000:]
+
+
 def test_the_simulator_benchmark_table_fits_every_planner_name(capsys):
     sys.path.insert(0, str(REPO / "benchmarks"))
     try:
