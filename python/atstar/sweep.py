@@ -174,7 +174,8 @@ def _done(path: str) -> set[int]:
     with open(path, newline="") as fh:
         reader = csv.DictReader(fh)
         if reader.fieldnames != COLUMNS:
-            raise ValueError(f"{path}: not a sweep file of this version (columns differ); remove it or pick another --out")
+            raise ValueError(f"{path}: not a sweep file of this version (columns differ); remove it or write the "
+                             "sweep elsewhere")
         return {int(r["task"]) for r in reader}
 
 
@@ -192,29 +193,50 @@ def run_sweep(spec: SweepSpec, out_csv: str, *, workers: int = 1, dask: str | No
     """
     if not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers: expected a count >= 1, got {workers!r}")
+    if dask and client is None:
+        require_dask()
     total = task_count(spec)
     if os.path.exists(out_csv) and not resume:
-        raise ValueError(f"{out_csv} exists: pass resume=True (--resume) to continue it, or remove it")
+        raise ValueError(f"{out_csv} exists: pass resume=True to continue it, or remove it")
     done = _done(out_csv) if resume else set()
     todo = (t for t in iter_tasks(spec) if t["task"] not in done)
-    new_file = not os.path.exists(out_csv)
-    with open(out_csv, "a", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=COLUMNS)
-        if new_file:
-            writer.writeheader()
+    count = len(done)
+    rows = _execute(todo, spec.duration, workers, dask, client)
+    fh = None
+    try:
+        for row in rows:
+            if fh is None:  # the file appears with the first finished run: a sweep that fails first leaves none
+                new_file = not os.path.exists(out_csv)
+                fh = open(out_csv, "a", newline="")
+                writer = csv.DictWriter(fh, fieldnames=COLUMNS)
+                if new_file:
+                    writer.writeheader()
+            writer.writerow(row)
             fh.flush()
-        count = len(done)
-        rows = _execute(todo, spec.duration, workers, dask, client)
-        try:
-            for row in rows:
-                writer.writerow(row)
-                fh.flush()
-                count += 1
-                if progress:
-                    progress(count, total)
-        finally:
-            rows.close()  # on an error or Ctrl-C: stop the workers, cancel what is queued
+            count += 1
+            if progress:
+                progress(count, total)
+    finally:
+        rows.close()  # on an error or Ctrl-C: stop the workers, cancel what is queued
+        if fh is not None:
+            fh.close()
+    if not os.path.exists(out_csv):  # nothing to run (a resumed sweep that was complete, or no task)
+        with open(out_csv, "w", newline="") as new:
+            csv.DictWriter(new, fieldnames=COLUMNS).writeheader()
     return read_rows(out_csv)
+
+
+#: What installs dask.distributed for a sweep on a Dask cluster.
+DASK_EXTRA = "atstar[dask]"
+
+
+def require_dask() -> None:
+    """Raise ImportError naming the extra to install when dask.distributed is not installed."""
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise ImportError(f"a sweep on a Dask cluster needs dask.distributed, which is not installed: "
+                          f"python -m pip install '{DASK_EXTRA}'") from None
 
 
 #: Tasks handed out ahead per worker: enough to keep the workers busy, few enough that nothing piles up.

@@ -126,3 +126,60 @@ def test_tasks_are_generated_lazily():
     assert [t["seed"] for t in first] == [0, 0, 1, 1, 1009]  # the same seed for every planner of a scene
     assert task_count(spec) == 4 * 10**9
     assert tasks(SPEC) == list(iter_tasks(SPEC)) and len(tasks(SPEC)) == task_count(SPEC)
+
+
+def _without_dask(monkeypatch):
+    """Imports of dask fail, as on an installation without the dask extra."""
+    import sys
+
+    for name in [m for m in sys.modules if m == "dask" or m.startswith("dask.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "dask", None)
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)
+
+
+def test_dask_without_dask_is_one_line_naming_the_extra_and_leaves_nothing(tmp_path, capsys, monkeypatch):
+    import re
+
+    from conftest import REPO
+
+    _without_dask(monkeypatch)
+    out = tmp_path / "z"
+    argv = ["sweep", "--scenarios", "1", "--planners", "astar", "--duration", "2", "--dask", "tcp://127.0.0.1:1",
+            "--out", str(out)]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    extra = re.search(r"atstar\[(\w+)\]", err)
+    assert extra and "--dask" in err, err
+    pyproject = (REPO / "pyproject.toml").read_text()
+    assert re.search(rf"^{extra.group(1)} = \[\s*\"dask\[distributed\]", pyproject, flags=re.MULTILINE), \
+        "the extra the message names installs dask.distributed"
+    assert not out.exists()  # nothing left behind: a rerun starts afresh
+    assert cli.main(argv) == 2 and "--resume" not in capsys.readouterr().err
+    with pytest.raises(ImportError, match=r"atstar\[dask\]"):  # the API says so too, before touching the file
+        run_sweep(SPEC, str(tmp_path / "api.csv"), dask="tcp://127.0.0.1:1")
+    assert not (tmp_path / "api.csv").exists()
+
+
+def test_an_existing_sweep_is_named_in_cli_words(tmp_path, capsys):
+    out = tmp_path / "sw"
+    argv = ["sweep", "--scenarios", "1", "--planners", "astar", "--duration", "2", "--workers", "1", "--out", str(out),
+            "--json"]
+    assert cli.main(argv) == 0
+    capsys.readouterr()
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert "--resume" in err and "resume=True" not in err, err
+
+
+def test_a_sweep_whose_first_run_fails_leaves_no_csv(tmp_path, monkeypatch):
+    import atstar.sweep as sweep_module
+
+    def broken(task, duration=25.0):
+        raise RuntimeError("a planner broke")
+
+    monkeypatch.setattr(sweep_module, "run_task", broken)
+    with pytest.raises(RuntimeError):
+        run_sweep(SPEC, str(tmp_path / "rows.csv"))
+    assert not (tmp_path / "rows.csv").exists()  # so the same command can be run again without --resume

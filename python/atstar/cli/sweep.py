@@ -10,7 +10,7 @@ import os
 from typing import Any
 
 from .._files import open_replacing, replacing
-from ._common import Progress, text_table, writable_dir
+from ._common import MissingExtra, Progress, text_table, writable_dir
 
 
 def _grid(items: list[str] | None) -> dict[str, list[float]]:
@@ -28,7 +28,7 @@ def _grid(items: list[str] | None) -> dict[str, list[float]]:
 
 def _sweep(args: argparse.Namespace) -> int:
     from .. import plot
-    from ..sweep import COLUMNS, SweepSpec, run_sweep, summarize, task_count
+    from ..sweep import COLUMNS, SweepSpec, require_dask, run_sweep, summarize, task_count
     from .simulate import planner_list
 
     grid = _grid(args.grid)
@@ -39,8 +39,16 @@ def _sweep(args: argparse.Namespace) -> int:
     spec = SweepSpec(scenarios=args.scenarios, planners=planner_list(args.planners, "--planners"), grid=grid,
                      duration=args.duration, family=family, pedestrians=args.pedestrians,
                      follow=follow)  # validated here, before any work starts
-    writable_dir(args.out)
+    if args.dask:
+        try:
+            require_dask()
+        except ImportError as exc:
+            raise MissingExtra(f"--dask: {exc}") from None
     csv_path = os.path.join(args.out, "rows.csv")
+    if os.path.exists(csv_path) and not args.resume:
+        raise ValueError(f"--out: {csv_path} holds an earlier sweep: --resume continues it; or remove it, or "
+                         "choose another --out")
+    writable_dir(args.out)
     bar = Progress(task_count(spec), "sweep", quiet=args.json, unit="runs")
     state = {"last": 0}
 
