@@ -36,9 +36,12 @@ import atstar
 from atstar import maps
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from shared_data import MOVINGAI  # noqa: E402  ($ATSTAR_MOVINGAI, or ../shared/benchdata/movingai)
+
 from _timing import best_per_call_us  # noqa: E402
 
-DEFAULT_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchdata" / "movingai"
+DEFAULT_DIR = MOVINGAI
 DEFAULT_MAPS = ["arena", "brc202d", "ost100d", "maze512-1-0", "random512-10-0"]
 
 

@@ -24,11 +24,13 @@ from pathlib import Path
 
 import numpy as np
 
-from atstar.sim import PLANNERS
-from atstar.stats import student_t_interval, wilson_interval
-from atstar.sweep import SweepSpec, read_rows, run_sweep
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from shared_data import PEDESTRIANS  # noqa: E402  ($ATSTAR_PEDESTRIANS, or ../shared/pedestrians)
 
-PEDESTRIANS = Path(__file__).resolve().parents[2] / "shared" / "pedestrians"
+from atstar.sim import PLANNERS  # noqa: E402
+from atstar.stats import student_t_interval, wilson_interval  # noqa: E402
+from atstar.sweep import SweepSpec, read_rows, run_sweep  # noqa: E402
+
 PAIRS = ["atstar", "astar", "atstar_paper", "astar_paper"]
 GRID = {"follow_distance": [1.0, 2.0, 3.0], "v_max": [0.5, 1.0, 1.5]}
 
@@ -40,6 +42,9 @@ def sweeps() -> dict[str, SweepSpec]:
         path = PEDESTRIANS / f"{name}.txt"
         if path.is_file():
             out[name] = SweepSpec(family="pedestrians", pedestrians=str(path), planners=PLANNERS)
+        else:
+            print(f"{name}: {path} not found, its sweep is left out (set ATSTAR_PEDESTRIANS to the folder of the "
+                  "ETH BIWI files)", file=sys.stderr)
     out["grid-walking"] = SweepSpec(scenarios=60, family="walking", planners=PAIRS, grid=GRID)
     out["grid-static"] = SweepSpec(scenarios=60, family="static", planners=PAIRS, grid=GRID, duration=15.0)
     return out

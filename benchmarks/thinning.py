@@ -37,7 +37,9 @@ import numpy as np
 import atstar
 from atstar import maps
 
-MOVINGAI = Path(__file__).resolve().parents[2] / "shared" / "benchdata" / "movingai"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from shared_data import MOVINGAI  # noqa: E402  ($ATSTAR_MOVINGAI, or ../shared/benchdata/movingai)
+
 MOVINGAI_MAPS = ["arena", "den312d", "lak303d", "brc202d", "ost100d", "Boston_0_512", "maze512-1-0",
                  "8room_000", "random512-10-0"]
 METHODS = ["auto", "bitwise", "contour", "full-scan"]
@@ -118,7 +120,7 @@ def map_cases():
     if (MOVINGAI / "arena.map").is_file():
         cases += [(name, maps.load_movingai(MOVINGAI / f"{name}.map")) for name in MOVINGAI_MAPS]
     else:
-        print(f"(MovingAI maps not found in {MOVINGAI}: skipped)")
+        print(f"(MovingAI maps not found in {MOVINGAI}: skipped; set ATSTAR_MOVINGAI to their folder)")
     return cases
 
 

@@ -1,6 +1,6 @@
-"""Generate the example maps shipped in ``atstar.data`` (run from the repository root):
+"""Generate the example data shipped in ``atstar.data`` (run from the repository root, with atstar installed):
 
-    python tools/make_example_data.py          # rewrites python/atstar/data/office.* and rooms.map*
+    python tools/make_example_data.py          # rewrites python/atstar/data/office.*, rooms.map* and plaza.txt
 
 - ``office.yaml`` + ``office.pgm``: a ROS map_server map of a small office as
   a SLAM run leaves it: 0.05 m cells, an origin with negative coordinates,
@@ -10,6 +10,13 @@
 - ``rooms.map`` + ``rooms.map.scen``: a 64x64 MovingAI map (rooms joined by
   doors, some trees) and a scenario file whose optimal lengths this script
   computes with an independent Dijkstra search (not atstar's A*).
+- ``plaza.txt``: pedestrians in the ETH/UCY format (``frame ped_id x y``, tab
+  separated, frame ids stepping by 10 = 0.4 s): walkers crossing a 16 x 12 m
+  plaza on straight and curved paths at 0.8-1.5 m/s, moved by atstar's own
+  person model (``atstar.sim.world.Person``, kind "waypoints"), no two bodies
+  (radius 0.3 m) ever closer than :data:`PLAZA_GAP`; walker 1 crosses the
+  whole plaza from the west for a following run (``atstar run --pedestrians
+  plaza.txt --follow 1``).
 
 Everything is drawn from a seeded generator, so the files are the same on
 every run. The project made these maps; they are not copies of any other map.
@@ -143,6 +150,91 @@ def dijkstra(free: np.ndarray, start: tuple[int, int]) -> np.ndarray:
     return dist
 
 
+#: The plaza's size (m), the frame step (s per 10 frames), how long the recording lasts (s) and how many walk.
+PLAZA_SIZE = (16.0, 12.0)
+PLAZA_STEP = 0.4
+PLAZA_SECONDS = 60.0
+PLAZA_WALKERS = 24
+#: Closest two walkers' centres ever come (m): two bodies of 0.3 m and a 0.1 m gap.
+PLAZA_GAP = 0.7
+
+
+def _walk(points: list[tuple[float, float]], speed: float, frames: int) -> np.ndarray:
+    """(k, 2) positions every PLAZA_STEP s along ``points`` at ``speed``, from the first point until the last
+    is reached (at most ``frames``): atstar's waypoint person."""
+    from atstar.sim.world import Person
+
+    person = Person(kind="waypoints", x=points[0][0], y=points[0][1], speed=speed, points=np.array(points[1:]))
+    person.reset(0)
+    out = [(person.x, person.y)]
+    end = points[-1]
+    while len(out) < frames and math.hypot(person.x - end[0], person.y - end[1]) > 1e-9:
+        person.step(PLAZA_STEP)
+        out.append((person.x, person.y))
+    return np.array(out)
+
+
+def _closest(a: np.ndarray, ta: int, b: np.ndarray, tb: int) -> float:
+    """The smallest distance between two walkers while both are there (positions from frame numbers ta, tb;
+    linear between frames, as the file is read), inf if they never are."""
+    lo, hi = max(ta, tb), min(ta + len(a), tb + len(b)) - 1
+    if hi < lo:
+        return math.inf
+    d = a[lo - ta:hi - ta + 1] - b[lo - tb:hi - tb + 1]  # their offset at each shared frame
+    best = float(np.hypot(d[:, 0], d[:, 1]).min())
+    if len(d) > 1:  # between frames the offset moves on a straight line: its closest point to 0
+        p, q = d[:-1], d[1:] - d[:-1]
+        t = np.clip(-(p * q).sum(axis=1) / np.maximum((q * q).sum(axis=1), 1e-12), 0.0, 1.0)
+        best = min(best, float(np.hypot(p[:, 0] + t * q[:, 0], p[:, 1] + t * q[:, 1]).min()))
+    return best
+
+
+def _route(rng: np.random.Generator, width: float, height: float) -> list[tuple[float, float]]:
+    """A crossing from a point on one side of the plaza to one on the opposite side, straight or curved
+    (a quadratic Bezier curve sampled every ~0.5 m, its control point up to 3 m off the chord)."""
+    side = int(rng.integers(4))
+    if side < 2:  # west -> east or east -> west
+        a, b = (0.0, rng.uniform(1.0, height - 1.0)), (width, rng.uniform(1.0, height - 1.0))
+    else:  # south -> north or north -> south
+        a, b = (rng.uniform(1.0, width - 1.0), 0.0), (rng.uniform(1.0, width - 1.0), height)
+    if side % 2:
+        a, b = b, a
+    if rng.random() < 0.5:
+        return [a, b]
+    ax, ay = a
+    bx, by = b
+    length = math.hypot(bx - ax, by - ay)
+    bend = rng.uniform(-3.0, 3.0)
+    cx, cy = (ax + bx) / 2 - bend * (by - ay) / length, (ay + by) / 2 + bend * (bx - ax) / length
+    n = max(2, int(length / 0.5))
+    s = np.linspace(0.0, 1.0, n + 1)
+    xs = (1 - s) ** 2 * ax + 2 * (1 - s) * s * cx + s**2 * bx
+    ys = (1 - s) ** 2 * ay + 2 * (1 - s) * s * cy + s**2 * by
+    return [(float(x), float(y)) for x, y in zip(xs, ys)]
+
+
+def plaza(seed: int = 2026) -> list[tuple[int, int, float, float]]:
+    """Rows (frame, ped_id, x, y) of walkers crossing the plaza, no two closer than PLAZA_GAP."""
+    rng = np.random.default_rng(seed)
+    width, height = PLAZA_SIZE
+    frames = int(round(PLAZA_SECONDS / PLAZA_STEP))
+    # walker 1: across the whole plaza from the west at t = 0, curving gently, for a following run
+    first = [(0.0, 5.0), (5.0, 6.2), (10.0, 6.8), (width, 6.0)]
+    walkers: list[tuple[int, np.ndarray]] = [(0, _walk(first, 1.1, frames))]
+    tries = 0
+    while len(walkers) < PLAZA_WALKERS and tries < 5000:
+        tries += 1
+        start = int(rng.integers(0, frames - 20))
+        track = _walk(_route(rng, width, height), float(rng.uniform(0.8, 1.5)), frames - start)
+        if all(_closest(track, start, other, t0) >= PLAZA_GAP for t0, other in walkers):
+            walkers.append((start, track))
+    if len(walkers) < PLAZA_WALKERS:
+        raise RuntimeError(f"placed only {len(walkers)} of {PLAZA_WALKERS} walkers in {tries} tries")
+    rows = [(10 * (t0 + k), pid, float(x), float(y)) for pid, (t0, track) in enumerate(walkers, start=1)
+            for k, (x, y) in enumerate(track)]
+    return sorted(rows)
+
+
 def main() -> int:
     os.makedirs(DATA, exist_ok=True)
     img, res, origin = office()
@@ -172,8 +264,12 @@ def main() -> int:
         lines.append(f"{bucket}\trooms.map\t{n}\t{n}\t{start[1]}\t{start[0]}\t{goal[1]}\t{goal[0]}\t{d:.8f}")
     with open(os.path.join(DATA, "rooms.map.scen"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
+    people = plaza()
+    with open(os.path.join(DATA, "plaza.txt"), "w") as fh:  # as the ETH BIWI files: frame, id, x, y
+        fh.writelines(f"{frame}\t{pid:.1f}\t{x:.2f}\t{y:.2f}\n" for frame, pid, x, y in people)
     print(f"wrote office.yaml/.pgm ({img.shape[1]}x{img.shape[0]} cells), rooms.map and rooms.map.scen "
-          f"({len(lines) - 1} rows) to {os.path.normpath(DATA)}")
+          f"({len(lines) - 1} rows), plaza.txt ({len({p for _, p, _, _ in people})} walkers, {len(people)} rows) "
+          f"to {os.path.normpath(DATA)}")
     return 0
 
 

@@ -1,17 +1,18 @@
-"""Shared fixtures: the MovingAI benchmark folder and an independent
-shortest-path oracle (scipy's Dijkstra on the same neighbour graph)."""
+"""Shared fixtures: the data folders outside the repository (MovingAI maps, ETH BIWI
+pedestrians: shared_data.py, $ATSTAR_MOVINGAI and $ATSTAR_PEDESTRIANS) and an
+independent shortest-path oracle (scipy's Dijkstra on the same neighbour graph)."""
 
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_data import MOVINGAI, PEDESTRIANS, REPO
 
-REPO = Path(__file__).resolve().parents[2]
-MOVINGAI = Path(os.environ.get("ATSTAR_MOVINGAI", REPO.parent / "shared" / "benchdata" / "movingai"))
+__all__ = ["MOVINGAI", "PEDESTRIANS", "REPO", "needs_pedestrians"]
+
 MOVINGAI_MAPS = [
     "arena",
     "den312d",
@@ -33,6 +34,14 @@ def movingai_dir() -> Path:
             "beside the checkout (or set ATSTAR_MOVINGAI)"
         )
     return MOVINGAI
+
+
+#: For the tests that read the real ETH BIWI pedestrian files (tests/python/test_scenarios.py).
+needs_pedestrians = pytest.mark.skipif(
+    not (PEDESTRIANS / "biwi_hotel.txt").is_file() or not (PEDESTRIANS / "biwi_eth.txt").is_file(),
+    reason=f"ETH BIWI pedestrian files (biwi_hotel.txt, biwi_eth.txt) not found in {PEDESTRIANS}: they are read "
+    "from ../shared/pedestrians beside the checkout (or set ATSTAR_PEDESTRIANS); see the README's Test section",
+)
 
 
 def neighbour_graph(free, *, diagonal=True, corner_cutting=False, cost=None):

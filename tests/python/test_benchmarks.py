@@ -23,6 +23,21 @@ def test_benchmark_scripts_import_without_pytest(script):
     assert done.returncode == 0, done.stderr[-2000:]
 
 
+def test_the_shared_data_folders_come_from_the_environment(tmp_path):
+    """ATSTAR_PEDESTRIANS / ATSTAR_MOVINGAI name the folders for the tests and the benchmarks alike;
+    without them, ../shared/... beside the checkout."""
+    code = ("import sys; sys.path[:0] = ['tests/python', 'benchmarks']; import shared_data, evaluation; "
+            "print(shared_data.PEDESTRIANS); print(shared_data.MOVINGAI); print(evaluation.PEDESTRIANS)")
+    done = _python(code, env={"ATSTAR_PEDESTRIANS": str(tmp_path / "peds"), "ATSTAR_MOVINGAI": str(tmp_path / "mai")})
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == [str(tmp_path / "peds"), str(tmp_path / "mai"), str(tmp_path / "peds")]
+    env = {k: "" for k in ("ATSTAR_PEDESTRIANS", "ATSTAR_MOVINGAI")}
+    done = _python(code, env=env)
+    assert done.stdout.split() == [str(REPO.parent / "shared" / "pedestrians"),
+                                   str(REPO.parent / "shared" / "benchdata" / "movingai"),
+                                   str(REPO.parent / "shared" / "pedestrians")]
+
+
 def test_the_simulator_benchmark_table_fits_every_planner_name(capsys):
     sys.path.insert(0, str(REPO / "benchmarks"))
     try:

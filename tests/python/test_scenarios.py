@@ -12,16 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import PEDESTRIANS, REPO, needs_pedestrians
 
 import atstar.sim as sim
 from atstar import cli
 from atstar.sim.pedestrians import default_step, followable, pedestrian_scenario, pedestrian_tracks
 from atstar.sim.scenarios import check_scenario, l_corridor, random_scenario, static_target_scenario
 from atstar.sim.schema import ScenarioError, key_table
+from atstar.sim.world import track_position as track_point
 from atstar.stats import student_t_interval, student_t_quantile, wilson_interval
-
-REPO = Path(__file__).resolve().parents[2]
-PEDESTRIANS = REPO.parent / "shared" / "pedestrians"
 
 
 def write(tmp_path, text, name="scene.yaml"):
@@ -167,11 +166,7 @@ def test_random_walk_steers_round_obstacles():
 # ------------------------------------------------------------------ real pedestrians
 
 
-needs_data = pytest.mark.skipif(not (PEDESTRIANS / "biwi_hotel.txt").is_file(),
-                                reason=f"ETH BIWI pedestrian files not found in {PEDESTRIANS} (../shared/pedestrians)")
-
-
-@needs_data
+@needs_pedestrians
 def test_pedestrian_tracks_and_their_timing():
     hotel = pedestrian_tracks(PEDESTRIANS / "biwi_hotel.txt", 0.4)
     first = min(tr[0, 0] for tr in hotel.values())
@@ -185,7 +180,7 @@ def test_pedestrian_tracks_and_their_timing():
     assert len(followable(hotel)) == 47
 
 
-@needs_data
+@needs_pedestrians
 def test_pedestrian_scenario_follows_the_real_track():
     path = PEDESTRIANS / "biwi_hotel.txt"
     tracks = pedestrian_tracks(path, 0.4)
@@ -213,7 +208,7 @@ def test_pedestrian_scenario_follows_the_real_track():
         pedestrian_scenario(path, 99999)
 
 
-@needs_data
+@needs_pedestrians
 def test_the_robot_never_starts_inside_a_pedestrian():
     # People walk in groups: 1.5 m behind the followed person someone else may be walking.
     # The robot then starts at the nearest clear offset (1-3 m), never inside anyone.
@@ -232,7 +227,7 @@ def test_the_robot_never_starts_inside_a_pedestrian():
     assert moved == 12  # of 210 scenes (10 eth, 2 hotel)
 
 
-@needs_data
+@needs_pedestrians
 def test_cli_runs_and_sweeps_pedestrians(tmp_path, capsys):
     path = str(PEDESTRIANS / "biwi_hotel.txt")
     pid = followable(pedestrian_tracks(path, 0.4))[0]
@@ -397,3 +392,49 @@ def test_numbers_in_exponent_form_are_numbers(tmp_path, capsys):
     meta = (tmp_path / "m.yaml").read_text().replace("resolution: 0.05", "resolution: 5e-2")
     (tmp_path / "m.yaml").write_text(meta)
     assert load_map(tmp_path / "m.yaml").resolution == 0.05
+
+
+def test_the_shipped_plaza_is_an_eth_file_of_walkers_who_never_overlap(tmp_path, capsys):
+    """atstar.data's plaza.txt: the ETH/UCY format (tab separated frame ped_id x y, frames stepping by 10),
+    10-30 walkers at 0.8-1.5 m/s, no two bodies (0.3 m) overlapping, a followable walker 1; a clone with no
+    ../shared runs the README's command on it."""
+    from atstar import data
+
+    path = data.path("plaza.txt")
+    rows = [line.split("\t") for line in Path(path).read_text().splitlines()]
+    assert all(len(r) == 4 for r in rows)
+    frames = np.array([int(r[0]) for r in rows])
+    assert frames.min() == 0 and (frames % 10 == 0).all()
+    tracks = pedestrian_tracks(path, default_step(path))
+    assert default_step(path) == 0.4 and 10 <= len(tracks) <= 30
+    for pid, tr in tracks.items():
+        assert np.allclose(np.diff(tr[:, 0]), 0.4), pid  # no gaps
+        speed = np.hypot(*np.diff(tr[:, 1:], axis=0).T) / 0.4
+        assert 0.8 - 0.03 <= speed[:-1].min() and speed.max() <= 1.5 + 0.03, pid  # the last step may be short
+    ids = sorted(tracks)
+    for i, a in enumerate(ids):
+        for b in ids[i + 1:]:
+            ta, tb = tracks[a], tracks[b]
+            common = np.intersect1d(np.round(ta[:, 0], 6), np.round(tb[:, 0], 6))
+            if len(common):
+                pa = np.array([track_point(ta, t) for t in np.linspace(common[0], common[-1], 8 * len(common))])
+                pb = np.array([track_point(tb, t) for t in np.linspace(common[0], common[-1], 8 * len(common))])
+                assert np.hypot(*(pa - pb).T).min() >= 2 * 0.3, (a, b)
+    assert 1 in followable(tracks)
+    assert cli.main(["run", "--pedestrians", path, "--follow", "1", "--out", str(tmp_path), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["scenario"] == "plaza:1" and result["metrics"]["cycles"] > 100
+
+
+def test_the_readme_names_every_test_that_needs_the_real_pedestrians():
+    """The Test section says which tests skip without the ETH BIWI files and where they are read from."""
+    import ast
+
+    tree = ast.parse(Path(__file__).read_text())
+    needing = [f.name for f in tree.body if isinstance(f, ast.FunctionDef)
+               and any(getattr(d, "id", None) == "needs_pedestrians" for d in f.decorator_list)]
+    readme = (REPO / "README.md").read_text()
+    test_section = readme[readme.index("\n## Test\n"):readme.index("\n## Use\n")]
+    assert len(needing) == 4 and all(f"`{name}`" in test_section for name in needing), needing
+    assert "ATSTAR_PEDESTRIANS" in test_section and "ATSTAR_MOVINGAI" in test_section
+    assert "Pellegrini" in readme and "Lerner" in readme  # the real files' source is cited

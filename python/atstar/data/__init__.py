@@ -5,8 +5,13 @@
   unvisited room, laser speckles).
 - ``rooms.map`` + ``rooms.map.scen``: a 64x64 MovingAI map and ten scenario
   rows with their optimal lengths.
+- ``plaza.txt``: 24 walkers crossing a 16 x 12 m plaza in the ETH/UCY
+  pedestrian format (``frame ped_id x y``, tab separated, frame ids stepping by
+  10 = 0.4 s), moved by atstar's own person model, no two bodies overlapping;
+  walker 1 crosses the whole plaza (``atstar run --pedestrians PATH --follow 1``).
 
-``atstar.data.path(name)`` gives a file's path, ready for ``maps.load_map``.
+``atstar.data.path(name)`` gives a file's path, ready for ``maps.load_map`` (or
+``sim.pedestrians.pedestrian_tracks`` for ``plaza.txt``).
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ import os
 __all__ = ["FILES", "path"]
 
 #: The files of the package.
-FILES = ("office.yaml", "office.pgm", "rooms.map", "rooms.map.scen")
+FILES = ("office.yaml", "office.pgm", "rooms.map", "rooms.map.scen", "plaza.txt")
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 
