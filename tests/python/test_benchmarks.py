@@ -14,6 +14,13 @@ from conftest import REPO
 BENCHMARKS = sorted(p.name for p in (REPO / "benchmarks").glob("*.py") if not p.name.startswith("_"))
 
 
+def _python(code, env=None, cwd=None):
+    full = dict(os.environ, MPLBACKEND="Agg", **(env or {}))
+    full.pop("PYTHONPATH", None)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                          env=full, cwd=cwd or REPO)
+
+
 @pytest.mark.parametrize("script", BENCHMARKS)
 def test_benchmark_scripts_import_without_pytest(script):
     """`python benchmarks/X.py` must not need the test extra: pytest is blocked while the script is imported."""
