@@ -371,6 +371,12 @@ class ATStarPlanner(_Replanning):
                          corner_cutting=corner_cutting, path_mode=path_mode, clearance=clearance,
                          candidate_radii=candidate_radii, commitment=commitment)
 
+    @property
+    def heading_threshold(self) -> float:
+        """The heading change (radians) above which AT* re-plans through a connection point."""
+        threshold: float = self._options["heading_threshold"]
+        return threshold
+
 
 class VFHPlanner:
     """Vector Field Histogram (ALGORITHM.md §9) with VFH+'s valley choice: a heading, no path.

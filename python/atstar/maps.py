@@ -235,24 +235,39 @@ class GridMap:
     def shape(self) -> tuple[int, int]:
         return (int(self.free.shape[0]), int(self.free.shape[1]))
 
-    def cell_to_world(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """(row, col) cells (..., 2) -> world (x, y) of their centres."""
-        c = np.asarray(cells, dtype=float)
-        height = self.free.shape[0]
-        mx = (c[..., 1] + 0.5) * self.resolution  # along the map's x axis from its origin
-        my = (height - 1 - c[..., 0] + 0.5) * self.resolution  # row 0 is the top: the largest y
+    def map_to_world(self) -> npt.NDArray[np.float64]:
+        """The 3x3 homogeneous transform from the map's own frame to the world: map-frame metres
+        ``(mx, my)`` from the lower-left corner (``mx`` along the columns, ``my`` up the rows) ->
+        world ``(x, y)``, a rotation by the origin's yaw and a shift to its position. Every
+        conversion between cells and the world goes through it (and so do pictures of the map)."""
         ox, oy, yaw = self.origin
         cs, sn = math.cos(yaw), math.sin(yaw)
-        return np.stack([ox + cs * mx - sn * my, oy + sn * mx + cs * my], axis=-1)
+        return np.array([[cs, -sn, ox], [sn, cs, oy], [0.0, 0.0, 1.0]])
+
+    def cell_to_map(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """(row, col) cell-unit points (..., 2) -> map-frame metres (mx, my) (see :meth:`map_to_world`);
+        an integer cell gives its centre, ``(r - 0.5, c - 0.5)`` its upper-left corner."""
+        c = np.asarray(cells, dtype=float)
+        mx = (c[..., 1] + 0.5) * self.resolution  # along the map's x axis from its origin
+        my = (self.free.shape[0] - 1 - c[..., 0] + 0.5) * self.resolution  # row 0 is the top: the largest y
+        return np.stack([mx, my], axis=-1)
+
+    def cell_to_world(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """(row, col) cells (..., 2) -> world (x, y) of their centres."""
+        m = self.cell_to_map(cells)
+        t = self.map_to_world()
+        return np.stack([t[0, 2] + t[0, 0] * m[..., 0] + t[0, 1] * m[..., 1],
+                         t[1, 2] + t[1, 0] * m[..., 0] + t[1, 1] * m[..., 1]], axis=-1)
 
     def extent(self) -> tuple[float, float, float, float]:
         """The map's bounds in world metres, ``(x_min, x_max, y_min, y_max)`` (of its corners)."""
-        rows, cols = self.shape
-        corners = np.array([[0.0, 0.0], [cols, 0.0], [0.0, rows], [cols, rows]]) * self.resolution
-        ox, oy, yaw = self.origin
-        cs, sn = math.cos(yaw), math.sin(yaw)
-        x = ox + cs * corners[:, 0] - sn * corners[:, 1]
-        y = oy + sn * corners[:, 0] + cs * corners[:, 1]
+        return self.crop_extent(0, self.shape[0], 0, self.shape[1])
+
+    def crop_extent(self, r0: int, r1: int, c0: int, c1: int) -> tuple[float, float, float, float]:
+        """The world bounds ``(x_min, x_max, y_min, y_max)`` of the cells ``[r0:r1, c0:c1]`` (their corners)."""
+        corners = self.cell_to_world([[r0 - 0.5, c0 - 0.5], [r0 - 0.5, c1 - 0.5], [r1 - 0.5, c0 - 0.5],
+                                      [r1 - 0.5, c1 - 0.5]])
+        x, y = corners[:, 0], corners[:, 1]
         return (float(x.min()), float(x.max()), float(y.min()), float(y.max()))
 
     def describe_extent(self) -> str:

@@ -102,39 +102,52 @@ def _crop_box(shape: tuple[int, int], points: list[Any], max_cells: int) -> tupl
 
 
 class _MapAxes:
-    """Cell-unit points (row, col) to plot coordinates, in metres or cells."""
+    """Cell-unit points (row, col) to plot coordinates: world metres (the map's own conversion,
+    :meth:`atstar.maps.GridMap.cell_to_world`, so a rotated origin is drawn rotated) or cells."""
 
     def __init__(self, grid: Any, units: str) -> None:
         if units not in ("m", "cells"):
             raise ValueError(f"units: expected 'm' or 'cells', got {units!r}")
         self.units = units
-        self.res = float(grid.resolution)
-        self.height = grid.free.shape[0]
-        ox, oy, yaw = grid.origin
-        self.ox, self.oy, self.yaw = float(ox), float(oy), float(yaw)
+        self.grid = grid
 
     def xy(self, points: Any) -> tuple[Any, Any]:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         if self.units == "cells":
             return p[:, 1], p[:, 0]
-        # metres along the map's own axes; with yaw = 0 these are world coordinates
-        mx = (p[:, 1] + 0.5) * self.res
-        my = (self.height - p[:, 0] - 0.5) * self.res
-        return self.ox + mx, self.oy + my
+        w = self.grid.cell_to_world(p)
+        return w[:, 0], w[:, 1]
 
     def extent(self, r0: int, r1: int, c0: int, c1: int) -> list[float]:
+        """The image's extent for cells [r0:r1, c0:c1]: in cells, or in world metres for an unrotated map."""
         if self.units == "cells":
             return [c0 - 0.5, c1 - 0.5, r1 - 0.5, r0 - 0.5]
-        return [self.ox + c0 * self.res, self.ox + c1 * self.res,
-                self.oy + (self.height - r1) * self.res, self.oy + (self.height - r0) * self.res]
+        x0, x1, y0, y1 = self.grid.crop_extent(r0, r1, c0, c1)
+        return [x0, x1, y0, y1]
+
+    def draw_image(self, ax: Any, img: Any, r0: int, r1: int, c0: int, c1: int, zorder: float = 0) -> Any:
+        """Draw ``img`` (the cells [r0:r1, c0:c1]) where those cells are: in the map's own frame, turned
+        and shifted into the world by the map's origin; the axes limits are the crop's bounds."""
+        if self.units == "cells":
+            image = ax.imshow(img, interpolation="nearest", origin="upper", extent=self.extent(r0, r1, c0, c1),
+                              zorder=zorder)
+            left, right, bottom, top = self.extent(r0, r1, c0, c1)
+            ax.set_xlim(left, right)
+            ax.set_ylim(bottom, top)
+            return image
+        from matplotlib.transforms import Affine2D
+
+        lo, hi = self.grid.cell_to_map([[r1 - 0.5, c0 - 0.5], [r0 - 0.5, c1 - 0.5]])  # lower-left, upper-right
+        image = ax.imshow(img, interpolation="nearest", origin="upper", extent=[lo[0], hi[0], lo[1], hi[1]],
+                          zorder=zorder)
+        image.set_transform(Affine2D(self.grid.map_to_world()) + ax.transData)
+        x0, x1, y0, y1 = self.grid.crop_extent(r0, r1, c0, c1)
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        return image
 
     def labels(self) -> tuple[str, str]:
-        if self.units == "cells":
-            return "col", "row"
-        if self.yaw:
-            rot = f"map axes, origin yaw {math.degrees(self.yaw):.1f}°"
-            return f"x (m, {rot})", "y (m)"
-        return "x (m)", "y (m)"
+        return ("col", "row") if self.units == "cells" else ("x (m)", "y (m)")
 
 
 def save_map(
@@ -162,6 +175,8 @@ def save_map(
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
+    if units == "m" and not getattr(grid, "has_resolution", True):
+        units = "cells"  # a map without a resolution has no metres to draw
     axes = _MapAxes(grid, units)
     img, kinds = map_image(grid, free)
     rows, cols = img.shape[:2]
@@ -176,7 +191,8 @@ def save_map(
     # a map drawn whole that is too large for its cells to show at MAP_DPI gets more pixels (up to 300 dpi)
     dpi = int(min(MAP_MAX_DPI, max(MAP_DPI, math.ceil(MIN_CELL_PIXELS * max(w, h * fig_w / fig_h) / fig_w))))
     fig, ax = plt.subplots(figsize=(fig_w, fig_h), dpi=dpi)
-    ax.imshow(img[r0:r1, c0:c1], interpolation="nearest", origin="upper", extent=axes.extent(r0, r1, c0, c1))
+    axes.draw_image(ax, img[r0:r1, c0:c1], r0, r1, c0, c1)
+    ax.set_autoscale_on(False)  # what is drawn outside the crop stays outside the picture
     cell_px = fig_w * dpi / max(w, 1)
 
     def points(px: float, lo: float, hi: float) -> float:  # a marker of ``px`` screen pixels, clamped, in points
@@ -189,8 +205,8 @@ def save_map(
             label, colour = names[kind]
             handles.append(Patch(facecolor=colour, edgecolor="0.5", linewidth=0.5, label=label))
     if skeleton is not None:
-        r, c = np.nonzero(np.asarray(skeleton, dtype=bool))
-        x, y = axes.xy(np.stack([r, c], axis=1))
+        r, c = np.nonzero(np.asarray(skeleton, dtype=bool)[r0:r1, c0:c1])  # the crop's part only
+        x, y = axes.xy(np.stack([r + r0, c + c0], axis=1))
         ax.plot(x, y, "s", color=SKELETON_COLOR, markersize=points(0.9 * cell_px, 1.0, 6.0), linestyle="none",
                 markeredgewidth=0)
         handles.append(Line2D([], [], color=SKELETON_COLOR, marker="s", linestyle="none", label="skeleton"))
@@ -269,8 +285,16 @@ def save_paths_figure(
 PLANNER_COLORS = {"atstar": "tab:blue", "astar": "tab:orange", "vfh": "tab:green", "hysteresis": "tab:purple",
                   "biased": "tab:brown", "atstar_paper": "tab:cyan", "astar_paper": "tab:pink",
                   "heading_penalty": "tab:olive", "homotopy": "tab:red"}
-#: Seconds between the drawn positions of a moving obstacle.
-TRACK_EVERY_S = 2.0
+#: Colours of a run's world: static obstacles (tall, low), a map's occupied cells, and the other people
+#: (every moving disc: pedestrians of a recording, walkers of a scene), a colour no planner has.
+OBSTACLE_COLOR, LOW_OBSTACLE_COLOR = "0.35", "0.55"
+PEOPLE_COLOR = "goldenrod"
+#: Metres of margin round what a run picture shows (robot, person, static obstacles); more on a map,
+#: so that the walls beside the robot's way show.
+VIEW_PAD = 0.4
+MAP_VIEW_PAD = 1.0
+#: Moving discs are drawn only where they come within this many metres of that view.
+PEOPLE_REACH = 2.0
 
 
 def _same_run(a: Any, b: Any) -> bool:
@@ -286,55 +310,111 @@ def _twins(runs: Sequence[Any]) -> list[str | None]:
     return out
 
 
-def _draw_world(ax: Any, world: Any, duration: float = 0.0, at: float | None = None) -> list[Any]:
-    """Obstacles of a world; a moving disc along its track over ``duration`` s, or where it is at time ``at``.
+def _draw_map_walls(ax: Any, world_map: Any, view: tuple[float, float, float, float]) -> bool:
+    """A scene's grid map (:class:`atstar.sim.world.MapWorld`): its occupied cells within ``view``, in the
+    obstacle colour, drawn in world coordinates. Returns whether any cell was drawn."""
+    from .maps import GridMap
 
-    Returns legend handles.
+    walls = np.asarray(world_map.obstacles, dtype=bool)
+    grid = GridMap(free=~walls, resolution=float(world_map.resolution), origin=tuple(world_map.origin))
+    x0, x1, y0, y1 = view
+    corners = grid.world_to_cell(np.array([[x0, y0], [x0, y1], [x1, y0], [x1, y1]]))  # the view's cells
+    rows, cols = walls.shape
+    r0, r1 = max(0, int(corners[:, 0].min()) - 1), min(rows, int(corners[:, 0].max()) + 2)
+    c0, c1 = max(0, int(corners[:, 1].min()) - 1), min(cols, int(corners[:, 1].max()) + 2)
+    if r0 >= r1 or c0 >= c1 or not walls[r0:r1, c0:c1].any():
+        return False
+    from matplotlib.colors import to_rgba
+
+    img = np.zeros((r1 - r0, c1 - c0, 4))
+    img[walls[r0:r1, c0:c1]] = to_rgba(OBSTACLE_COLOR)  # free cells stay transparent
+    _MapAxes(grid, "m").draw_image(ax, img, r0, r1, c0, c1, zorder=0.5)
+    return True
+
+
+def _draw_world(ax: Any, world: Any, duration: float = 0.0, at: float | None = None,
+                view: tuple[float, float, float, float] | None = None) -> list[Any]:
+    """A run's world on ``ax``: the map's walls and the static obstacles, and the other people (every
+    moving disc) as people: their tracks over ``duration`` s faded, each one's body where they are at
+    time ``at`` (default: the end), in a colour of their own. Returns legend handles.
+
+    ``view`` (x0, x1, y0, y1) limits the map drawn and the people shown to that area (default: the
+    world's own bounds); the axes limits are left to the caller.
     """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Patch
     from matplotlib.patches import Polygon as PolygonPatch
 
     handles: list[Any] = []
-    low = any(p.low for p in world.polygons) or any(d.low for d in world.discs)
+    when = duration if at is None else at
+    if view is None:
+        view = _world_bounds(world, duration)
+    if world.map is not None and _draw_map_walls(ax, world.map, view):
+        handles.append(Patch(color=OBSTACLE_COLOR, label="map (occupied cells)"))
+    static = [d for d in world.discs if d.static]
     for poly in world.polygons:
-        ax.add_patch(PolygonPatch(poly.points, closed=True, color="0.55" if poly.low else "0.35", zorder=1))
-    moving = [d for d in world.discs if tuple(d.velocity) != (0.0, 0.0)]
+        ax.add_patch(PolygonPatch(poly.points, closed=True, color=LOW_OBSTACLE_COLOR if poly.low else OBSTACLE_COLOR,
+                                  zorder=1))
+    for d in static:
+        ax.add_patch(Circle((d.x, d.y), d.r, color=LOW_OBSTACLE_COLOR if d.low else OBSTACLE_COLOR, zorder=1))
+    if any(not p.low for p in world.polygons) or any(not d.low for d in static):
+        handles.append(Patch(color=OBSTACLE_COLOR, label="obstacle"))
+    if any(p.low for p in world.polygons) or any(d.low for d in static):
+        handles.append(Patch(color=LOW_OBSTACLE_COLOR, label="low obstacle (below the camera)"))
+    x0, x1, y0, y1 = view
+    shown = False
+    times = np.linspace(0.0, max(duration, when, 0.0), max(2, int(max(duration, when) / 0.2) + 1))
     for d in world.discs:
-        if any(d is m for m in moving) and at is None:
+        if d.static:
             continue
-        ax.add_patch(Circle(d.center(at or 0.0), d.r, color="0.55" if d.low else "0.35", zorder=1))
-    if any(not p.low for p in world.polygons) or any(not d.low for d in world.discs):
-        handles.append(Patch(color="0.35", label="obstacle"))
-    if low:
-        handles.append(Patch(color="0.55", label="low obstacle (below the camera)"))
-    if moving and at is None:
-        times = np.arange(0.0, max(duration, 0.0) + 1e-9, TRACK_EVERY_S)
-        for d in moving:
-            centres = np.array([d.center(float(t)) for t in times])
-            ax.plot(centres[:, 0], centres[:, 1], ":", color="tab:brown", linewidth=1.0, zorder=1)
-            for k, c in enumerate(centres):
-                ax.add_patch(Circle(tuple(c), d.r, facecolor="tab:brown", edgecolor="tab:brown",
-                                    alpha=0.15 + 0.6 * k / max(len(centres) - 1, 1), zorder=1))
-        handles.append(Line2D([], [], color="tab:brown", linestyle=":", marker="o", markerfacecolor="tab:brown",
-                              alpha=0.6, label=f"moving obstacle (every {TRACK_EVERY_S:g} s, darker = later)"))
+        here = np.array([d.present(float(t)) for t in times])
+        centres = np.array([d.center(float(t)) for t in times])
+        near = here & (centres[:, 0] > x0 - PEOPLE_REACH) & (centres[:, 0] < x1 + PEOPLE_REACH) \
+            & (centres[:, 1] > y0 - PEOPLE_REACH) & (centres[:, 1] < y1 + PEOPLE_REACH)
+        if not near.any():
+            continue
+        shown = True
+        track = np.where(here[:, None], centres, np.nan)  # gaps where they are not there
+        ax.plot(track[:, 0], track[:, 1], color=PEOPLE_COLOR, linewidth=1.0, alpha=0.35, zorder=1.5)
+        if d.present(when):
+            ax.add_patch(Circle(d.center(when), d.r, facecolor=PEOPLE_COLOR, edgecolor="0.2", linewidth=0.6,
+                                alpha=0.85, zorder=2.5))
+    if shown:
+        handles.append(Line2D([], [], color=PEOPLE_COLOR, marker="o", markersize=8, markeredgecolor="0.2",
+                              linewidth=1.0, alpha=0.85,
+                              label=f"other people / moving discs: tracks (faded), where they are at t = {when:.1f} s"))
     return handles
 
 
-def _bounds(runs: Sequence[Any], world: Any, duration: float) -> tuple[float, float, float, float]:
+def _world_bounds(world: Any, duration: float, runs: Sequence[Any] = ()) -> tuple[float, float, float, float]:
+    """What a run picture shows: the robots' and the person's paths, the static obstacles and the other
+    people while within PEOPLE_REACH of those, padded (a map is drawn where it falls inside, not fitted)."""
     xs = [np.asarray(r.log[k], dtype=float) for r in runs for k in ("robot_x", "person_x")]
     ys = [np.asarray(r.log[k], dtype=float) for r in runs for k in ("robot_y", "person_y")]
+    xs.append(np.array([world.person.x]))
+    ys.append(np.array([world.person.y]))
     for poly in world.polygons:
         xs.append(poly.points[:, 0])
         ys.append(poly.points[:, 1])
     for d in world.discs:
-        for t in (0.0, duration):  # a moving disc's track is drawn too
-            x, y = d.center(t)
-            xs.append(np.array([x - d.r, x + d.r]))
-            ys.append(np.array([y - d.r, y + d.r]))
+        if d.static:
+            xs.append(np.array([d.x - d.r, d.x + d.r]))
+            ys.append(np.array([d.y - d.r, d.y + d.r]))
     x_all, y_all = np.concatenate(xs), np.concatenate(ys)
     x_all, y_all = x_all[np.isfinite(x_all)], y_all[np.isfinite(y_all)]
-    return float(x_all.min()), float(x_all.max()), float(y_all.min()), float(y_all.max())
+    x0, x1, y0, y1 = float(x_all.min()), float(x_all.max()), float(y_all.min()), float(y_all.max())
+    times = np.linspace(0.0, max(duration, 0.0), max(2, int(duration / 0.2) + 1))
+    for d in world.discs:  # the people who come near: in view whole
+        if d.static:
+            continue
+        c = np.array([d.center(float(t)) for t in times if d.present(float(t))]).reshape(-1, 2)
+        c = c[(c[:, 0] > x0 - PEOPLE_REACH) & (c[:, 0] < x1 + PEOPLE_REACH) & (c[:, 1] > y0 - PEOPLE_REACH)
+              & (c[:, 1] < y1 + PEOPLE_REACH)]
+        if len(c):
+            x0, x1 = min(x0, float(c[:, 0].min()) - d.r), max(x1, float(c[:, 0].max()) + d.r)
+            y0, y1 = min(y0, float(c[:, 1].min()) - d.r), max(y1, float(c[:, 1].max()) + d.r)
+    pad = VIEW_PAD if world.map is None else MAP_VIEW_PAD
+    return (x0 - pad, x1 + pad, y0 - pad, y1 + pad)
 
 
 def _run_label(run: Any, twin: str | None) -> str:
@@ -347,9 +427,11 @@ def _run_label(run: Any, twin: str | None) -> str:
 def save_trajectories(filename: str, runs: Sequence[Any], *, title: str = "") -> str:
     """Robot and person trajectories of runs of one scenario (paper Figs. 18 and 23).
 
-    The canvas fits the scene; the legend sits below it; moving obstacles are
-    drawn along their tracks; a planner whose run is identical to an earlier
-    one's is drawn dashed and says so in the legend.
+    The canvas fits the robots, the person and the static obstacles; a scene's
+    map is drawn under them; other people (moving discs) are drawn as people,
+    their tracks faded and their bodies where they are at the end; the legend
+    sits below; a planner whose run is identical to an earlier one's is drawn
+    dashed and says so in the legend.
     """
     plt = _pyplot()
     from matplotlib.lines import Line2D
@@ -357,13 +439,11 @@ def save_trajectories(filename: str, runs: Sequence[Any], *, title: str = "") ->
     world = runs[0].world
     log0 = runs[0].log
     duration = float(log0["t"][-1]) if len(log0["t"]) else 0.0
-    x0, x1, y0, y1 = _bounds(runs, world, duration)
-    pad = 0.4
-    x0, x1, y0, y1 = x0 - pad, x1 + pad, y0 - pad, y1 + pad
+    x0, x1, y0, y1 = _world_bounds(world, duration, runs)
     width = 9.0
     height = min(7.0, max(2.2, width * (y1 - y0) / max(x1 - x0, 1e-9)))
     fig, ax = plt.subplots(figsize=(width, height), dpi=120)
-    handles = _draw_world(ax, world, duration)
+    handles = _draw_world(ax, world, duration, view=(x0, x1, y0, y1))
     px, py = np.asarray(log0["person_x"]), np.asarray(log0["person_y"])
     moved = np.hypot(px - px[0], py - py[0]).max() > 0.05 if len(px) else False
     if moved:
@@ -394,8 +474,34 @@ def save_trajectories(filename: str, runs: Sequence[Any], *, title: str = "") ->
     return _finish(fig, filename)
 
 
-def save_headings(filename: str, runs: Sequence[Any], *, threshold_deg: float = 30.0, title: str = "") -> str:
-    """Desired heading per cycle and |Δγ| per cycle (paper Fig. 19)."""
+def _threshold_lines(runs: Sequence[Any], config: Any) -> dict[float, list[str]]:
+    """The heading threshold (degrees) of each AT* planner among the runs -> the planners with it:
+    what each planner was built with (:func:`atstar.follow.make_planner`), not a fixed number."""
+    from ._planning import ATStarPlanner
+    from .follow import PLANNERS, FollowerConfig, make_planner
+
+    cfg = config if config is not None else FollowerConfig()
+    out: dict[float, list[str]] = {}
+    for run in runs:
+        if run.planner not in PLANNERS:
+            continue
+        planner = make_planner(run.planner, cfg)
+        if isinstance(planner, ATStarPlanner):
+            names = out.setdefault(round(math.degrees(planner.heading_threshold), 6), [])
+            if run.planner not in names:
+                names.append(run.planner)
+    return out
+
+
+def save_headings(filename: str, runs: Sequence[Any], *, threshold_deg: float | None = None, config: Any = None,
+                  title: str = "") -> str:
+    """Desired heading per cycle and |Δγ| per cycle (paper Fig. 19).
+
+    The lower panel marks the heading threshold of each AT* planner shown, as
+    that planner was built from ``config`` (a FollowerConfig; default the
+    defaults: 15° for the recommended "atstar", 30° for "atstar_paper"), in
+    the planner's colour; ``threshold_deg`` draws that one line instead.
+    """
     plt = _pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 5.8), dpi=120, sharex=True)
     for run, twin in zip(runs, _twins(runs)):
@@ -406,25 +512,39 @@ def save_headings(filename: str, runs: Sequence[Any], *, threshold_deg: float = 
         a1.plot(t, np.degrees(np.unwrap(np.nan_to_num(g))), color=colour, label=label, linewidth=1.2, linestyle=style)
         dg = np.degrees(np.abs((np.diff(g) + np.pi) % (2 * np.pi) - np.pi))
         a2.plot(t[1:], dg, color=colour, linewidth=1.0, linestyle=style)
-    a2.axhline(threshold_deg, color="k", linestyle=":", linewidth=1, label=f"threshold {threshold_deg:.0f}°")
+    if threshold_deg is not None:
+        a2.axhline(threshold_deg, color="k", linestyle=":", linewidth=1, label=f"threshold {threshold_deg:g}°")
+    else:
+        for deg, names in _threshold_lines(runs, config).items():
+            a2.axhline(deg, color=PLANNER_COLORS.get(names[0], "k"), linestyle=":", linewidth=1.4,
+                       label=f"{', '.join(names)} threshold {deg:g}°")
     a1.set_ylabel("desired heading γ (deg)")
     a2.set_ylabel("|Δγ| per cycle (deg)")
     a2.set_xlabel("time (s)")
     if title:
         a1.set_title(title)
     a1.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-    a2.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    if a2.get_legend_handles_labels()[0]:
+        a2.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     for a in (a1, a2):
         a.grid(alpha=0.3)
     return _finish(fig, filename)
+
+
+#: Z-order of the window picture's layers, bottom to top: what the legend names is never hidden.
+_WINDOW_Z = {"skeleton": 2, "astar_path": 3, "path": 4, "heading": 6, "connection": 7, "candidates": 8, "marks": 9}
 
 
 def draw_window(ax: Any, snapshot: dict[str, Any], *, title: str = "", legend: str = "outside",
                 fontsize: float = 8) -> None:
     """One cycle's rolling window: walkable area, skeleton, candidates, paths, chosen point (Figs. 12 / 17).
 
+    The candidates (rings), the connection point (a dot inside its ring) and
+    the three headings (10-cell rays from the robot, colours of their own)
+    are drawn above the paths, so each entry of the legend can be found.
     ``legend`` is "outside" (right of the axes), "inside" or "none".
     """
+    z = _WINDOW_Z
     free, plan = snapshot["free"], snapshot["plan"]
     img = np.empty(free.shape + (3,))
     img[...] = FREE_RGB
@@ -432,30 +552,33 @@ def draw_window(ax: Any, snapshot: dict[str, Any], *, title: str = "", legend: s
     ax.imshow(img, origin="lower", interpolation="nearest")
     if plan.skeleton is not None:
         r, c = np.nonzero(plan.skeleton)
-        ax.plot(c, r, "s", color=SKELETON_COLOR, markersize=2.2, label="skeleton", markeredgewidth=0)
+        ax.plot(c, r, "s", color=SKELETON_COLOR, markersize=2.2, label="skeleton", markeredgewidth=0,
+                zorder=z["skeleton"])
     if plan.astar_path is not None and plan.branch != "astar":
-        ax.plot(plan.astar_path[:, 1], plan.astar_path[:, 0], color="tab:orange", linewidth=1.6, label="A* path")
+        ax.plot(plan.astar_path[:, 1], plan.astar_path[:, 0], color="tab:orange", linewidth=1.6, label="A* path",
+                zorder=z["astar_path"])
     if plan.smoothed is not None:
         ax.plot(plan.smoothed[:, 1], plan.smoothed[:, 0], color="tab:blue", linewidth=2.0,
-                label=f"{plan.branch} path (smoothed)")
-    if len(plan.candidates):
-        ax.plot(plan.candidates[:, 1], plan.candidates[:, 0], "o", mfc="none", color="tab:purple", markersize=9,
-                markeredgewidth=1.5, label="candidates r_i")
-    if plan.connection_point is not None:
-        ax.plot(plan.connection_point[1], plan.connection_point[0], "o", color="tab:purple", markersize=7,
-                label="connection point")
+                label=f"{plan.branch} path (smoothed)", zorder=z["path"])
     n = free.shape[0]
-    if snapshot.get("goal") is not None:
-        ax.plot(snapshot["goal"][1], snapshot["goal"][0], "*", color="tab:red", markersize=13, markeredgecolor="k",
-                markeredgewidth=0.5, label="goal")
-    ax.plot(0, n // 2, "^", color="tab:green", markersize=10, markeredgecolor="k", markeredgewidth=0.5, label="robot")
     prev = snapshot.get("prev_window")
     for angle, style, colour, label in ((prev, "--", "k", "previous heading"),
-                                        (plan.heading, "-", "tab:blue", "new heading"),
-                                        (plan.astar_heading, ":", "tab:orange", "A* heading")):
+                                        (plan.heading, "-", "magenta", "new heading"),
+                                        (plan.astar_heading, "-.", "saddlebrown", "A* heading")):
         if angle is not None:
-            ax.plot([0, 8 * math.cos(angle)], [n // 2, n // 2 + 8 * math.sin(angle)], linestyle=style, color=colour,
-                    linewidth=1.6, label=label)
+            ax.plot([0, 10 * math.cos(angle)], [n // 2, n // 2 + 10 * math.sin(angle)], linestyle=style,
+                    color=colour, linewidth=2.4, label=label, zorder=z["heading"], solid_capstyle="round")
+    if plan.connection_point is not None:
+        ax.plot(plan.connection_point[1], plan.connection_point[0], "o", color="tab:purple", markersize=7,
+                markeredgecolor="white", markeredgewidth=0.8, label="connection point", zorder=z["connection"])
+    if len(plan.candidates):
+        ax.plot(plan.candidates[:, 1], plan.candidates[:, 0], "o", mfc="none", color="darkviolet", markersize=13,
+                markeredgewidth=2.2, linestyle="none", label="candidates r_i", zorder=z["candidates"])
+    if snapshot.get("goal") is not None:
+        ax.plot(snapshot["goal"][1], snapshot["goal"][0], "*", color="tab:red", markersize=13, markeredgecolor="k",
+                markeredgewidth=0.5, label="goal", zorder=z["marks"])
+    ax.plot(0, n // 2, "^", color="tab:green", markersize=10, markeredgecolor="k", markeredgewidth=0.5, label="robot",
+            zorder=z["marks"])
     ax.set_xlim(-0.5, n - 0.5)
     ax.set_ylim(-0.5, n - 0.5)
     ax.set_xlabel("col (x, forward)")
@@ -484,38 +607,60 @@ def animation_frames(run: Any, *, every: int = 2) -> int:
     return len(_animation_snapshots(run, every))
 
 
+def draw_run_world(ax: Any, run: Any, snapshot: dict[str, Any],
+                   view: tuple[float, float, float, float] | None = None) -> None:
+    """The world panel of a run's GIF at one snapshot: the map and the obstacles, the other people
+    where they are then (tracks faded), the robot's and the person's paths so far, the robot's pose.
+
+    ``view`` (x0, x1, y0, y1) is the same for every frame: default, what the
+    whole run covers (as :func:`save_trajectories` shows it), so nothing the
+    run reaches is cut off; the axes are labelled in metres.
+    """
+    from matplotlib.patches import Circle
+
+    log = run.log
+    duration = float(log["t"][-1]) if len(log["t"]) else 0.0
+    view = view if view is not None else _world_bounds(run.world, duration, [run])
+    t = float(snapshot["t"])
+    _draw_world(ax, run.world, duration, at=t, view=view)
+    k = snapshot["cycle"]
+    ax.plot(log["robot_x"][: k + 1], log["robot_y"][: k + 1], color="tab:blue", linewidth=1.5, zorder=4)
+    ax.plot(log["person_x"][: k + 1], log["person_y"][: k + 1], "--", color="tab:red", linewidth=1, zorder=3)
+    x, y, th = snapshot["pose"]
+    ax.add_patch(Circle((x, y), 0.25, fill=False, color="tab:blue", zorder=5))
+    ax.plot([x, x + 0.5 * math.cos(th)], [y, y + 0.5 * math.sin(th)], color="tab:blue", zorder=5)
+    ax.plot(log["person_x"][k], log["person_y"][k], "o", color="tab:red", zorder=5)
+    ax.set_xlim(view[0], view[1])
+    ax.set_ylim(view[2], view[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)", fontsize=8)
+    ax.set_ylabel("y (m)", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.set_title(f"{run.scenario} / {run.planner}  t = {t:.1f} s", fontsize=9)
+
+
 def save_animation(filename: str, run: Any, *, every: int = 2, fps: int = 10,
                    progress: Callable[[int, int], None] | None = None) -> None:
-    """An animated GIF of a run: the world with robot and person, and the rolling window.
+    """An animated GIF of a run: the world with robot, person and other people (:func:`draw_run_world`,
+    one view for the whole run), and the rolling window.
 
     ``progress(frame, frames)`` is called as each frame is encoded.
     """
     plt = _pyplot()
     from matplotlib.animation import FuncAnimation
-    from matplotlib.patches import Circle
 
     snaps = _animation_snapshots(run, every)
     if not snaps:
         raise ValueError("run has no snapshots: simulate(..., snapshot_every=N) keeps them")
     fig, (aw, ax) = plt.subplots(1, 2, figsize=(10, 4.4), dpi=80)
-    log = run.log
+    duration = float(run.log["t"][-1]) if len(run.log["t"]) else 0.0
+    view = _world_bounds(run.world, duration, [run])
 
     def frame(i: int) -> None:
         s = snaps[i]
         aw.clear()
         ax.clear()
-        _draw_world(aw, run.world, at=float(s["t"]))
-        k = s["cycle"]
-        aw.plot(log["robot_x"][: k + 1], log["robot_y"][: k + 1], color="tab:blue", linewidth=1.5)
-        aw.plot(log["person_x"][: k + 1], log["person_y"][: k + 1], "r--", linewidth=1)
-        x, y, th = s["pose"]
-        aw.add_patch(Circle((x, y), 0.25, fill=False, color="tab:blue"))
-        aw.plot([x, x + 0.5 * math.cos(th)], [y, y + 0.5 * math.sin(th)], color="tab:blue")
-        aw.plot(log["person_x"][k], log["person_y"][k], "ro")
-        aw.set_xlim(float(log["robot_x"].min()) - 1, float(max(log["robot_x"].max(), log["person_x"].max())) + 1.5)
-        aw.set_ylim(-3, 3)
-        aw.set_aspect("equal")
-        aw.set_title(f"{run.scenario} / {run.planner}  t = {s['t']:.1f} s", fontsize=9)
+        draw_run_world(aw, run, s, view)
         draw_window(ax, s, title=f"window: {s['plan'].branch}", legend="none")
 
     anim = FuncAnimation(fig, frame, frames=len(snaps))
@@ -585,6 +730,11 @@ def save_window_animation(filename: str, snapshots: Sequence[dict[str, Any]], *,
 # ---------------------------------------------------------------------------
 
 
+#: Line styles and markers of the sweep's CDF curves, by the planner's place in the plot.
+CDF_LINESTYLES = ["-", "--", "-.", ":"]
+CDF_MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "h", "<", ">"]
+
+
 def _empty_note(ax: Any, text: str) -> None:
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=10, color="0.3",
             bbox={"boxstyle": "round", "facecolor": "0.95", "edgecolor": "0.7"})
@@ -634,12 +784,18 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
     edges = np.arange(0.0, 182.0, 2.0)
     drawn = False
-    for p in planners:
+    # curves of different planners often coincide (atstar and homotopy): each its own line style and
+    # marker (markers at staggered points), atstar drawn last and widest, so every curve shows
+    for i, p in enumerate(sorted(planners, key=lambda name: name == "atstar")):
         hists = [np.array(r["dgamma_hist"].split(), dtype=float) for r in rows if r["planner"] == p]
         hist = np.sum(hists, axis=0) if hists else np.zeros(len(edges) - 1)
         if hist.sum() == 0:
             continue
-        ax.step(edges[1:], np.cumsum(hist) / hist.sum(), where="post", label=p, color=PLANNER_COLORS.get(p))
+        k = planners.index(p)
+        ax.step(edges[1:], np.cumsum(hist) / hist.sum(), where="post", label=p, color=PLANNER_COLORS.get(p),
+                linestyle=CDF_LINESTYLES[k % len(CDF_LINESTYLES)], marker=CDF_MARKERS[k % len(CDF_MARKERS)],
+                markevery=(k % 5, 5), markersize=5, markerfacecolor="none",
+                linewidth=2.4 if p == "atstar" else 1.4, zorder=3 + i)
         drawn = True
     ax.set_xscale("symlog", linthresh=10)
     ax.set_xlabel("|Δγ| per cycle (deg)")

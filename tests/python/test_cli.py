@@ -286,6 +286,22 @@ def test_plan_refuses_nan_cells_and_reports_cells_without_a_resolution(tmp_path,
     assert not maps.load_map(rooms).has_resolution and maps.load_map(data.path("office.yaml")).has_resolution
 
 
+def test_plan_takes_and_draws_world_coordinates_on_a_rotated_map(tmp_path, capsys):
+    """stata's map has origin yaw 3.14: a start typed in world metres is that point, drawn there."""
+    free = np.ones((40, 60), bool)
+    free[10:30, 25:30] = False
+    grid = maps.GridMap(free=free, resolution=0.1, origin=(10.0, 20.0, 3.14))
+    maps.save_ros_map(tmp_path / "turned.yaml", grid)
+    loaded = maps.load_map(tmp_path / "turned.yaml")
+    start, goal = (9.3, 19.2), (5.2, 17.4)
+    assert cli.main(["plan", str(tmp_path / "turned.yaml"), "--start", f"{start[0]},{start[1]}", "--goal",
+                     f"{goal[0]},{goal[1]}", "--out", str(tmp_path / "p.png"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["start_cell"] == loaded.world_to_cell(start).tolist()
+    first, last = np.array(data["path_m"][0]), np.array(data["path_m"][-1])
+    assert np.hypot(*(first - start)) < 0.08 and np.hypot(*(last - goal)) < 0.08  # within a cell's half-diagonal
+
+
 def test_no_path_has_its_own_exit_code(tmp_path, capsys):
     from atstar.cli._common import EXIT_NO_PATH, EXIT_USAGE
 

@@ -571,7 +571,7 @@ def _replay(args: argparse.Namespace) -> int:
     out = args.out
     t = np.array([(s.t_ns - t0) / 1e9 for s in steps])
     run = SimpleNamespace(planner=args.planner, log={"t": t, "desired_heading": np.array([s.heading for s in steps])})
-    plot.save_headings(os.path.join(out, "headings.png"), [run], threshold_deg=config.heading_threshold_deg,
+    plot.save_headings(os.path.join(out, "headings.png"), [run], config=config,
                        title=f"{os.path.basename(os.path.normpath(args.bag))}: commanded heading and |Δγ| per scan")
     if args.gif:
         drawing = Progress(len(snapshots), "drawing", quiet=args.json, unit="frames")

@@ -81,8 +81,7 @@ def _demo(args: argparse.Namespace) -> int:
         plot.save_trajectories(os.path.join(args.out, f"trajectories_{scen}.png"), runs,
                                title=f"{scen}: robot paths (paper Fig. {'18' if scen == 'static' else '23'})")
         drawing.advance()
-        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs,
-                           threshold_deg=cfg.follower.heading_threshold_deg,
+        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs, config=cfg.follower,
                            title=f"{scen}: desired heading and |Δγ| per cycle (paper Fig. 19)")
         drawing.advance()
     # window_replan.png: the first AT* re-plan (recommended AT* first, then the paper's), else its first
@@ -132,6 +131,7 @@ def _run(args: argparse.Namespace) -> int:
     """One scenario with one planner."""
     from .. import plot
     from ..sim import SimConfig, simulate
+    from ..sim.scenarios import scenario_config
 
     spec = _run_spec(args)
     writable_dir(args.out)
@@ -146,7 +146,8 @@ def _run(args: argparse.Namespace) -> int:
                            title=f"{run.scenario} / {run.planner}")
     drawing.advance()
     plot.save_headings(run_file(args.out, "headings", run, ".png"), [run],
-                       threshold_deg=cfg.follower.heading_threshold_deg, title=f"{run.scenario} / {run.planner}")
+                       config=scenario_config(spec, cfg).follower,  # the thresholds the run's planner had
+                       title=f"{run.scenario} / {run.planner}")
     drawing.advance()
     if args.gif:
         plot.save_animation(run_file(args.out, "", run, ".gif"), run, every=4,
