@@ -49,7 +49,8 @@ def main() -> None:
     planners = args.planners.split(",")
     families = ("built-in", "walking", "static target", "L corridor")
     t0 = time.perf_counter()
-    print(f"{'family':<15}{'planner':<14}{'runs':>6}{'at-fault runs':>15}{'struck runs':>13}"
+    width = max(len("planner"), *map(len, planners)) + 2  # heading_penalty does not run into the next column
+    print(f"{'family':<15}{'planner':<{width}}{'runs':>6}{'at-fault runs':>15}{'struck runs':>13}"
           f"{'mean follow m':>15}{'end within 2 m':>16}{'unseen s/run':>14}")
     with ProcessPoolExecutor(args.workers) as pool:
         for fam in families:
@@ -58,7 +59,7 @@ def main() -> None:
                 rows = list(pool.map(one, [(s, seed, planner) for s, seed in specs], chunksize=4))
                 n = len(rows)
                 follow = sum(r["follow"] for r in rows) / n
-                print(f"{fam:<15}{planner:<14}{n:>6}{sum(r['fault'] > 0 for r in rows):>15}"
+                print(f"{fam:<15}{planner:<{width}}{n:>6}{sum(r['fault'] > 0 for r in rows):>15}"
                       f"{sum(r['struck'] > 0 for r in rows):>13}{follow:>15.2f}"
                       f"{sum(r['end_gap'] <= 2.0 for r in rows):>11}/{n:<4}"
                       f"{sum(r['unseen_s'] for r in rows) / n:>14.2f}", flush=True)
