@@ -785,7 +785,8 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     edges = np.arange(0.0, 182.0, 2.0)
     drawn = False
     # curves of different planners often coincide (atstar and homotopy): each its own line style and
-    # marker (markers at staggered points), atstar drawn last and widest, so every curve shows
+    # marker (spaced evenly along the curve as drawn, staggered per planner), atstar drawn last and widest,
+    # so every curve shows; the legend keeps the planners' order
     for i, p in enumerate(sorted(planners, key=lambda name: name == "atstar")):
         hists = [np.array(r["dgamma_hist"].split(), dtype=float) for r in rows if r["planner"] == p]
         hist = np.sum(hists, axis=0) if hists else np.zeros(len(edges) - 1)
@@ -794,7 +795,7 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
         k = planners.index(p)
         ax.step(edges[1:], np.cumsum(hist) / hist.sum(), where="post", label=p, color=PLANNER_COLORS.get(p),
                 linestyle=CDF_LINESTYLES[k % len(CDF_LINESTYLES)], marker=CDF_MARKERS[k % len(CDF_MARKERS)],
-                markevery=(k % 5, 5), markersize=5, markerfacecolor="none",
+                markevery=(0.015 * k, 0.1), markersize=5, markerfacecolor="none",
                 linewidth=2.4 if p == "atstar" else 1.4, zorder=3 + i)
         drawn = True
     ax.set_xscale("symlog", linthresh=10)
@@ -802,7 +803,9 @@ def save_sweep_plots(out_dir: str, rows: Sequence[dict[str, Any]]) -> list[str]:
     ax.set_ylabel("fraction of cycles ≤")
     ax.set_title("heading change per cycle, all runs (CDF)")
     if drawn:
-        ax.legend(fontsize=8, loc="lower right")
+        handles, labels = ax.get_legend_handles_labels()
+        order = sorted(range(len(labels)), key=lambda i: planners.index(labels[i]))
+        ax.legend([handles[i] for i in order], [labels[i] for i in order], fontsize=8, loc="lower right")
     else:
         _empty_note(ax, "no cycle had a heading change to measure")
     ax.grid(alpha=0.3)
