@@ -130,7 +130,8 @@ def register(sub: Any) -> None:
     sweep.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default: 25)")
     sweep.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                        help="local worker processes (default: one per CPU core)")
-    sweep.add_argument("--dask", default=None, metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786")
+    sweep.add_argument("--dask", default=None, metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786 (needs the dask extra: "
+                       "python -m pip install 'atstar[dask]')")
     sweep.add_argument("--out", default="atstar-sweep", help="output folder (default: ./atstar-sweep)")
     sweep.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")
     sweep.add_argument("--json", action="store_true", help="print the summary as JSON")
