@@ -19,6 +19,8 @@ from typing import Any, NamedTuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from ._files import open_replacing
+
 __all__ = [
     "GridMap",
     "Scenario",
@@ -218,42 +220,62 @@ class GridMap:
     ``occupancy`` holds nav_msgs/OccupancyGrid-style values (0..100, -1
     unknown) when the map has them. ``resolution`` is metres per cell;
     ``origin = (x, y, yaw)`` is the world pose of the lower-left corner of the
-    lower-left cell, as in ROS map_server.
+    lower-left cell, as in ROS map_server. ``has_resolution`` is False for a
+    map whose format has no resolution (MovingAI, .npy, plain images): its
+    ``resolution`` 1.0 and zero origin then count cells, not metres.
     """
 
     free: npt.NDArray[np.bool_]
     resolution: float = 1.0
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
     occupancy: npt.NDArray[np.int8] | None = None
+    has_resolution: bool = True
 
     @property
     def shape(self) -> tuple[int, int]:
         return (int(self.free.shape[0]), int(self.free.shape[1]))
 
-    def cell_to_world(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """(row, col) cells (..., 2) -> world (x, y) of their centres."""
-        c = np.asarray(cells, dtype=float)
-        height = self.free.shape[0]
-        mx = (c[..., 1] + 0.5) * self.resolution  # along the map's x axis from its origin
-        my = (height - 1 - c[..., 0] + 0.5) * self.resolution  # row 0 is the top: the largest y
+    def map_to_world(self) -> npt.NDArray[np.float64]:
+        """The 3x3 homogeneous transform from the map's own frame to the world: map-frame metres
+        ``(mx, my)`` from the lower-left corner (``mx`` along the columns, ``my`` up the rows) ->
+        world ``(x, y)``, a rotation by the origin's yaw and a shift to its position. Every
+        conversion between cells and the world goes through it (and so do pictures of the map)."""
         ox, oy, yaw = self.origin
         cs, sn = math.cos(yaw), math.sin(yaw)
-        return np.stack([ox + cs * mx - sn * my, oy + sn * mx + cs * my], axis=-1)
+        return np.array([[cs, -sn, ox], [sn, cs, oy], [0.0, 0.0, 1.0]])
+
+    def cell_to_map(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """(row, col) cell-unit points (..., 2) -> map-frame metres (mx, my) (see :meth:`map_to_world`);
+        an integer cell gives its centre, ``(r - 0.5, c - 0.5)`` its upper-left corner."""
+        c = np.asarray(cells, dtype=float)
+        mx = (c[..., 1] + 0.5) * self.resolution  # along the map's x axis from its origin
+        my = (self.free.shape[0] - 1 - c[..., 0] + 0.5) * self.resolution  # row 0 is the top: the largest y
+        return np.stack([mx, my], axis=-1)
+
+    def cell_to_world(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """(row, col) cells (..., 2) -> world (x, y) of their centres."""
+        m = self.cell_to_map(cells)
+        t = self.map_to_world()
+        return np.stack([t[0, 2] + t[0, 0] * m[..., 0] + t[0, 1] * m[..., 1],
+                         t[1, 2] + t[1, 0] * m[..., 0] + t[1, 1] * m[..., 1]], axis=-1)
 
     def extent(self) -> tuple[float, float, float, float]:
         """The map's bounds in world metres, ``(x_min, x_max, y_min, y_max)`` (of its corners)."""
-        rows, cols = self.shape
-        corners = np.array([[0.0, 0.0], [cols, 0.0], [0.0, rows], [cols, rows]]) * self.resolution
-        ox, oy, yaw = self.origin
-        cs, sn = math.cos(yaw), math.sin(yaw)
-        x = ox + cs * corners[:, 0] - sn * corners[:, 1]
-        y = oy + sn * corners[:, 0] + cs * corners[:, 1]
+        return self.crop_extent(0, self.shape[0], 0, self.shape[1])
+
+    def crop_extent(self, r0: int, r1: int, c0: int, c1: int) -> tuple[float, float, float, float]:
+        """The world bounds ``(x_min, x_max, y_min, y_max)`` of the cells ``[r0:r1, c0:c1]`` (their corners)."""
+        corners = self.cell_to_world([[r0 - 0.5, c0 - 0.5], [r0 - 0.5, c1 - 0.5], [r1 - 0.5, c0 - 0.5],
+                                      [r1 - 0.5, c1 - 0.5]])
+        x, y = corners[:, 0], corners[:, 1]
         return (float(x.min()), float(x.max()), float(y.min()), float(y.max()))
 
     def describe_extent(self) -> str:
         """The extent as text, e.g. ``"x -5.00..10.00 m, y -3.00..4.50 m (300x150 cells of 0.05 m)"``."""
         x0, x1, y0, y1 = self.extent()
         rows, cols = self.shape
+        if not self.has_resolution:
+            return f"x {x0:g}..{x1:g}, y {y0:g}..{y1:g} in cells ({cols}x{rows} cells; the map has no resolution)"
         return f"x {x0:.2f}..{x1:.2f} m, y {y0:.2f}..{y1:.2f} m ({cols}x{rows} cells of {self.resolution:g} m)"
 
     def _raw_cells(self, xy: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -397,7 +419,7 @@ def _read_pgm(path: PathLike) -> npt.NDArray[np.uint8]:
 
 def _write_pgm(path: PathLike, image: npt.NDArray[np.uint8]) -> None:
     h, w = image.shape
-    with open(path, "wb") as fh:
+    with open_replacing(path, "wb") as fh:
         fh.write(f"P5\n# written by atstar\n{w} {h}\n255\n".encode("ascii"))
         fh.write(np.ascontiguousarray(image, dtype=np.uint8).tobytes())
 
@@ -570,15 +592,15 @@ def load_ros_map(path: PathLike, *, unknown: str = "obstacle") -> GridMap:
     whether unknown cells (-1) are walkable; a cell is walkable when its value
     is below 50 (:func:`occupancy_to_free`).
     """
-    import yaml
+    from . import _yaml
 
     if unknown not in UNKNOWN_POLICIES:
         raise ValueError(f"unknown: expected one of {UNKNOWN_POLICIES}, got {unknown!r}")
     where = os.fspath(path)
     with open(path, encoding="utf-8") as fh:
         try:
-            meta = yaml.safe_load(fh)
-        except yaml.YAMLError as exc:
+            meta = _yaml.load(fh)  # 5e-2 is a number, as map_server's yaml-cpp reads it
+        except _yaml.YAMLError as exc:
             raise ValueError(f"{where}: not valid YAML: {exc}") from None
     image, resolution, origin, negate, occ_t, free_t, mode = _ros_metadata(where, meta)
     image_path = os.path.join(os.path.dirname(where), image)
@@ -607,7 +629,7 @@ def save_ros_map(path: PathLike, grid: GridMap | npt.ArrayLike, *, resolution: f
     where = os.fspath(path)
     stem = os.path.splitext(os.path.basename(where))[0]
     _write_pgm(os.path.join(os.path.dirname(where), stem + ".pgm"), image)
-    with open(path, "w", encoding="utf-8") as fh:
+    with open_replacing(path, "w", encoding="utf-8") as fh:
         fh.write(f"image: {stem}.pgm\nmode: trinary\nresolution: {resolution}\n"
                  f"origin: [{origin[0]}, {origin[1]}, {origin[2]}]\nnegate: 0\n"
                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
@@ -617,9 +639,13 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
     """Any supported map by its extension.
 
     .yaml/.yml: ROS map_server; .map: MovingAI; .npy: an array (nonzero =
-    walkable); .png/.pgm/other images: grey values >= ``threshold`` walkable
-    (white = free), resolution 1 m per cell.
+    walkable; NaN or infinite cells are an error naming the file and the
+    cell, as :func:`atstar.astar` has them); .png/.pgm/other images: grey
+    values >= ``threshold`` walkable (white = free). Only map_server maps have
+    a resolution; the others come with ``has_resolution=False``.
     """
+    from ._convert import as_free_grid
+
     where = os.fspath(path)
     ext = os.path.splitext(where)[1].lower()
     if not os.path.isfile(where):
@@ -627,7 +653,7 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
     if ext in (".yaml", ".yml"):
         return load_ros_map(path, unknown=unknown)
     if ext == ".map":
-        return GridMap(free=load_movingai(path))
+        return GridMap(free=load_movingai(path), has_resolution=False)
     if ext == ".npy":
         try:
             arr = np.load(where, allow_pickle=False)
@@ -635,5 +661,5 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
             raise ValueError(f"{where}: not a numeric .npy array: {exc}") from None
         if arr.ndim != 2 or arr.size == 0:
             raise ValueError(f"{where}: expected a non-empty 2-D array, got shape {arr.shape}")
-        return GridMap(free=np.asarray(arr != 0))
-    return GridMap(free=read_image(path) >= threshold)
+        return GridMap(free=np.asarray(as_free_grid(arr, where), dtype=bool), has_resolution=False)
+    return GridMap(free=read_image(path) >= threshold, has_resolution=False)

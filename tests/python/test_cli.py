@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 
 import numpy as np
@@ -225,3 +226,131 @@ def test_sweep_help_and_progress_eta(capsys):
     lines = capsys.readouterr().err.strip().splitlines()
     assert lines[-1].startswith("work: 100%  10/10") and lines[-1].endswith("done")
     assert any("ETA" in line for line in lines[:-1])
+
+
+def test_tables_size_their_columns_from_the_content():
+    from atstar.cli._common import metrics_table, text_table
+    from atstar.sim import METRIC_KEYS
+
+    metrics = dict.fromkeys(METRIC_KEYS, 12.9)
+    table = metrics_table([("biwi_hotel:231", "heading_penalty", metrics), ("static", "atstar", metrics)])
+    head, rule, *rows = table.splitlines()
+    assert rows[0].split()[:3] == ["biwi_hotel:231", "heading_penalty", "12.9"], rows[0]
+    assert rows[1].split()[:2] == ["static", "atstar"]
+    assert len({len(head), len(rule), *map(len, rows)}) == 1  # every line as wide: the columns line up
+    assert head.index("planner") == rows[0].index("heading_penalty") == rows[1].index("atstar")
+    wide = text_table(["group", "runs"], [["heading_penalty 20.0 1.5 0.5 0.01", "12"], ["vfh", "3"]], "lr")
+    lines = wide.splitlines()
+    assert lines[2].split() == ["heading_penalty", "20.0", "1.5", "0.5", "0.01", "12"]
+    assert len({len(line) for line in lines}) == 1 and lines[3].endswith(" 3")
+
+
+def test_output_file_names_are_safe_on_every_system(tmp_path, capsys):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text('name: "biwi hotel:5/b"\nduration: 1.0\nperson: {kind: static, x: 3.0, y: 0.0}\n')
+    out = tmp_path / "out"
+    assert cli.main(["run", "--scenario", str(scene), "--gif", "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["scenario"] == "biwi hotel:5/b"  # the id itself is kept
+    names = sorted(p.name for p in out.iterdir())
+    assert "trajectory_biwi_hotel_5_b_atstar.png" in names, names
+    assert all(re.fullmatch(r"[A-Za-z0-9._-]+", n) for n in names), names
+    from atstar._files import safe_file_name
+
+    assert safe_file_name("trajectory_biwi_hotel:5_atstar.png") == "trajectory_biwi_hotel_5_atstar.png"
+    assert safe_file_name('a<b>c"d|e?f*g\\h') == "a_b_c_d_e_f_g_h"
+
+
+def test_plan_refuses_nan_cells_and_reports_cells_without_a_resolution(tmp_path, capsys):
+    from atstar import data
+
+    grid = np.ones((10, 10))
+    grid[5, 5] = np.nan
+    np.save(tmp_path / "nan.npy", grid)
+    assert cli.main(["plan", str(tmp_path / "nan.npy"), "--start", "0,0", "--goal", "9,9", "--cells",
+                     "--out", str(tmp_path / "p.png")]) == 2
+    err = _one_line_error(capsys)
+    assert "nan.npy" in err and "nan at cell (5, 5)" in err and "not finite" in err, err
+    with pytest.raises(ValueError, match=r"nan\.npy: value nan at cell \(5, 5\)"):
+        maps.load_map(tmp_path / "nan.npy")
+    # a MovingAI map has no resolution: lengths in cells only, none in metres
+    rooms = data.path("rooms.map")
+    assert cli.main(["plan", rooms, "--start", "1,1", "--goal", "62,62", "--cells", "--out",
+                     str(tmp_path / "r.png")]) == 0
+    out = capsys.readouterr().out
+    assert "length 113.40 cells," in out and " m," not in out and "113.40 m" not in out, out
+    assert cli.main(["plan", rooms, "--start", "1,1", "--goal", "62,62", "--cells", "--out",
+                     str(tmp_path / "r.png"), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["length_cells"] == pytest.approx(113.40, abs=0.01)
+    assert result["length_m"] is None and result["resolution_m"] is None and result["path_m"] is None
+    assert not maps.load_map(rooms).has_resolution and maps.load_map(data.path("office.yaml")).has_resolution
+
+
+def test_plan_takes_and_draws_world_coordinates_on_a_rotated_map(tmp_path, capsys):
+    """stata's map has origin yaw 3.14: a start typed in world metres is that point, drawn there."""
+    free = np.ones((40, 60), bool)
+    free[10:30, 25:30] = False
+    grid = maps.GridMap(free=free, resolution=0.1, origin=(10.0, 20.0, 3.14))
+    maps.save_ros_map(tmp_path / "turned.yaml", grid)
+    loaded = maps.load_map(tmp_path / "turned.yaml")
+    start, goal = (9.3, 19.2), (5.2, 17.4)
+    assert cli.main(["plan", str(tmp_path / "turned.yaml"), "--start", f"{start[0]},{start[1]}", "--goal",
+                     f"{goal[0]},{goal[1]}", "--out", str(tmp_path / "p.png"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["start_cell"] == loaded.world_to_cell(start).tolist()
+    first, last = np.array(data["path_m"][0]), np.array(data["path_m"][-1])
+    assert np.hypot(*(first - start)) < 0.08 and np.hypot(*(last - goal)) < 0.08  # within a cell's half-diagonal
+
+
+def test_no_path_has_its_own_exit_code(tmp_path, capsys):
+    from atstar.cli._common import EXIT_NO_PATH, EXIT_USAGE
+
+    assert EXIT_NO_PATH not in (0, EXIT_USAGE, 130)
+    free = np.ones((20, 30), bool)
+    free[:, 14:16] = False  # a wall from top to bottom
+    maps.save_ros_map(tmp_path / "split.yaml", free, resolution=0.1)
+    argv = ["plan", str(tmp_path / "split.yaml"), "--start", "5,5", "--goal", "5,25", "--cells", "--out",
+            str(tmp_path / "p.png")]
+    assert cli.main(argv) == EXIT_NO_PATH
+    assert "no path" in capsys.readouterr().out and (tmp_path / "p.png").exists()  # still drawn
+    assert cli.main([*argv, "--json", "--planner", "atstar"]) == EXIT_NO_PATH
+    assert json.loads(capsys.readouterr().out)["found"] is False
+    with pytest.raises(SystemExit):
+        cli.main(["plan", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"{EXIT_NO_PATH} no path" in text and f"{EXIT_USAGE} bad input" in text, text
+
+
+def test_ctrl_c_while_writing_leaves_no_partial_file(tmp_path, capsys, monkeypatch):
+    """Ctrl-C during the GIF of atstar demo: no atstar_moving.gif with some of its frames, no temporary file."""
+    from atstar import plot
+
+    write_gif = plot.save_animation
+
+    def interrupted_half_way(filename, run, *, every=2, fps=10, progress=None):
+        def stop(i, n):
+            if i == n // 2:
+                raise KeyboardInterrupt
+        write_gif(filename, run, every=every, fps=fps, progress=stop)
+
+    monkeypatch.setattr(plot, "save_animation", interrupted_half_way)
+    assert cli.main(["demo", "--out", str(tmp_path), "--json"]) == 130
+    assert not (tmp_path / "atstar_moving.gif").exists()
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")], list(tmp_path.iterdir())
+    assert (tmp_path / "trajectories_static.png").exists()  # what was finished before stays
+
+
+def test_every_writer_replaces_its_file_whole(tmp_path):
+    from atstar._files import replacing
+
+    target = tmp_path / "metrics.json"
+    target.write_text("old")
+    with pytest.raises(KeyboardInterrupt), replacing(target) as part:
+        assert os.path.dirname(part) == str(tmp_path) and part.endswith(".json")
+        with open(part, "w") as fh:
+            fh.write("half")
+        raise KeyboardInterrupt
+    assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["metrics.json"]
+    with replacing(target) as part, open(part, "w") as fh:
+        fh.write("new")
+    assert target.read_text() == "new" and sorted(os.listdir(tmp_path)) == ["metrics.json"]

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from .._files import open_replacing, safe_file_name
 from ._common import Progress, metrics_table, writable_dir
 
 #: What demo runs: the recommended AT* and plain A* (string-pulled headings), the paper's literal pair,
@@ -32,10 +33,15 @@ def scenario_spec(text: str) -> dict[str, Any]:
         raise ValueError(f"--scenario: {exc}") from None
 
 
+def run_file(out: str, kind: str, run: Any, ext: str) -> str:
+    """``out/KIND_SCENARIO_PLANNER.EXT`` with the scene id made a safe file name (``biwi_hotel:5`` ->
+    ``biwi_hotel_5``); the id itself stays as it is in tables and JSON."""
+    return os.path.join(out, safe_file_name(f"{kind}{'_' if kind else ''}{run.scenario}_{run.planner}{ext}"))
+
+
 def _write_run_logs(out: str, run: Any) -> None:
-    base = os.path.join(out, f"log_{run.scenario}_{run.planner}")
-    run.save_npz(base + ".npz")
-    run.save_csv(base + ".csv")
+    run.save_npz(run_file(out, "log", run, ".npz"))
+    run.save_csv(run_file(out, "log", run, ".csv"))
 
 
 def _steps(spec: dict[str, Any], dt: float) -> int:
@@ -75,8 +81,7 @@ def _demo(args: argparse.Namespace) -> int:
         plot.save_trajectories(os.path.join(args.out, f"trajectories_{scen}.png"), runs,
                                title=f"{scen}: robot paths (paper Fig. {'18' if scen == 'static' else '23'})")
         drawing.advance()
-        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs,
-                           threshold_deg=cfg.follower.heading_threshold_deg,
+        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs, config=cfg.follower,
                            title=f"{scen}: desired heading and |Δγ| per cycle (paper Fig. 19)")
         drawing.advance()
     # window_replan.png: the first AT* re-plan (recommended AT* first, then the paper's), else its first
@@ -96,7 +101,7 @@ def _demo(args: argparse.Namespace) -> int:
     if args.gif:
         plot.save_animation(os.path.join(args.out, "atstar_moving.gif"), gif_run, every=4,
                             progress=drawing.callback())
-    with open(os.path.join(args.out, "metrics.json"), "w") as fh:
+    with open_replacing(os.path.join(args.out, "metrics.json")) as fh:
         json.dump({"seed": args.seed, "metrics": results}, fh, indent=2)
     if args.json:
         print(json.dumps({"seed": args.seed, "metrics": results}, indent=2))
@@ -125,6 +130,7 @@ def _run_spec(args: argparse.Namespace) -> dict[str, Any]:
 def _run(args: argparse.Namespace) -> int:
     """One scenario with one planner."""
     from ..sim import SimConfig, simulate
+    from ..sim.scenarios import scenario_config
 
     spec = _run_spec(args)
     writable_dir(args.out)
@@ -137,7 +143,7 @@ def _run(args: argparse.Namespace) -> int:
         _new_bag_folder(args.bag)
     run = simulate(spec, args.planner, seed=args.seed, config=cfg, snapshot_every=2 if args.gif else 0,
                    progress=bar.callback(), record_inputs=bool(args.bag), as_messages=args.as_messages)
-    result = write_run_outputs(args.out, run, cfg, gif=args.gif, quiet=args.json)
+    result = write_run_outputs(args.out, run, scenario_config(spec, cfg), gif=args.gif, quiet=args.json)
     if args.bag:
         from ..ros.bag import write_run_bag
 
@@ -162,24 +168,24 @@ def _new_bag_folder(path: str) -> None:
 
 def write_run_outputs(out: str, run: Any, cfg: Any, *, gif: bool = False, quiet: bool = False) -> dict[str, Any]:
     """What ``atstar run`` writes for a run into ``out``: logs, trajectory and headings plots, the GIF
-    (``gif``), and ``metrics_SCENARIO_PLANNER.json``; returns what that file holds."""
+    (``gif``), and ``metrics_SCENARIO_PLANNER.json`` (file names through :func:`run_file`); returns
+    what that file holds. ``cfg``: the run's SimConfig with its scenario applied (the thresholds the
+    run's planner had are drawn)."""
     from .. import plot
 
     frames = plot.animation_frames(run, every=4) if gif else 0
     drawing = Progress(2 + frames, "drawing", quiet=quiet, unit="pictures and frames")
     _write_run_logs(out, run)
-    plot.save_trajectories(os.path.join(out, f"trajectory_{run.scenario}_{run.planner}.png"), [run],
-                           title=f"{run.scenario} / {run.planner}")
+    plot.save_trajectories(run_file(out, "trajectory", run, ".png"), [run], title=f"{run.scenario} / {run.planner}")
     drawing.advance()
-    plot.save_headings(os.path.join(out, f"headings_{run.scenario}_{run.planner}.png"), [run],
-                       threshold_deg=cfg.follower.heading_threshold_deg, title=f"{run.scenario} / {run.planner}")
+    plot.save_headings(run_file(out, "headings", run, ".png"), [run], config=cfg.follower,
+                       title=f"{run.scenario} / {run.planner}")
     drawing.advance()
     if gif:
-        plot.save_animation(os.path.join(out, f"{run.scenario}_{run.planner}.gif"), run, every=4,
-                            progress=drawing.callback())
+        plot.save_animation(run_file(out, "", run, ".gif"), run, every=4, progress=drawing.callback())
     result = {"scenario": run.scenario, "planner": run.planner, "seed": run.seed, "end": run.end_reason,
               "metrics": run.metrics}
-    with open(os.path.join(out, f"metrics_{run.scenario}_{run.planner}.json"), "w") as fh:
+    with open_replacing(run_file(out, "metrics", run, ".json")) as fh:
         json.dump(result, fh, indent=2)
     return result
 

@@ -9,7 +9,8 @@ import json
 import os
 from typing import Any
 
-from ._common import Progress, writable_dir
+from .._files import open_replacing, replacing
+from ._common import MissingExtra, Progress, text_table, writable_dir
 
 
 def _grid(items: list[str] | None) -> dict[str, list[float]]:
@@ -27,7 +28,7 @@ def _grid(items: list[str] | None) -> dict[str, list[float]]:
 
 def _sweep(args: argparse.Namespace) -> int:
     from .. import plot
-    from ..sweep import COLUMNS, SweepSpec, run_sweep, summarize, task_count
+    from ..sweep import COLUMNS, SweepSpec, require_dask, run_sweep, summarize, task_count
     from .simulate import planner_list
 
     grid = _grid(args.grid)
@@ -38,8 +39,16 @@ def _sweep(args: argparse.Namespace) -> int:
     spec = SweepSpec(scenarios=args.scenarios, planners=planner_list(args.planners, "--planners"), grid=grid,
                      duration=args.duration, family=family, pedestrians=args.pedestrians,
                      follow=follow)  # validated here, before any work starts
-    writable_dir(args.out)
+    if args.dask:
+        try:
+            require_dask()
+        except ImportError as exc:
+            raise MissingExtra(f"--dask: {exc}") from None
     csv_path = os.path.join(args.out, "rows.csv")
+    if os.path.exists(csv_path) and not args.resume:
+        raise ValueError(f"--out: {csv_path} holds an earlier sweep: --resume continues it; or remove it, or "
+                         "choose another --out")
+    writable_dir(args.out)
     bar = Progress(task_count(spec), "sweep", quiet=args.json, unit="runs")
     state = {"last": 0}
 
@@ -56,12 +65,13 @@ def _sweep(args: argparse.Namespace) -> int:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        pq.write_table(pa.Table.from_pylist(rows), os.path.join(args.out, "rows.parquet"))
+        with replacing(os.path.join(args.out, "rows.parquet")) as part:
+            pq.write_table(pa.Table.from_pylist(rows), part)
     except ImportError:
         pass
     by = ["planner"] + [k for k, v in grid.items() if len(v) > 1]
     summary = summarize(rows, by=by)
-    with open(os.path.join(args.out, "summary.csv"), "w", newline="") as fh:
+    with open_replacing(os.path.join(args.out, "summary.csv"), "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(summary[0]))
         writer.writeheader()
         writer.writerows(summary)
@@ -69,17 +79,14 @@ def _sweep(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"tasks": len(rows), "summary": summary}, indent=2))
         return 0
-    head = (f"{'group':<28}{'runs':>6}{'max|Δγ|°':>11}{'±95%':>7}{'p95°':>7}{'>thr':>7}{'at fault':>9}"
-            f"{'success':>9}{'follow m':>9}{'visible':>8}{'path m':>8}")
-    print(head)
-    print("-" * len(head))
-    for s in summary:
-        group = " ".join(str(s[b]) for b in by)
-        print(f"{group:<28}{s['runs']:>6}{_num(s['max_heading_change_deg'], 11, 1)}"
-              f"{_num(s['max_heading_change_deg_ci95'], 7, 1)}{_num(s['p95_heading_change_deg'], 7, 1)}"
-              f"{_num(s['heading_changes_over_threshold'], 7, 2)}{s['at_fault_rate']:>9.3f}{s['success_rate']:>9.3f}"
-              f"{_num(s['mean_follow_distance_m'], 9, 2)}{_num(s['target_visible_ratio'], 8, 2)}"
-              f"{_num(s['path_length_m'], 8, 2)}")
+    columns = [("max|Δγ|°", "max_heading_change_deg", 1), ("±95%", "max_heading_change_deg_ci95", 1),
+               ("p95°", "p95_heading_change_deg", 1), (">thr", "heading_changes_over_threshold", 2),
+               ("at fault", "at_fault_rate", 3), ("success", "success_rate", 3),
+               ("follow m", "mean_follow_distance_m", 2), ("visible", "target_visible_ratio", 2),
+               ("path m", "path_length_m", 2)]
+    cells = [[" ".join(str(s[b]) for b in by), str(s["runs"]), *(_num(s[k], d) for _, k, d in columns)]
+             for s in summary]
+    print(text_table(["group", "runs", *(h for h, _, _ in columns)], cells, "l" + "r" * (1 + len(columns))))
     print(f"\nwrote rows.csv ({len(COLUMNS)} columns), summary.csv and plots to {args.out}/")
     return 0
 
@@ -91,8 +98,8 @@ def _ids(text: str) -> list[int]:
         raise ValueError(f"--follow: expected a comma list of pedestrian ids, got {text!r}") from None
 
 
-def _num(value: Any, width: int, digits: int) -> str:
-    return f"{'-':>{width}}" if value is None else f"{value:>{width}.{digits}f}"
+def _num(value: Any, digits: int) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
 
 
 def register(sub: Any) -> None:
@@ -123,7 +130,8 @@ def register(sub: Any) -> None:
     sweep.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default: 25)")
     sweep.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                        help="local worker processes (default: one per CPU core)")
-    sweep.add_argument("--dask", default=None, metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786")
+    sweep.add_argument("--dask", default=None, metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786 (needs the dask extra: "
+                       "python -m pip install 'atstar[dask]')")
     sweep.add_argument("--out", default="atstar-sweep", help="output folder (default: ./atstar-sweep)")
     sweep.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")
     sweep.add_argument("--json", action="store_true", help="print the summary as JSON")

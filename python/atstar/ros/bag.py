@@ -33,6 +33,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .._extras import MissingExtra
+from .._files import open_replacing
 from .._paths import writable_dir
 from ..stats import heading_change_stats
 from .messages import (
@@ -613,7 +614,7 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
     try:
         t = np.array([(s.t_ns - t0) / 1e9 for s in steps])
         run = SimpleNamespace(planner=planner, log={"t": t, "desired_heading": np.array([s.heading for s in steps])})
-        plot.save_headings(os.path.join(out, "headings.png"), [run], threshold_deg=config.heading_threshold_deg,
+        plot.save_headings(os.path.join(out, "headings.png"), [run], config=config,
                            title=f"{os.path.basename(os.path.normpath(bag))}: commanded heading and |Δγ| per scan")
         if gif:
             plot.save_window_animation(os.path.join(out, "windows.gif"), snapshots,
@@ -622,7 +623,7 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
         summary["outputs"] = {"commands_csv": "commands.csv", "metrics": "metrics.json", "headings": "headings.png",
                               "gif": "windows.gif" if gif else None, "bag": bag_name,
                               "bag_topics": [topic for topic, _ in CommandBag.TOPICS], "path_frame": frame_id}
-        with open(os.path.join(out, "metrics.json"), "w") as fh:
+        with open_replacing(os.path.join(out, "metrics.json")) as fh:
             json.dump(summary, fh, indent=2)
     except BaseException:
         _remove_old_outputs(Path(out))
