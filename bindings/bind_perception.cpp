@@ -76,7 +76,7 @@ void init_perception(py::module_& m) {
   m.def(
       "scan_points",
       [](const py::array& ranges, double angle_min, double angle_increment, double range_min, double range_max,
-         double laser_x, double laser_y, double laser_yaw) {
+         double laser_x, double laser_y, double laser_yaw, const atstar::Footprint* footprint) {
         atstar::ScanView scan;
         scan.ranges = f64_rows(ranges, 0, "ranges", scan.count);
         scan.angle_min = angle_min;
@@ -86,16 +86,18 @@ void init_perception(py::module_& m) {
         const double pose[3] = {laser_x, laser_y, laser_yaw};
         std::vector<double> xy;
         std::vector<std::int64_t> beams;
+        atstar::ScanTally t;
         {
-          py::gil_scoped_release release;
+          py::gil_scoped_release release;  // `ranges` is held by the caller; the footprint is immutable
           xy.reserve(2 * scan.count);
           beams.reserve(scan.count);
-          atstar::scan_points(scan, pose, xy, beams);
+          t = atstar::scan_points(scan, pose, footprint, xy, beams);
         }
-        return py::make_tuple(pairs_array(xy), vector_array(beams));
+        return py::make_tuple(pairs_array(xy), vector_array(beams),
+                              py::make_tuple(t.points, t.footprint, t.too_close, t.no_return, t.invalid));
       },
       py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"), py::arg("range_min"), py::arg("range_max"),
-      py::arg("laser_x"), py::arg("laser_y"), py::arg("laser_yaw"));
+      py::arg("laser_x"), py::arg("laser_y"), py::arg("laser_yaw"), py::arg("footprint") = py::none());
 
   py::class_<PyPerception>(m, "PerceptionCore")
       .def(py::init([](int cells, double cell, double inflation, double robot_radius, double memory,

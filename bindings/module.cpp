@@ -15,6 +15,7 @@ void init_components(py::module_& m);
 void init_raycast(py::module_& m);
 void init_tracking(py::module_& m);
 void init_perception(py::module_& m);
+void init_footprint(py::module_& m);
 }  // namespace atstar_bind
 
 PYBIND11_MODULE(_core, m) {
@@ -30,5 +31,6 @@ PYBIND11_MODULE(_core, m) {
   atstar_bind::init_components(m);
   atstar_bind::init_raycast(m);
   atstar_bind::init_tracking(m);
+  atstar_bind::init_footprint(m);
   atstar_bind::init_perception(m);
 }

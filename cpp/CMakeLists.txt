@@ -17,6 +17,7 @@ add_library(atstar_core STATIC
   src/raycast.cpp
   src/tracking.cpp
   src/perception.cpp
+  src/footprint.cpp
 )
 add_library(atstar::core ALIAS atstar_core)
 target_include_directories(atstar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -10,9 +10,9 @@
 
 namespace atstar {
 
-std::size_t scan_points(const ScanView& scan, const double laser_pose[3], std::vector<double>& xy,
-                        std::vector<std::int64_t>& beams) {
-  std::size_t added = 0;
+ScanTally scan_points(const ScanView& scan, const double laser_pose[3], const Footprint* footprint,
+                      std::vector<double>& xy, std::vector<std::int64_t>& beams) {
+  ScanTally tally;
   for (std::size_t i = 0; i < scan.count; ++i) {
     const double r = scan.ranges[i];
     double dist;
@@ -20,16 +20,32 @@ std::size_t scan_points(const ScanView& scan, const double laser_pose[3], std::v
       dist = r;
     } else if (std::isinf(r) && r < 0) {  // too close to measure: an obstacle as near as can be
       dist = scan.range_min;
+      ++tally.too_close;
     } else {
+      if (std::isinf(r)) {
+        ++tally.no_return;
+      } else {
+        ++tally.invalid;
+      }
       continue;
     }
     const double a = scan.angle_min + scan.angle_increment * static_cast<double>(i) + laser_pose[2];
-    xy.push_back(laser_pose[0] + dist * std::cos(a));
-    xy.push_back(laser_pose[1] + dist * std::sin(a));
+    const double x = laser_pose[0] + dist * std::cos(a), y = laser_pose[1] + dist * std::sin(a);
+    if (footprint != nullptr && footprint->contains(x, y)) {
+      ++tally.footprint;
+      continue;
+    }
+    xy.push_back(x);
+    xy.push_back(y);
     beams.push_back(static_cast<std::int64_t>(i));
-    ++added;
+    ++tally.points;
   }
-  return added;
+  return tally;
+}
+
+std::size_t scan_points(const ScanView& scan, const double laser_pose[3], std::vector<double>& xy,
+                        std::vector<std::int64_t>& beams) {
+  return scan_points(scan, laser_pose, nullptr, xy, beams).points;
 }
 
 void check_perception_options(const PerceptionOptions& o) {

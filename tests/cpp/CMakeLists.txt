@@ -16,6 +16,7 @@ atstar_add_test(test_window)
 atstar_add_test(test_raycast)
 atstar_add_test(test_tracking)
 atstar_add_test(test_perception)
+atstar_add_test(test_footprint)
 
 # The thinning test once more against the core's thinning built with the
 # portable two-word type (what compilers without vector extensions use).

@@ -257,7 +257,7 @@ def test_controller_states_and_limits():
     assert c.step(estimate(2.0, 1.5, seen=False), 0.2, True, False, 0.1)[2] == "turning"  # 37 deg: still turning
     assert c.step(estimate(2.0, 0.5, seen=False), 0.2, True, False, 0.1)[2] == "searching"  # 14 deg: drives
     assert c.step(estimate(2.0, 1.5, seen=False), 0.2, True, False, 0.1)[2] == "searching"  # 37 deg: no turn yet
-    assert set(STATES) == {"following", "close", "searching", "turning", "lost", "blocked", "no_target"}
+    assert set(STATES) == {"following", "close", "searching", "turning", "lost", "blocked", "no_target", "sensor_fault"}
 
 
 def test_follower_turns_toward_a_person_who_left_the_field_of_view():

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "atstar/footprint.hpp"
 #include "atstar/types.hpp"
 #include "atstar/window.hpp"
 
@@ -28,13 +29,39 @@ struct ScanView {
   double range_max = 0.0;
 };
 
+/// What a scan's readings were (ROS REP-117), counted by scan_points.
+struct ScanTally {
+  /// Points given: valid returns and too-close readings outside the footprint.
+  std::size_t points = 0;
+  /// Valid returns and too-close readings inside the footprint (the robot itself), dropped.
+  std::size_t footprint = 0;
+  /// -infinity readings (too close to measure), each a point at range_min unless inside the footprint.
+  std::size_t too_close = 0;
+  /// +infinity readings: nothing within range along the beam (no point, but valid).
+  std::size_t no_return = 0;
+  /// NaN and finite ranges outside [range_min, range_max] (Hokuyo drivers' 0.0 error code among them): no point.
+  std::size_t invalid = 0;
+
+  /// No reading says anything about the world around the robot: no point outside the footprint
+  /// and no +infinity. A sensor fault (an all-NaN scan, a blinded or disconnected scanner), not
+  /// free space; an all-+infinity scan is valid ("nothing within range").
+  bool blind() const { return points == 0 && no_return == 0; }
+};
+
 /// The scan's obstacle points in the robot frame, and each one's beam index
 /// (REP-117): a finite range within [range_min, range_max] gives a point,
 /// -infinity (too close to measure) a point at range_min; +infinity, NaN and
-/// finite ranges outside the limits give none. `laser_pose` is the scanner's
-/// (x, y, yaw) in the robot frame. Appends to `xy` (pairs) and `beams`;
-/// returns the number of points. The arithmetic is numpy's (same results as
+/// finite ranges outside the limits give none (so does 0.0, the error code
+/// Hokuyo drivers write, below any range_min > 0; a scan that says range_min
+/// = 0 makes 0.0 a return at the laser: contact, the safe reading). `laser_pose` is the scanner's (x, y, yaw) in the robot
+/// frame. Points strictly inside `footprint` (robot frame; nullptr: none) are
+/// the robot's own body and are dropped. Appends to `xy` (pairs) and `beams`;
+/// returns what the readings were. The arithmetic is numpy's (same results as
 /// atstar.follow.scan_points had in numpy).
+ScanTally scan_points(const ScanView& scan, const double laser_pose[3], const Footprint* footprint,
+                      std::vector<double>& xy, std::vector<std::int64_t>& beams);
+
+/// As above without a footprint; returns the number of points.
 std::size_t scan_points(const ScanView& scan, const double laser_pose[3], std::vector<double>& xy,
                         std::vector<std::int64_t>& beams);
 

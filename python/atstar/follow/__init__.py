@@ -9,8 +9,9 @@ A robot, a recorded bag and the simulator drive the same ``Follower.step``.
 from .config import FollowerConfig
 from .control import STATES, Controller
 from .follower import PLANNERS, Command, Follower, make_planner
+from .footprint import Footprint
 from .perception import Perception, WindowView, rasterize
-from .scan import Scan, as_scan, as_scans, scan_points, scans_points
+from .scan import Scan, ScanReading, as_scan, as_scans, read_scans, scan_points, scans_points
 from .tracker import Clusters, Estimate, Tracker, cluster_points
 
 __all__ = [
@@ -22,8 +23,10 @@ __all__ = [
     "Estimate",
     "Follower",
     "FollowerConfig",
+    "Footprint",
     "Perception",
     "Scan",
+    "ScanReading",
     "Tracker",
     "WindowView",
     "as_scan",
@@ -31,6 +34,7 @@ __all__ = [
     "cluster_points",
     "make_planner",
     "rasterize",
+    "read_scans",
     "scan_points",
     "scans_points",
 ]

@@ -10,6 +10,7 @@ from typing import Any
 
 from .._planning import PATH_MODES
 from ..frames import Window
+from .footprint import Footprint
 
 __all__ = ["FollowerConfig"]
 
@@ -65,6 +66,12 @@ class FollowerConfig:
     ``atstar_threshold_deg``, chosen by ``benchmarks/tune.py`` on tuning scenes
     (docs/tuning.txt); ``heading_threshold_deg`` is the paper's AT*'s and the
     threshold the metrics count heading changes above.
+
+    Footprint: ``footprint``, the robot's body in the base frame (a radius in m, a list of
+    polygon vertices [[x, y], ...], or a :class:`~atstar.follow.Footprint`; None: none). Laser
+    returns inside it are the robot itself: they are dropped and counted
+    (:attr:`atstar.follow.Command.self_returns`); the simulator counts the contacts of this shape
+    instead of the ``robot_radius`` disc. Planning keeps inflating by ``robot_radius``.
 
     Lasers: ``laser_pose`` (x, y, yaw) of the scanner in the robot frame (m, m,
     rad); for several scanners (front and rear, or any set) ``lasers``, one
@@ -126,6 +133,7 @@ class FollowerConfig:
     static_after: float = 0.5
     accel_noise: float = 1.0
     coast_time: float = 2.0
+    footprint: Footprint | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.window_cells, bool) or not isinstance(self.window_cells, int) or self.window_cells < 3:
@@ -166,6 +174,10 @@ class FollowerConfig:
                                  "in lasers (laser_pose is the one-laser form)")
             object.__setattr__(self, "laser_pose", lasers[0])
         object.__setattr__(self, "lasers", lasers)
+        try:
+            object.__setattr__(self, "footprint", Footprint.of(self.footprint))
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"footprint: {exc}".replace("footprint: footprint", "footprint")) from None
         Window(self.window_cells, self.cell)  # validates the geometry
 
     @property

@@ -16,8 +16,9 @@ __all__ = ["STATES", "Controller"]
 #: searching: the person is not seen, driving to where they were last seen / are predicted;
 #: turning: turning in place toward a prediction outside the field of view;
 #: lost: not seen for lost_timeout, stopped; blocked: no path, or the robot touches an obstacle, stopped;
-#: no_target: never seen, stopped.
-STATES = ("following", "close", "searching", "turning", "lost", "blocked", "no_target")
+#: no_target: never seen, stopped; sensor_fault: a scan with no reading that tells of the world
+#: (every beam NaN, an error code, out of limits or the robot itself), stopped at once (Follower.step).
+STATES = ("following", "close", "searching", "turning", "lost", "blocked", "no_target", "sensor_fault")
 
 # Below this speed (m/s) the robot turns in place; above it, braking, it still follows the plan's heading.
 _ROLLING = 0.1
@@ -37,6 +38,12 @@ class Controller:
         self.reset()
 
     def reset(self) -> None:
+        self._turning = False
+        self.v = 0.0
+        self.omega = 0.0
+
+    def halt(self) -> None:
+        """Stop at once (a sensor fault): the next step's speed limits start from standstill."""
         self._turning = False
         self.v = 0.0
         self.omega = 0.0

@@ -19,7 +19,7 @@ from ..frames import wrap
 from .config import FollowerConfig
 from .control import Controller
 from .perception import Perception
-from .scan import as_scans, scans_points
+from .scan import as_scans, read_scans
 from .tracker import Estimate, Tracker
 
 __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
@@ -71,7 +71,8 @@ class Command:
     None); ``goal`` (window cell or None); ``target`` (the tracked person,
     robot frame (x, y) m, or None); ``desired_heading`` (the plan's heading
     in the compass frame, radians, or None); ``window`` (the walkable grid
-    planned in); ``timings`` (µs per stage).
+    planned in); ``timings`` (µs per stage); ``self_returns`` (laser returns inside
+    ``FollowerConfig.footprint``, the robot itself, dropped this step).
     """
 
     v: float
@@ -84,6 +85,7 @@ class Command:
     window: npt.NDArray[np.bool_]
     estimate: Estimate | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    self_returns: int = 0
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:
@@ -171,7 +173,12 @@ class Follower:
 
         ``scan``: sensor_msgs/LaserScan-like (see :func:`atstar.follow.as_scan`),
         or with several lasers (``config.lasers``) a list of them, one per
-        mount in that order.
+        mount in that order. REP-117: ``+inf`` is "nothing within range",
+        ``-inf`` an obstacle closer than ``range_min``, NaN, ``0.0`` and values
+        outside the limits no reading; returns inside ``config.footprint`` are
+        the robot itself. A scan with no reading that tells of the world (all
+        NaN, say) is a sensor fault: the command is zero and the state
+        ``"sensor_fault"``; an all-``+inf`` scan is valid.
         ``heading``: compass / IMU yaw (radians, world frame). ``target``: the
         person's (x, y) in the robot frame from a detector, or None;
         ``bearing``: a camera bearing to the person (radians, robot frame)
@@ -194,11 +201,14 @@ class Follower:
                       yaw)
         self._heading = yaw
         self.perception.carry(dx, dy, dyaw, dt)
-        points, segments = scans_points(scans, self._mounts)
+        reading = read_scans(scans, self._mounts, cfg.footprint)
+        points, segments = reading.points, reading.segments
         t1 = time.perf_counter()
         estimate = self.tracker.update(points, self._pose, dt, bearing=seen_bearing, detection=detection,
                                        old=self.perception.old_points(cfg.static_after), segments=segments)
         t2 = time.perf_counter()
+        if reading.blind:  # no reading tells of the world: a sensor fault, not free space
+            return self._fault(estimate, reading.self_returns, t0, t1, t2)
         view = self.perception.build(scans, points, estimate)
         t3 = time.perf_counter()
         goal, plan = self._plan(view.free, estimate, (dx, dy, dyaw))
@@ -215,7 +225,21 @@ class Follower:
         timings = {"perception": (t1 - t0 + t3 - t2) * us, "tracking": (t2 - t1) * us, "planning": (t4 - t3) * us,
                    "control": (t5 - t4) * us, "total": (t5 - t0) * us}
         return Command(v, omega, state, plan, goal, None if estimate is None else estimate.xy, desired, view.free,
-                       estimate, timings)
+                       estimate, timings, reading.self_returns)
+
+    def _fault(self, estimate: Estimate | None, self_returns: int, t0: float, t1: float, t2: float) -> Command:
+        """A scan with no reading that tells of the world (every beam NaN, an error code, out of
+        limits, or the robot itself): stop at once, state "sensor_fault". The tracker has predicted
+        (and taken a detection, if one came); no window is built and nothing is planned."""
+        self.controller.halt()
+        self._command = (0.0, 0.0)
+        t3 = time.perf_counter()
+        us = 1e6
+        timings = {"perception": (t1 - t0) * us, "tracking": (t2 - t1) * us, "planning": 0.0,
+                   "control": (t3 - t2) * us, "total": (t3 - t0) * us}
+        n = self.config.window_cells
+        return Command(0.0, 0.0, "sensor_fault", None, None, None if estimate is None else estimate.xy, None,
+                       np.zeros((n, n), dtype=bool), estimate, timings, self_returns)
 
     def _plan(self, free: npt.NDArray[np.bool_], estimate: Estimate | None,
               motion: tuple[float, float, float]) -> tuple[tuple[int, int] | None, Plan | None]:

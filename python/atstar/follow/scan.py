@@ -11,8 +11,9 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _core
+from .footprint import Footprint
 
-__all__ = ["Scan", "as_scan", "as_scans", "scan_points", "scans_points"]
+__all__ = ["Scan", "ScanReading", "as_scan", "as_scans", "read_scans", "scan_points", "scans_points"]
 
 Array = npt.NDArray[np.float64]
 
@@ -104,35 +105,77 @@ def as_scans(scan: Any, count: int) -> list[Scan]:
     return [as_scan(scan)]
 
 
-def scans_points(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...]
-                 ) -> tuple[Array, Array]:
-    """Every scan's points (robot frame, m), one laser after the other, and the segments
-    that say where each laser's points begin: a (k, 3) array of (begin, x, y) with the
-    laser's position (m, robot frame), as :func:`atstar.follow.cluster_points` and the
-    tracker take them."""
-    if len(scans) == 1:
-        points, _ = scan_points(scans[0], mounts[0])
-        return points, np.array([[0.0, mounts[0][0], mounts[0][1]]])
-    parts = [scan_points(sc, m)[0] for sc, m in zip(scans, mounts)]
+@dataclass(frozen=True)
+class ScanReading:
+    """One cycle's scans read into points (:func:`read_scans`).
+
+    ``points``: every laser's points (robot frame, m), one laser after the other, the robot's
+    own returns dropped; ``segments``: where each laser's points begin and where the laser stands
+    ((k, 3) of begin, x, y), as :func:`atstar.follow.cluster_points` and the tracker take them;
+    ``self_returns``: returns inside the footprint, dropped; ``blind``: the indices of the scans
+    with no reading that tells of the world (REP-117: every reading NaN, an error code, out of
+    limits, or the robot itself; an all-``+inf`` scan is valid, "nothing within range").
+    """
+
+    points: Array
+    segments: Array
+    self_returns: int
+    blind: tuple[int, ...]
+
+
+def read_scans(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...],
+               footprint: Footprint | None = None) -> ScanReading:
+    """Every scan's points in the robot frame (see :func:`scan_points`), without the returns inside
+    ``footprint``, and what the readings were (:class:`ScanReading`)."""
+    fp = None if footprint is None else footprint.core
+    parts, own, blind = [], 0, []
+    for i, (sc, m) in enumerate(zip(scans, mounts)):
+        ranges = sc.ranges if sc.ranges.flags.c_contiguous else np.ascontiguousarray(sc.ranges)
+        pts, _, (n, inside, _close, no_return, _bad) = _core.scan_points(
+            ranges, sc.angle_min, sc.angle_increment, sc.range_min, sc.range_max, float(m[0]), float(m[1]),
+            float(m[2]), fp)
+        parts.append(pts)
+        own += inside
+        if n == 0 and no_return == 0:
+            blind.append(i)
+    if len(parts) == 1:
+        return ScanReading(parts[0], np.array([[0.0, mounts[0][0], mounts[0][1]]]), int(own), tuple(blind))
     begins = np.cumsum([0] + [len(p) for p in parts[:-1]])
     segments = np.array([[b, m[0], m[1]] for b, m, p in zip(begins, mounts, parts) if len(p)] or [[0.0, 0.0, 0.0]],
                         dtype=np.float64)
-    return np.ascontiguousarray(np.concatenate(parts)), segments
+    return ScanReading(np.ascontiguousarray(np.concatenate(parts)), segments, int(own), tuple(blind))
 
 
-def scan_points(scan: Scan, laser_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
-                ) -> tuple[Array, npt.NDArray[np.intp]]:
+def scans_points(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...],
+                 footprint: Footprint | None = None) -> tuple[Array, Array]:
+    """Every scan's points (robot frame, m), one laser after the other, and the segments
+    that say where each laser's points begin: a (k, 3) array of (begin, x, y) with the
+    laser's position (m, robot frame), as :func:`atstar.follow.cluster_points` and the
+    tracker take them. Returns inside ``footprint`` are dropped (:func:`read_scans` also
+    counts them)."""
+    reading = read_scans(scans, mounts, footprint)
+    return reading.points, reading.segments
+
+
+def scan_points(scan: Scan, laser_pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
+                footprint: Footprint | None = None) -> tuple[Array, npt.NDArray[np.intp]]:
     """The scan's obstacle points in the robot frame and their beam indices.
 
     Returns ``(points, beams)``: an ``(k, 2)`` array of (x, y) metres and the
-    index of each point's beam. Valid finite ranges give a point; ``-inf``
-    (too close to measure) gives a point at ``range_min`` (an obstacle is
-    there, as near as can be); ``+inf``, NaN and finite values outside
-    ``[range_min, range_max]`` give none. ``laser_pose`` is the scanner's
-    (x, y, yaw) in the robot frame. Computed in C++ (``atstar._core.scan_points``).
+    index of each point's beam. REP-117: valid finite ranges (within
+    ``[range_min, range_max]``) give a point; ``-inf`` (too close to measure)
+    gives a point at ``range_min`` (an obstacle is there, as near as can be);
+    ``+inf`` (nothing within range), NaN (invalid) and finite values outside
+    ``[range_min, range_max]`` give none: so does ``0.0``, the error code
+    Hokuyo drivers write, below any ``range_min`` > 0 (a scan that says
+    ``range_min`` 0 makes a 0.0 a return at the laser: contact, the safe reading). Points strictly inside
+    ``footprint`` (the robot's own body) are dropped. ``laser_pose`` is the
+    scanner's (x, y, yaw) in the robot frame. Computed in C++
+    (``atstar._core.scan_points``).
     """
     ranges = scan.ranges if scan.ranges.flags.c_contiguous else np.ascontiguousarray(scan.ranges)
     lx, ly, lyaw = laser_pose
-    points, beams = _core.scan_points(ranges, scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max,
-                                      float(lx), float(ly), float(lyaw))
+    points, beams, _ = _core.scan_points(ranges, scan.angle_min, scan.angle_increment, scan.range_min,
+                                         scan.range_max, float(lx), float(ly), float(lyaw),
+                                         None if footprint is None else footprint.core)
     return points, beams

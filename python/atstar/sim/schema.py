@@ -34,7 +34,7 @@ class Key:
     """One key of a section: its check, default, unit and meaning."""
 
     kind: str  # number, positive, nonnegative, count, bool, str, enum, xy, xyz, numbers, range, points, track, path,
-    # section, list
+    # section, list, mounts, footprint
     default: Any
     unit: str
     doc: str
@@ -53,7 +53,8 @@ def _sections() -> dict[str, dict[str, Key]]:
             default = f.default
             kind = ("bool" if isinstance(default, bool) else "str" if isinstance(default, str)
                     else "count" if isinstance(default, int) else "numbers" if f.name == "candidate_radii"
-                    else "mounts" if f.name == "lasers" else "xyz" if isinstance(default, tuple) else "number")
+                    else "mounts" if f.name == "lasers" else "footprint" if f.name == "footprint"
+                    else "xyz" if isinstance(default, tuple) else "number")
             out[f.name] = Key(kind, default, units.get(f.name, ""), docs.get(f.name, f"FollowerConfig.{f.name}"))
         return out
 
@@ -65,13 +66,15 @@ def _sections() -> dict[str, dict[str, Key]]:
         "candidate_radii": "cells", "atstar_threshold_deg": "°",
         "laser_pose": "m, m, rad", "lasers": "m, m, rad", "memory": "s", "cluster_gap": "m", "person_radius": "m",
         "person_max_width": "m", "person_clear": "m", "gate_min": "m", "gate_growth": "m/s", "gate_max": "m",
-        "detector_gate": "m", "static_after": "s", "accel_noise": "m/s²", "coast_time": "s"},
+        "detector_gate": "m", "static_after": "s", "accel_noise": "m/s²", "coast_time": "s", "footprint": "m"},
         {"window_cells": "window side (cells)", "path_mode": "pulled or grid (§4, §12)",
          "candidate_radii": "AT*'s candidate circles (cells)", "commitment": "AT* keeps the last connection's side",
          "atstar_threshold_deg": "the recommended AT*'s heading threshold",
          "laser_pose": "the laser's mount in the robot frame; the simulator casts from it",
          "lasers": "several lasers' mounts [[x, y, yaw], ...] (front first; a rear_laser is the second)",
-         "heading_threshold_deg": "the paper's AT*'s threshold; changes above it are counted"})
+         "heading_threshold_deg": "the paper's AT*'s threshold; changes above it are counted",
+         "footprint": "the robot's body in the base frame, a radius or [[x, y], ...]: laser returns inside it "
+                      "are the robot itself (dropped, counted); contacts are counted for this shape"})
     laser = dataclass_keys(Laser, {"fov_deg": "°", "resolution_deg": "°", "max_range": "m", "noise": "m"},
                            {"fov_deg": "field of view, centred ahead", "resolution_deg": "angle between beams",
                             "max_range": "farthest return", "noise": "range noise σ"})
@@ -203,6 +206,12 @@ def _check(where: str, key: str, spec: Key, v: Any) -> None:
     if k == "mounts" and not (isinstance(v, (list, tuple)) and all(
             isinstance(m, (list, tuple)) and len(m) == 3 and all(map(_number, m)) for m in v)):
         raise _fail(where, key, f"expected a list of mounts [[x, y, yaw], ...] ({spec.unit}), got {v!r}")
+    if k == "footprint" and not (
+            (_number(v) and v > 0)
+            or (isinstance(v, (list, tuple)) and len(v) >= 3
+                and all(isinstance(p, (list, tuple)) and len(p) == 2 and all(map(_number, p)) for p in v))):
+        raise _fail(where, key, f"expected a radius > 0 (m) or a polygon [[x, y], ...] of at least 3 vertices, "
+                                f"got {v!r}")
     if k == "points":
         if not (isinstance(v, (list, tuple)) and all(isinstance(p, (list, tuple)) and len(p) == 2
                                                       and all(map(_number, p)) for p in v)):

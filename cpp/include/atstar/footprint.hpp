@@ -1,0 +1,58 @@
+#pragma once
+/// \file footprint.hpp
+/// The robot's footprint (ALGORITHM.md section 11): the shape of its body in
+/// the base frame (REP-103: x forward, y left, metres), a disc about the base
+/// origin or a polygon. The follower drops the laser returns that lie inside it
+/// (the robot's own body, as a real scanner sees a wheelchair's frame or a
+/// neighbouring sensor), and the simulator counts contacts of this shape.
+
+#include <cstddef>
+#include <vector>
+
+namespace atstar {
+
+/// A footprint as it is given: a disc of `radius` (m) about the base origin, or,
+/// with `vertex_count` > 0, the polygon of `vertex_count` (x, y) pairs at
+/// `vertices` (m, in order round the boundary, either direction; `radius` is
+/// then unused).
+struct FootprintView {
+  double radius = 0.0;
+  const double* vertices = nullptr;
+  std::size_t vertex_count = 0;
+};
+
+/// Throws std::invalid_argument naming what is wrong: a disc's radius must be
+/// finite and > 0; a polygon needs at least 3 finite vertices, a nonzero area,
+/// and no two of its edges may cross or touch except neighbours at their shared
+/// vertex (a simple polygon: inside and outside are then unambiguous).
+void check_footprint(const FootprintView& footprint);
+
+/// A checked footprint, ready for many distance tests.
+class Footprint {
+ public:
+  /// \throws as check_footprint.
+  explicit Footprint(const FootprintView& footprint);
+
+  /// Signed distance (m) from (x, y), base frame, to the footprint's boundary:
+  /// negative inside, 0 on it. NaN coordinates give NaN.
+  double distance(double x, double y) const;
+
+  /// True when (x, y) lies strictly inside (distance < 0).
+  bool contains(double x, double y) const { return distance(x, y) < 0.0; }
+
+  /// The largest distance (m) of the boundary from the base origin: a disc
+  /// about the origin of this radius holds the footprint.
+  double reach() const { return reach_; }
+
+  bool is_polygon() const { return !edges_.empty(); }
+  double radius() const { return radius_; }
+  /// The polygon's edges (x0, y0, x1, y1), one after the other; empty for a disc.
+  const std::vector<double>& edges() const { return edges_; }
+
+ private:
+  double radius_ = 0.0;
+  double reach_ = 0.0;
+  std::vector<double> edges_;
+};
+
+}  // namespace atstar
