@@ -3,7 +3,9 @@
 Families: "walking" (N seeded random scenes, a person walking through
 boxes and discs), "static" (N seeded scenes, a person standing 5-9 m ahead
 behind low boxes), "lcorridor" (N seeded L-shaped corridors, the person turning
-out of sight) and "pedestrians" (the real tracks of an ETH/UCY file). Every run
+out of sight), "crossing" (N seeded scenes, 1-3 walkers crossing between the
+robot and the person; scene ids crossing-N, not the built-in scene
+"crossing") and "pedestrians" (the real tracks of an ETH/UCY file). Every run
 of a scene and parameter combination has the same seed for every planner
 (common random numbers: the comparison is paired by scene), so the rows are
 identical whichever process or Dask worker runs them and however many there are. Tasks are generated lazily and handed out a
@@ -29,14 +31,14 @@ import numpy as np
 from .follow import FollowerConfig
 from .sim import METRIC_KEYS, PLANNERS, Laser, SimConfig, simulate
 from .sim.pedestrians import default_step, followable, pedestrian_scenario, pedestrian_tracks
-from .sim.scenarios import l_corridor, random_scenario, static_target_scenario
+from .sim.scenarios import crossing_scenario, l_corridor, random_scenario, static_target_scenario
 from .stats import heading_changes_deg, student_t_interval, wilson_interval
 
 __all__ = ["FAMILIES", "PARAMETERS", "SweepSpec", "iter_tasks", "random_scenario", "run_sweep", "run_task",
            "summarize", "task_count", "tasks"]
 
 #: Scene families a sweep draws from.
-FAMILIES = ("walking", "static", "lcorridor", "pedestrians")
+FAMILIES = ("walking", "static", "lcorridor", "crossing", "pedestrians")
 
 #: Parameters a sweep may vary, with their allowed ranges and defaults.
 PARAMETERS: dict[str, tuple[float, float, float]] = {
@@ -104,10 +106,10 @@ class SweepSpec:
         return len(self._scenes) if self.family == "pedestrians" else self.scenarios
 
     def scene(self, n: int) -> str:
-        """The id of scene ``n`` ("random-12", "static-3", "biwi_hotel:231", ...)."""
+        """The id of scene ``n`` ("random-12", "static-3", "crossing-7", "biwi_hotel:231", ...)."""
         if self.family == "pedestrians":
             return self._scenes[n]
-        return f"{ {'walking': 'random', 'static': 'static', 'lcorridor': 'lcorridor'}[self.family]}-{n}"
+        return f"{ {'walking': 'random', 'static': 'static', 'lcorridor': 'lcorridor', 'crossing': 'crossing'}[self.family]}-{n}"
 
     def combos(self) -> list[dict[str, float]]:
         names = list(PARAMETERS)
@@ -145,6 +147,8 @@ def scene_spec(task: dict[str, Any], duration: float) -> dict[str, Any]:
                                duration=duration)
     if family == "static":
         return static_target_scenario(index, duration=duration)
+    if family == "crossing":
+        return crossing_scenario(index, duration=duration)
     return l_corridor(index, lead=6.0, corner=(1.0, 2.0))
 
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import atstar.sim as sim
+from atstar.follow import Footprint
 from atstar.sim.contacts import APPEARED, Contacts
 
 FAR = sim.Person(kind="static", x=50.0, y=50.0)
@@ -92,3 +93,70 @@ def test_metrics_count_every_contact_and_success_needs_none():
     assert m["contact_s"] > 0.2 and m["min_gap_people_m"] < 0 and m["emergency_stops"] == 0
     assert m["success"] is False  # the person is within reach, but a contact fails the run
     assert run.contacts[0].kind == "disc" and math.isfinite(run.contacts[0].t)
+
+
+# -- a polygon footprint: the robot's body is that shape, turning with it -----------------------------
+
+BOX = Footprint([[-0.3, -0.2], [0.5, -0.2], [0.5, 0.2], [-0.3, 0.2]])  # 0.8 x 0.4 m, reaching 0.5 m ahead
+
+
+def run_box(world, cycles, person=(50.0, 50.0), footprint=BOX):
+    c = Contacts(world, R, DT, footprint)
+    for k, (pose, v, w) in enumerate(cycles):
+        c.step(k * DT, pose, v, w, person, person)
+        world.t += DT
+    return c
+
+
+def test_a_polygon_footprint_touches_what_its_disc_would_not():
+    # a post 0.4 m ahead: clear of the 0.25 m disc, inside the box's nose
+    post = sim.Polygon.box(0.42, 0.0, 0.02, 0.02)
+    world = sim.World(polygons=[post], person=FAR)
+    assert [e.kind for e in run(world, [((0.0, 0.0, 0.0), 0.0, 0.0)]).counted] == []
+    world = sim.World(polygons=[post], person=FAR)
+    assert [e.kind for e in run_box(world, [((0.0, 0.0, 0.0), 0.0, 0.0)]).counted] == ["polygon"]
+    # and misses what the disc touches: 0.24 m to the left of the centre, beside its 0.2 m half-width?
+    # no: a post 0.22 m to the left is clear of the box (half-width 0.2) but inside the disc
+    side = sim.Polygon.box(0.0, 0.235, 0.02, 0.02)
+    assert [e.kind for e in run(sim.World(polygons=[side], person=FAR), [((0.0, 0.0, 0.0), 0.0, 0.0)]).counted] == \
+        ["polygon"]
+    assert run_box(sim.World(polygons=[side], person=FAR), [((0.0, 0.0, 0.0), 0.0, 0.0)]).counted == []
+
+
+def test_a_turning_box_sweeps_its_corners_into_a_disc():
+    # a disc 0.55 m to the left: clear of the box facing +x (its corners at 0.54 m from the centre, 0.2 m
+    # to the side), struck by the nose when the robot turns in place by 90 degrees within a cycle
+    disc = sim.Disc(0.0, 0.55, 0.05)
+    world = sim.World(discs=[disc], person=FAR)
+    c = run_box(world, [((0.0, 0.0, 0.0), 0.0, 0.0)])
+    assert c.counted == []
+    world = sim.World(discs=[disc], person=FAR)
+    c = run_box(world, [((0.0, 0.0, 0.0), 0.0, math.pi / 2 / DT)])
+    assert [(e.kind, e.at_fault) for e in c.counted] == [("disc", True)]
+    assert 0 < c.counted[0].t < DT
+
+
+def test_a_box_robot_driving_into_the_person_and_a_wall():
+    world = sim.World(person=sim.Person(kind="static", x=1.2, y=0.0))
+    c = Contacts(world, R, DT, BOX)
+    # the nose reaches 0.5 + 0.45 = 0.95 m at the cycle's end, into the person's body (from 0.9 m)
+    c.step(0.0, (0.0, 0.0, 0.0), 4.5, 0.0, (1.2, 0.0), (1.2, 0.0))
+    assert [(e.kind, e.person) for e in c.counted] == [("person", True)]
+    walls = np.zeros((20, 20), dtype=bool)
+    walls[:, 12] = True  # x = 0.60-0.65 m
+    world = sim.World(person=FAR, map=sim.world.MapWorld(walls, 0.05, (0.0, 0.0, 0.0)))
+    assert run_box(world, [((0.0, 0.5, 0.0), 0.9, 0.0)]).counted == []  # the nose 0.5 -> 0.59 m
+    world = sim.World(person=FAR, map=sim.world.MapWorld(walls, 0.05, (0.0, 0.0, 0.0)))
+    assert [e.kind for e in run_box(world, [((0.0, 0.5, 0.0), 1.2, 0.0)]).counted] == ["map"]  # -> 0.62 m
+
+
+def test_the_simulator_counts_the_footprints_contacts_and_logs_its_gaps():
+    spec = {"duration": 3.0, "robot": {"x": 0.0, "y": 0.0, "theta": 0.0},
+            "person": {"kind": "static", "x": 3.0, "y": 0.0},
+            "obstacles": [{"type": "box", "x": 0.0, "y": 0.45, "width": 0.3, "height": 0.1, "low": True}],
+            "follower": {"footprint": [[-0.3, -0.2], [0.5, -0.2], [0.5, 0.2], [-0.3, 0.2]]}, "detector": "ideal"}
+    run = sim.simulate(spec, "atstar", seed=0)
+    # the box's face at y = 0.40: 0.20 m from the footprint's side (0.15 m beyond the disc's 0.25 m)
+    assert run.log["clearance"][0] == pytest.approx(0.2, abs=1e-9)
+    spec["follower"] = {"footprint": 0.3}
+    assert sim.simulate(spec, "atstar", seed=0).log["clearance"][0] == pytest.approx(0.1, abs=1e-9)

@@ -118,7 +118,8 @@ def test_moving_people_may_overlap_the_person_and_sections_apply(tmp_path):
 def test_track_person_and_appearing_discs():
     spec = {"duration": 12.0, "person": {"kind": "track", "track": [[1.0, 3.0, 0.0], [3.0, 5.0, 0.0], [4.0, 5.0, 1.0]]},
             "obstacles": [{"type": "disc", "r": 0.3, "track": [[0, 2.0, 2.0], [10, 2.0, -2.0]], "appear": 2.0,
-                           "disappear": 6.0}]}
+                           "disappear": 6.0}],
+            "people": {"model": "disc"}}  # the laser sees the walking disc's body: 1.7 m ahead at t = 5
     check_scenario(spec)
     world = sim.build_world(spec)
     p, disc = world.person, world.discs[0]

@@ -110,12 +110,14 @@ def test_log_files(tmp_path):
 
 
 SEEDS = range(10)  # fixed before the results were looked at
+#: The paper's sensors (the oracle camera, people as body discs for the laser), for the tests written for them.
+FIRST_RELEASE = {"detector": "ideal", "people": {"model": "disc"}}
 
 
 def test_the_papers_claims_as_measured():
     """What really happens over seeds 0-9 with the paper's literal algorithms (README: "The paper's
     claims, measured"): the first claim holds on the static scene, the second does not reproduce."""
-    m = {(scene, p, s): sim.simulate(scene, p, seed=s).metrics
+    m = {(scene, p, s): sim.simulate({**sim.scenario(scene), **FIRST_RELEASE}, p, seed=s).metrics
          for scene in ("static", "moving") for p in ("atstar_paper", "astar_paper") for s in SEEDS}
 
     def col(scene, planner, key):
@@ -137,7 +139,7 @@ def test_lost_target_stops_after_the_timeout():
     spec = {"name": "lost", "duration": 12.0, "person": {"kind": "waypoints", "x": 2.0, "y": 0.0, "speed": 0.8,
                                                           "points": [[3.6, 0.0], [3.6, 6.0]]},
             "obstacles": [{"type": "box", "x": 3.0, "y": 2.11, "width": 0.2, "height": 3.6},
-                          {"type": "box", "x": 3.0, "y": -2.11, "width": 0.2, "height": 3.6}]}
+                          {"type": "box", "x": 3.0, "y": -2.11, "width": 0.2, "height": 3.6}], **FIRST_RELEASE}
     run = sim.simulate(spec, "atstar", seed=0, config=sim.SimConfig(follower=FollowerConfig(lost_timeout=2.0)))
     seen = run.log["target_seen"]
     assert seen[:5].all() and not seen[-10:].any()
@@ -147,6 +149,7 @@ def test_lost_target_stops_after_the_timeout():
     stopped = run.log["t"] > last_seen + 2.0 + 0.5 + 1e-9  # braking within decel_max
     assert (run.log["v"][stopped] == 0).all()
     assert run.end_reason.startswith("lost since t = ")
-    never = sim.simulate({"duration": 8.0, "person": {"kind": "static", "x": -3.0, "y": 0.0}}, "astar", seed=0)
+    never = sim.simulate({"duration": 8.0, "person": {"kind": "static", "x": -3.0, "y": 0.0}, **FIRST_RELEASE},
+                         "astar", seed=0)
     assert never.end_reason == "no_target since t = 0.0 s" and never.metrics["path_length_m"] == 0
     assert never.metrics["max_heading_change_deg"] is None  # undefined, but present

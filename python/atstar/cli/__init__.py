@@ -4,7 +4,7 @@
     atstar run --scenario NAME|FILE | --pedestrians FILE --follow ID  [--planner NAME] [--seed N] [--out DIR] [--gif] [--json]
     atstar scenario list | show NAME | check FILE
     atstar compare --scenario NAME|FILE [--planners atstar,astar,vfh] [--seeds N] [--json]
-    atstar sweep [--family walking|static|lcorridor | --pedestrians FILE [--follow IDS]] [--scenarios N]
+    atstar sweep [--family walking|static|lcorridor|crossing | --pedestrians FILE [--follow IDS]] [--scenarios N]
                  [--planners ...] [--grid NAME=V1,V2] [--workers N | --dask ADDR] [--resume]
     atstar plan MAP --start X,Y --goal X,Y [--cells] [--planner astar|atstar --prev-heading DEG]
                 [--inflate M] [--thin] [--out plan.png] [--path-csv FILE] [--json]

@@ -1,5 +1,5 @@
 """``atstar sweep``: the scenes of a family (random walking scenes, static targets, L corridors,
-real pedestrian tracks) x planners x a parameter grid."""
+walkers crossing, real pedestrian tracks) x planners x a parameter grid."""
 
 from __future__ import annotations
 
@@ -104,7 +104,8 @@ def register(sub: Any) -> None:
         help="an evaluation sweep: scenes of a family x planners x a parameter grid",
         description="Run N seeded scenes of a family (walking: a person walking through random boxes and discs; "
         "static: a person standing 5-9 m ahead behind low boxes; lcorridor: the person turns out of sight round "
-        "a corner) or every real pedestrian track of an ETH/UCY file, with every planner and every combination "
+        "a corner; crossing: 1-3 walkers cross between the robot and the person, hiding them for 0.5 s or more, "
+        "scenes crossing-N, not the built-in scene 'crossing' of atstar run) or every real pedestrian track of an ETH/UCY file, with every planner and every combination "
         "of the --grid values; write one row per run to rows.csv (and rows.parquet with pyarrow), a summary "
         "(means with 95 % Student-t intervals, rates with 95 % Wilson intervals, per planner and varied "
         "parameter) and plots. Every planner runs a scene with the same seed (paired comparisons); the rows are "

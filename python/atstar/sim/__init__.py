@@ -2,6 +2,8 @@
 (ALGORITHM.md §10): the world, the sensors and the kinematics around an
 :class:`atstar.Follower`, metrics and scenarios."""
 
+from .detector import Detection, Detector
+from .people import PeopleModel
 from .runner import METRIC_KEYS, PLANNERS, RunResult, SimConfig, make_planner, simulate
 from .scenarios import SCENARIOS, build_world, check_scenario, load_scenario, scenario, scenario_config
 from .sensors import Camera, Compass, Laser, cast_rays, cast_rays_grid
@@ -13,8 +15,11 @@ __all__ = [
     "SCENARIOS",
     "Camera",
     "Compass",
+    "Detection",
+    "Detector",
     "Disc",
     "Laser",
+    "PeopleModel",
     "Person",
     "Polygon",
     "RunResult",

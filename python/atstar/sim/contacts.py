@@ -12,6 +12,14 @@ held where it is at the contact.
 
 Bodies: each static polygon, each disc (static, moving or tracked: pedestrians
 are discs), the followed person, and the map's walls as one body.
+
+The robot's body is its disc of ``radius``, or the footprint given
+(:class:`atstar.follow.Footprint`: a disc of its radius, or a polygon). A
+polygon turns with the robot on its arc: its gap to each body is taken at
+instants along the cycle no more than 1 cm of travel apart for any point of
+the robot or of a body (bodies within a cycle moving straight between its
+start and end), each exact at its instant; a contact is a gap of 0 or less
+there (a graze of less than about 5 mm between two instants can be missed).
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _core
+from ..follow.footprint import Footprint
 
 __all__ = ["APPEARED", "MOVING", "SUBSTEPS", "Contact", "Contacts"]
 
@@ -39,6 +48,10 @@ SUBSTEPS = 4
 #: Discs farther than this (m) beyond contact over the straight-line motion of a whole cycle are not
 #: looked at piece by piece (the arc leaves its chord by at most a few millimetres in a cycle).
 _NEAR = 0.05
+#: A polygon footprint's instants along a cycle are at most this far (m) of any point's travel apart.
+_SPACING = 0.01
+#: ... counting the bodies as moving this fast at most (m/s).
+_BODY_SPEED = 2.0
 
 
 @dataclass(frozen=True)
@@ -66,6 +79,13 @@ def _arc(x: float, y: float, theta: float, v: float, omega: float, times: Array)
     return np.stack([x + v * times * math.cos(theta), y + v * times * math.sin(theta)], axis=1)
 
 
+def _into(pose: Array | tuple[float, ...], point: Array) -> tuple[float, float]:
+    """A world point in the frame of a robot at ``pose`` (x, y, yaw)."""
+    c, s = math.cos(float(pose[2])), math.sin(float(pose[2]))
+    dx, dy = float(point[0]) - float(pose[0]), float(point[1]) - float(pose[1])
+    return (c * dx + s * dy, -s * dx + c * dy)
+
+
 def _closest(r0: Array, r1: Array, c0: Array, c1: Array, reach: Array | float = 0.0) -> tuple[Array, Array]:
     """For pieces along the last axis pairs: the least distance between two points moving
     linearly, the robot r0 -> r1 and the bodies c0 -> c1 (broadcast), and the first moment
@@ -89,8 +109,11 @@ class Contacts:
     """Counts the contacts of one run. Call :meth:`step` once per cycle with the robot's pose
     and command over it and the followed person's positions at its start and end."""
 
-    def __init__(self, world: Any, radius: float, dt: float) -> None:
+    def __init__(self, world: Any, radius: float, dt: float, footprint: Footprint | None = None) -> None:
         self.world, self.radius, self.dt = world, float(radius), float(dt)
+        self.footprint = footprint if footprint is not None and footprint.polygon is not None else None
+        if footprint is not None and footprint.polygon is None:
+            self.radius = float(footprint.radius or radius)  # a disc footprint: that disc is the body
         self.events: list[Contact] = []
         self.contact_s = 0.0
         self.min_gap_people = math.inf  # surface to surface, m (negative: overlapping)
@@ -98,6 +121,8 @@ class Contacts:
         self._previous: Array | None = None  # the robot's positions over the last cycle (pieces' ends)
         self._person: tuple[float, Array, Array] = (0.0, np.zeros(2), np.zeros(2))
         self._onset: dict[tuple[str, int], Array] = {}  # body -> when in each piece it comes within reach
+        self._before: Array | None = None  # a polygon footprint: its pose at the start of the last cycle
+        self._poses: Array = np.zeros((1, 3))  # ... and at this cycle's instants
         seg, ends = world._geometry(False)
         self._segments, self._ends = seg, ends
         starts = np.concatenate([[0], ends[:-1]]).astype(int) if len(ends) else np.zeros(0, dtype=int)
@@ -108,7 +133,7 @@ class Contacts:
                  for p, _ in self._polygons]
         self._boxes = np.array(boxes).reshape(-1, 4)
         self._disc_r = np.array([d.r for d in world.discs], dtype=float)
-        self._disc_person = np.array([not d.static for d in world.discs], dtype=bool)
+        self._disc_person = np.array([d.is_person for d in world.discs], dtype=bool)
         self._disc_appear = np.array([d.appear for d in world.discs], dtype=float)
 
     @property
@@ -119,6 +144,8 @@ class Contacts:
     def step(self, t0: float, pose: tuple[float, float, float], v: float, omega: float,
              person0: tuple[float, float], person1: tuple[float, float]) -> list[Contact]:
         """The contacts that begin over the cycle [t0, t0 + dt]; returns them (also kept in ``events``)."""
+        if self.footprint is not None:
+            return self._step_polygon(t0, pose, v, omega, person0, person1)
         w, r, dt = self.world, self.radius, self.dt
         h = dt / SUBSTEPS
         taus: Array = np.arange(SUBSTEPS + 1, dtype=np.float64) * h
@@ -169,6 +196,102 @@ class Contacts:
             dist[("map", 0)] = self._map_pieces(robot)
         return self._record(t0, h, robot, dist, v)
 
+    # -- a polygon footprint ----------------------------------------------------------------------------
+
+    def _step_polygon(self, t0: float, pose: tuple[float, float, float], v: float, omega: float,
+                      person0: tuple[float, float], person1: tuple[float, float]) -> list[Contact]:
+        fp, dt = self.footprint, self.dt
+        assert fp is not None
+        travel = (abs(v) + abs(omega) * fp.reach + _BODY_SPEED) * dt
+        n = max(SUBSTEPS, int(math.ceil(travel / _SPACING)))
+        h = dt / n
+        taus: Array = np.arange(n + 1, dtype=np.float64) * h
+        xy = _arc(pose[0], pose[1], pose[2], v, omega, taus)
+        poses = np.column_stack([xy, pose[2] + omega * taus])  # (n + 1, 3)
+        self._person = (t0, np.asarray(person0, dtype=float), np.asarray(person1, dtype=float))
+        gaps = self.polygon_gaps(t0, poses, taus)
+        self._onset = {body: np.ones(n) for body in gaps}  # a contact begins at the instant that shows it
+        self._poses = poses
+        return self._record(t0, h, xy, {body: g[1:] for body, g in gaps.items()}, v, threshold=0.0)
+
+    def polygon_gaps(self, t0: float, poses: Array, taus: Array, margin: float = _NEAR) -> dict[tuple[str, int], Array]:
+        """The footprint polygon's gap (m, surface to surface; 0 or less: touching) to each body within
+        about ``margin`` of it, at each of the robot's ``poses`` (k, 3) at times ``t0 + taus``."""
+        fp, w = self.footprint, self.world
+        assert fp is not None
+        reach = fp.reach
+        corners = [fp.posed(tuple(p)) for p in poses]  # (k) x (m, 2)
+        lo = np.min([c.min(axis=0) for c in corners], axis=0)
+        hi = np.max([c.max(axis=0) for c in corners], axis=0)
+        out: dict[tuple[str, int], Array] = {}
+        if len(self._polygons):
+            near = np.nonzero((self._boxes[:, 0] <= hi[0] + margin) & (self._boxes[:, 2] >= lo[0] - margin) &
+                              (self._boxes[:, 1] <= hi[1] + margin) & (self._boxes[:, 3] >= lo[1] - margin))[0]
+            for i in near:
+                out[("polygon", int(i))] = np.array([self._polygon_gap(int(i), c, p) for c, p in zip(corners, poses)])
+        frac = taus / self.dt
+        if len(self._disc_r):
+            c0, on0 = w.disc_states(t0)
+            c1, on1 = w.disc_states(t0 + self.dt)
+            centre = 0.5 * (poses[0, :2] + poses[-1, :2])
+            span = float(np.hypot(*(poses[-1, :2] - poses[0, :2]))) / 2 + reach
+            far = np.minimum(np.hypot(*(c0 - centre).T), np.hypot(*(c1 - centre).T)) - self._disc_r
+            near = np.nonzero((far < span + _BODY_SPEED * self.dt + margin) & (on0 | on1))[0]
+            for i in near:
+                path = c0[i] + (c1[i] - c0[i]) * frac[:, None]
+                gap = np.array([fp.distance_to(*_into(p, q)) for p, q in zip(poses, path)]) - self._disc_r[i]
+                present = np.where(frac < 0.5, on0[i], on1[i])
+                gap = np.where(present, gap, np.inf)
+                out[("disc", int(i))] = gap
+                if self._disc_person[i]:
+                    self.min_gap_people = min(self.min_gap_people, float(gap.min()))
+        _, p0, p1 = self._person
+        path = p0 + (p1 - p0) * frac[:, None]
+        out[("person", 0)] = np.array([fp.distance_to(*_into(p, q)) for p, q in zip(poses, path)]) - w.person.radius
+        if w.map is not None:
+            out[("map", 0)] = np.array([self._map_gap(c) for c in corners])
+        return out
+
+    def _polygon_gap(self, i: int, corners: Array, pose: Array) -> float:
+        """The footprint at ``pose`` (its ``corners`` in the world) to static polygon ``i``: 0 where an
+        edge crosses the polygon, negative where a corner lies inside it or a vertex of it inside the
+        footprint (the deepest), else the least distance between them."""
+        seg, end = self._polygons[i]
+        fp = self.footprint
+        assert fp is not None
+        nxt = np.roll(corners, -1, axis=0)
+        best = min(_core.swept_polygon_clearance(float(a[0]), float(a[1]), float(b[0]), float(b[1]), seg, end)
+                   for a, b in zip(corners, nxt))
+        verts = seg[:, :2]  # the polygon's vertices: inside the footprint?
+        inside = fp.distance(np.array([_into(pose, q) for q in verts]))
+        best = min(best, float(inside.min()))
+        return best - 1e-12 if best == 0.0 else best  # edges crossing: touching
+
+    def _map_gap(self, corners: Array) -> float:
+        """The footprint's boundary (every 2 cm) to the map's walls."""
+        m = self.world.map
+        pts = []
+        for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+            k = max(1, int(math.ceil(float(np.hypot(*(b - a))) / 0.02)))
+            pts.append(a + (b - a) * (np.arange(k) / k)[:, None])
+        gap = min(m.clearance(float(x), float(y)) for x, y in np.vstack(pts))
+        return gap - 1e-12 if gap <= 0.0 else gap  # 0 in or on a wall's cell: touching
+
+    def gaps_now(self, t: float, pose: tuple[float, float, float], person: tuple[float, float]) -> tuple[float, float]:
+        """(clearance to obstacles and the followed person, gap to the nearest other person) of the
+        footprint polygon at ``pose`` and time ``t`` (m, surface to surface)."""
+        saved = self._person
+        self._person = (t, np.asarray(person, dtype=float), np.asarray(person, dtype=float))
+        gaps = self.polygon_gaps(t, np.array([pose], dtype=float), np.zeros(1), margin=math.inf)
+        self._person = saved
+        clear, people = math.inf, math.inf
+        for (kind, i), g in gaps.items():
+            if kind == "disc" and self._disc_person[i]:
+                people = min(people, float(g[0]))
+            else:
+                clear = min(clear, float(g[0]))
+        return clear, people
+
     def _map_pieces(self, robot: Array) -> Array:
         m = self.world.map
         out = np.empty(len(robot) - 1)
@@ -179,8 +302,8 @@ class Contacts:
         return out
 
     def _record(self, t0: float, h: float, robot: Array, dist: dict[tuple[str, int], Array],
-                v: float) -> list[Contact]:
-        r = self.radius
+                v: float, threshold: float | None = None) -> list[Contact]:
+        r = self.radius if threshold is None else threshold
         new: list[Contact] = []
         touching_now: set[tuple[str, int]] = set()
         any_piece = np.zeros(len(robot) - 1, dtype=bool)
@@ -198,6 +321,8 @@ class Contacts:
         self._touching = touching_now
         self.contact_s += float(any_piece.sum()) * h
         self._previous = robot
+        if self.footprint is not None:
+            self._before = self._poses[0]
         self.events.extend(new)
         return new
 
@@ -211,12 +336,33 @@ class Contacts:
 
     def _at_fault(self, body: tuple[str, int], t: float, robot: Array, k: int) -> bool:
         """The robot's motion over the last cycle (``dt``) brought it closer to the body, held at ``t``."""
+        if self.footprint is not None:
+            return self._at_fault_polygon(body, t, k)
         steps = SUBSTEPS
         before_pts = np.vstack([self._previous, robot[1:]]) if self._previous is not None else robot
         idx_now = (len(before_pts) - len(robot)) + k
         idx_before = max(0, idx_now - steps)
         now, before = before_pts[idx_now], before_pts[idx_before]
         return self._distance(body, t, now) - self._distance(body, t, before) < -MOVING * self.dt
+
+    def _at_fault_polygon(self, body: tuple[str, int], t: float, k: int) -> bool:
+        """As _at_fault, for the footprint polygon: its pose at the contact against its pose one cycle
+        before (the start of the last cycle when this is the run's first), the body held at ``t``."""
+        now = self._poses[k + 1]
+        # about a cycle before the contact: this cycle's start, or the last one's for a contact early in it
+        late = k + 1 >= len(self._poses) // 2 or self._before is None
+        before = self._poses[0] if late else self._before
+        t0 = t - self.dt
+        saved = self._person
+        _, p0, p1 = saved
+        at = p0 + (p1 - p0) * min(max((t - saved[0]) / self.dt, 0.0), 1.0)
+        self._person = (t0, at, at)
+        gap_now = self.polygon_gaps(t0, np.array([now]), np.zeros(1)).get(body)
+        gap_before = self.polygon_gaps(t0, np.array([before]), np.zeros(1)).get(body)
+        self._person = saved
+        if gap_now is None or gap_before is None:
+            return False
+        return float(gap_now[0]) - float(gap_before[0]) < -MOVING * self.dt
 
     def _distance(self, body: tuple[str, int], t: float, xy: Array) -> float:
         kind, i = body

@@ -1,13 +1,20 @@
 """The simulation loop (ALGORITHM.md §10): the world and the sensors here,
 everything the robot does in :class:`atstar.Follower`:
 
-    sensors (laser, compass, camera, wheel odometry) -> Follower.step -> unicycle kinematics -> world.step
+    sensors (laser, compass, detector, wheel odometry) -> Follower.step -> unicycle kinematics -> world.step
+
+The detector gives a list of :class:`~atstar.sim.detector.Detection` per
+cycle (every person it sees, with their age); until the follower takes that
+list (issue 22's ``Follower.step(..., detections=...)``), :func:`detector_inputs`
+is the one adapter that turns it into today's ``target`` / ``bearing``.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -18,10 +25,12 @@ from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
 from ..frames import wrap
 from ..stats import heading_change_stats
 from .contacts import Contacts
+from .detector import Detection, Detector, DetectorStream
 from .scenarios import build_world, check_scenario, scenario, scenario_config
 from .sensors import REAR_MOUNT, Camera, Compass, Laser
 
-__all__ = ["METRIC_KEYS", "PLANNERS", "RunResult", "SimConfig", "make_planner", "simulate"]
+__all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "RunResult", "SimConfig", "detector_inputs", "make_planner",
+           "simulate"]
 
 METRIC_KEYS = (
     "max_heading_change_deg",
@@ -57,6 +66,9 @@ METRIC_KEYS = (
 INTRUSION = 0.45
 #: A run succeeds when it ends with the person within the following distance plus this (m).
 SUCCESS_MARGIN = 1.0
+#: The adapter takes the detection most like the followed person, if its similarity is at least
+#: this: midway between the default detector's means for the person (0.64) and anyone else (0.30).
+REID_THRESHOLD = 0.47
 
 
 @dataclass(frozen=True)
@@ -71,8 +83,11 @@ class SimConfig:
     ``laser`` from the follower's first mount (``laser_pose``), ``rear_laser``
     (None: no rear laser) from its second; a follower with one mount is given
     :data:`~atstar.sim.sensors.REAR_MOUNT` as the second when a rear laser is
-    set. ``camera_range`` sends the camera's detection with its coarse
-    range (from the person's apparent size) as the follower's ``target``;
+    set. ``detector``: a :class:`~atstar.sim.detector.Detector` (the default:
+    misses, false positives, noise growing with range, latency, an appearance
+    score) or ``"ideal"``, the oracle ``camera`` (the followed person alone,
+    their bearing and a coarse range from their apparent size, at once).
+    ``camera_range`` gives the follower the detection's range (its ``target``);
     without it only the bearing goes in (the paper's method: the range comes
     from the laser).
     """
@@ -84,6 +99,7 @@ class SimConfig:
     compass: Compass = field(default_factory=Compass)
     camera: Camera = field(default_factory=Camera)
     camera_range: bool = True
+    detector: Detector | str = field(default_factory=Detector)
     odometry_noise: float = 0.02
     odometry_turn_noise: float = 0.02
 
@@ -96,6 +112,8 @@ class SimConfig:
                 raise ValueError(f"{name}: expected a finite value >= 0, got {v!r}")
         if not isinstance(self.follower, FollowerConfig):
             raise TypeError(f"follower: expected a FollowerConfig, got {type(self.follower).__name__}")
+        if not (isinstance(self.detector, Detector) or self.detector == "ideal"):
+            raise ValueError(f"detector: expected a Detector or 'ideal', got {self.detector!r}")
         if self.rear_laser is not None and not isinstance(self.rear_laser, Laser):
             raise TypeError(f"rear_laser: expected a Laser or None, got {type(self.rear_laser).__name__}")
         mounts = self.follower.mounts
@@ -134,7 +152,8 @@ class RunResult:
     #: appeared included (they are not in ``metrics["collisions"]``).
     contacts: list[Any] = field(default_factory=list)
     #: With ``simulate(record_inputs=True)``: per cycle, what the follower was given
-    #: (``scan``, ``heading``, ``target``, ``bearing``, ``odometry``, ``dt``): enough to replay the run.
+    #: (``scan``, ``heading``, ``target``, ``bearing``, ``odometry``, ``dt``): enough to replay the run;
+    #: and the cycle's ``detections``, as the detector gave them.
     inputs: list[dict[str, Any]] = field(default_factory=list)
 
     def save_npz(self, path: str) -> None:
@@ -219,6 +238,8 @@ class _Sensors:
         self.laser_rngs = [self.rng] + [np.random.default_rng([seed, 3 + i]) for i in range(len(cfg.lasers) - 1)]
         self.mounts = cfg.follower.mounts
         self.geometry = [lz.beam_geometry for lz in cfg.lasers]
+        self.det_rng = np.random.default_rng([seed, 21])  # the detector model's own stream
+        self.stream = DetectorStream(cfg.detector.latency if isinstance(cfg.detector, Detector) else 0.0)
 
     def scan(self, world: Any, pose: tuple[float, float, float]) -> Scan | list[Scan]:
         """One scan per laser (a list with several lasers), each cast from its mount."""
@@ -247,6 +268,20 @@ class _Sensors:
             return None
         return seen
 
+    def detections(self, world: Any, pose: tuple[float, float, float], t: float) -> list[Detection]:
+        """What the detector delivers this cycle: the ideal camera's sighting of the followed person
+        (similarity 1, age 0), or the detector model's newest frame ready now (each frame is taken
+        at a cycle and delivered ``latency`` later, with its age)."""
+        if self.cfg.detector == "ideal":
+            seen = self.camera(world, pose)
+            if seen is None:
+                return []
+            return [Detection(seen[0], seen[1] if self.cfg.camera_range else None, 1.0, 0.0)]
+        det = self.cfg.detector
+        assert isinstance(det, Detector)
+        self.stream.push(t, det.observe(world, pose, self.det_rng, self.cfg.camera_range))
+        return self.stream.ready(t) or []
+
     def odometry(self, v: float, omega: float) -> tuple[float, float, float]:
         """Wheel odometry of a step (previous robot frame, noisy)."""
         dt = self.cfg.dt
@@ -256,13 +291,46 @@ class _Sensors:
         return (travel * math.cos(turn / 2), travel * math.sin(turn / 2), turn)
 
 
+def detector_inputs(detections: list[Detection], motion: Sequence[tuple[float, float, float]], dt: float,
+                    threshold: float = REID_THRESHOLD) -> tuple[tuple[float, float] | None, float | None]:
+    """The one adapter from a cycle's detections to today's ``Follower.step`` inputs (``target``,
+    ``bearing``), until the follower takes the detections themselves (issue 22).
+
+    The detection most like the followed person (the highest ``similarity``, at least
+    ``threshold``) is the person: nothing else is known of who is who. A late detection (``age``
+    > 0) is moved into the robot's frame now by the robot's own motion since (``motion``: the
+    odometry steps (dx, dy, dyaw) of the last cycles of ``dt`` seconds, oldest first, as the
+    follower was given them; a bearing without a range is only turned); the person's own
+    motion meanwhile is the tracker's to predict.
+    """
+    best, most = None, -math.inf
+    for d in detections:
+        if d.similarity is not None and d.similarity >= threshold and d.similarity > most:
+            best, most = d, d.similarity
+    if best is None:
+        return None, None
+    bearing = best.bearing
+    xy = best.xy
+    if best.age > 0 and motion:
+        steps = list(motion)[-max(1, int(round(best.age / dt))):]
+        x, y = xy if xy is not None else (math.cos(bearing), math.sin(bearing))  # a bearing: turn a unit ray
+        for dx, dy, dyaw in steps:  # into each later frame: translate, then rotate
+            if xy is not None:
+                x, y = x - dx, y - dy
+            c, s = math.cos(dyaw), math.sin(dyaw)
+            x, y = c * x + s * y, -s * x + c * y
+        bearing = math.atan2(y, x)
+        xy = None if xy is None else (x, y)
+    return xy, bearing
+
+
 def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
     """Distance (m) from the robot's disc to the nearest other person (a moving disc present now)."""
     if not world.discs:
         return math.inf
     xy, present = world.disc_states(world.t)
     table = world._table()
-    people = present & ~table.static
+    people = present & table.person
     if not people.any():
         return math.inf
     return float((np.hypot(xy[people, 0] - x, xy[people, 1] - y) - table.radius[people]).min() - radius)
@@ -283,6 +351,9 @@ def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -
         y += v * dt * math.sin(theta)
     return x, y, float(wrap(theta + omega * dt))
 
+
+#: Cycles of odometry the adapter keeps to move a late detection into the present.
+_MOTION_KEPT = 50
 
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
@@ -315,6 +386,8 @@ def simulate(
     follower = Follower(planner, cfg.follower)
     pname = planner if isinstance(planner, str) else follower.planner_name
     world.person.reset(seed + 1)
+    if world.gait is not None:  # the legs' phases and facings: a stream of their own
+        world.gait.reset(np.random.default_rng([seed, 20]), world)
     r0 = spec.get("robot", {})
     x, y, theta = float(r0.get("x", 0.0)), float(r0.get("y", 0.0)), float(r0.get("theta", 0.0))
     sensors = _Sensors(cfg, seed, theta)
@@ -322,26 +395,33 @@ def simulate(
     radius = cfg.follower.robot_radius
     rows: list[tuple[Any, ...]] = []  # one tuple per cycle in _LOG_KEYS' order
     snapshots: list[dict[str, Any]] = []
-    contacts = Contacts(world, radius, cfg.dt)
+    footprint = cfg.follower.footprint
+    contacts = Contacts(world, radius, cfg.dt, footprint)
+    polygon = footprint is not None and footprint.polygon is not None
+    if footprint is not None and footprint.polygon is None:
+        radius = float(footprint.radius or radius)  # a disc footprint is the robot's body
     odometry: tuple[float, float, float] | None = None
     state_since: tuple[str, float] = ("", 0.0)
     inputs: list[dict[str, Any]] = []
+    moved: deque[tuple[float, float, float]] = deque(maxlen=_MOTION_KEPT)  # the odometry of the last cycles
     for k in range(steps):
         t = k * cfg.dt
         pose = (x, y, theta)
         scan = sensors.scan(world, pose)
         heading = sensors.compass(theta)
-        seen = sensors.camera(world, pose)
-        detection = None
-        if seen is not None and cfg.camera_range:
-            detection = (seen[1] * math.cos(seen[0]), seen[1] * math.sin(seen[0]))
+        detections = sensors.detections(world, pose, t)
+        # Until Follower.step takes the detections (issue 22), the one adapter; then this line goes and the
+        # step below becomes follower.step(scan, heading, detections=detections, odometry=odometry, dt=cfg.dt).
+        detection, bearing = detector_inputs(detections, moved, cfg.dt)
         prev_world = follower.prev_heading
-        bearing = None if seen is None else seen[0]
         if record_inputs:
             inputs.append({"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
-                           "odometry": odometry, "dt": cfg.dt})
+                           "odometry": odometry, "dt": cfg.dt, "detections": detections})
         cmd = follower.step(scan, heading, detection, bearing=bearing, odometry=odometry, dt=cfg.dt)
-        clearance = _clearance(world, x, y) - radius
+        if polygon:
+            clearance, people_gap = contacts.gaps_now(t, pose, (world.person.x, world.person.y))
+        else:
+            clearance, people_gap = _clearance(world, x, y) - radius, _people_gap(world, x, y, radius)
         if cmd.state != state_since[0]:
             state_since = (cmd.state, t)
         plan = cmd.plan
@@ -354,7 +434,7 @@ def simulate(
                math.nan if cmd.desired_heading is None else cmd.desired_heading,
                math.nan if plan is None or plan.heading is None else plan.heading,
                cmd.v, cmd.omega, cmd.timings["planning"] / 1e3 if plan else math.nan,
-               clearance, _people_gap(world, x, y, radius), plan.branch if plan else "none", cmd.state,
+               clearance, people_gap, plan.branch if plan else "none", cmd.state,
                bool(cmd.estimate is not None and cmd.estimate.seen), plan is not None and plan.skeleton is not None,
                sensors.faults)
         rows.append(row)
@@ -364,6 +444,7 @@ def simulate(
                               None if prev_world is None else float(wrap(prev_world - heading)),
                               "state": cmd.state})
         odometry = sensors.odometry(cmd.v, cmd.omega)
+        moved.append(odometry)
         person_before = (world.person.x, world.person.y)
         x, y, theta = _move(x, y, theta, cmd.v, cmd.omega, cfg.dt)
         world.step(cfg.dt)

@@ -6,8 +6,9 @@ README).
 reads a user's file and rejects impossible scenes; ``build_world(spec)`` turns
 either into a World; ``scenario_config(spec, base)`` applies a scenario's
 follower, laser and camera sections to a SimConfig. Scene families for sweeps:
-``random_scenario``, ``static_target_scenario``, ``l_corridor``; real
-pedestrians: :mod:`atstar.sim.pedestrians`.
+``random_scenario``, ``static_target_scenario``, ``l_corridor``,
+``crossing_scenario`` (walkers crossing between the robot and the person; not
+the built-in scene "crossing"); real pedestrians: :mod:`atstar.sim.pedestrians`.
 """
 
 from __future__ import annotations
@@ -20,11 +21,13 @@ from typing import Any
 
 import numpy as np
 
+from .people import Gait, PeopleModel
 from .schema import ScenarioError, validate
 from .world import Disc, MapWorld, Person, Polygon, World, polygon_distance, track_position
 
-__all__ = ["PERSON_CLEARANCE", "SCENARIOS", "build_world", "check_scenario", "l_corridor", "load_scenario",
-           "person_path_problem", "person_route", "random_scenario", "scenario", "scenario_config",
+__all__ = ["PERSON_CLEARANCE", "SCENARIOS", "build_world", "check_scenario", "crossing_scenario", "l_corridor",
+           "load_scenario",
+           "people_model", "person_path_problem", "person_route", "random_scenario", "scenario", "scenario_config",
            "static_target_scenario"]
 
 SCENARIOS: dict[str, dict[str, Any]] = {
@@ -147,6 +150,7 @@ def check_scenario(spec: Any, where: str = "scenario") -> None:
     def possible(data: dict[str, Any]) -> None:
         try:
             cfg = scenario_config(data)  # the follower, laser and camera sections' own ranges
+            people_model(data)
         except ValueError as exc:
             raise ScenarioError(f"{where}: {exc}") from None
         world = build_world(data)
@@ -205,7 +209,8 @@ def person_path_problem(spec: dict[str, Any], world: World | None = None) -> str
 
 def scenario_config(spec: dict[str, Any], base: Any = None) -> Any:
     """The SimConfig for a scenario: ``base`` (a SimConfig, default SimConfig()) with the
-    scenario's ``follower``, ``laser`` and ``camera`` sections applied on top."""
+    scenario's ``follower``, ``laser``, ``rear_laser``, ``camera`` and ``detector`` sections
+    applied on top."""
     from dataclasses import replace
 
     from ..follow import FollowerConfig
@@ -223,6 +228,21 @@ def scenario_config(spec: dict[str, Any], base: Any = None) -> Any:
                 changes[name] = cls(**{**(_fields_of(here) if here is not None else {}), **spec[name]})
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"{name}: {exc}") from None
+    det = spec.get("detector")
+    if det is not None:
+        from .detector import Detector
+
+        if det == "ideal":
+            changes["detector"] = "ideal"
+        elif det == "model":
+            changes["detector"] = Detector()
+        elif isinstance(det, dict):
+            try:
+                changes["detector"] = Detector.from_dict(det, cfg.detector if isinstance(cfg.detector, Detector) else None)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"detector: {exc}") from None
+        else:
+            raise ValueError(f"detector: expected ideal, model or a mapping of the detector's keys, got {det!r}")
     try:
         return replace(cfg, **changes) if changes else cfg
     except ValueError as exc:  # the lasers and the follower's mounts disagree
@@ -250,8 +270,9 @@ def _obstacles(spec: dict[str, Any]) -> tuple[list[Polygon], list[Disc]]:
             appear = -math.inf if ob.get("appear") is None else float(ob["appear"])
             disappear = math.inf if ob.get("disappear") is None else float(ob["disappear"])
             x, y = (track_position(track, 0.0) if track is not None else (float(ob["x"]), float(ob["y"])))
+            person = None if ob.get("person") is None else bool(ob["person"])
             discs.append(Disc(x, y, float(ob["r"]), (float(ob.get("vx", 0.0)), float(ob.get("vy", 0.0))), low,
-                              track, appear, disappear))
+                              track, appear, disappear, person))
     return polygons, discs
 
 
@@ -305,7 +326,19 @@ def build_world(spec: dict[str, Any]) -> World:
         heading=float(p.get("heading", 0.0)),
         track=None if p.get("track") is None else np.asarray(p["track"], dtype=float),
     )
-    return World(polygons=polygons, discs=discs, person=person, map=_map_world(spec))
+    world = World(polygons=polygons, discs=discs, person=person, map=_map_world(spec))
+    model = people_model(spec)
+    if model.model == "legs":
+        world.gait = Gait(model, world)
+    return world
+
+
+def people_model(spec: dict[str, Any]) -> PeopleModel:
+    """The scenario's ``people`` section (how the lasers see people), defaults filled in."""
+    try:
+        return PeopleModel(**(spec.get("people") or {}))
+    except (TypeError, ValueError) as exc:
+        raise ScenarioError(f"people: {exc}") from None
 
 
 def _map_world(spec: dict[str, Any]) -> MapWorld | None:
@@ -424,3 +457,117 @@ def static_target_scenario(index: int, *, duration: float = 15.0) -> dict[str, A
         "person": {"kind": "static", "x": px, "y": py},
         "obstacles": obstacles,
     }
+
+
+#: What :func:`crossing_scenario` guarantees on the robot's nominal course: each walker hides the
+#: person's centre from the camera this long (s) at least; and keeps these gaps (m, body to body).
+CROSSING_OCCLUSION = 0.6
+CROSSING_GAP_PERSON = 0.2
+CROSSING_GAP_WALKERS = 0.1
+CROSSING_GAP_ROBOT = 0.3
+_WALKER_R = 0.3
+
+
+def _nominal_robot(gap0: float, speed: float, times: np.ndarray) -> np.ndarray:
+    """How far behind the person (m, along their line) a robot following at FollowerConfig's defaults
+    (1 m following distance, speed gain 1.2 /s, 1.5 m/s, 1.5 m/s²) would be at each time."""
+    out = np.empty(len(times))
+    gap, v, t_prev = gap0, 0.0, 0.0
+    for i, t in enumerate(times):
+        h = t - t_prev
+        want = min(1.5, max(0.0, speed + 1.2 * (gap - 1.0)))
+        v = min(want, v + 1.5 * h) if want > v else max(want, v - 3.0 * h)
+        gap += (speed - v) * h
+        out[i], t_prev = gap, t
+    return out
+
+
+def crossing_scenario(index: int, *, duration: float = 20.0) -> dict[str, Any]:
+    """A seeded scene of the ``crossing`` family: 1-3 walkers (0.8-1.4 m/s) cross between the robot
+    and the person it follows, each hiding the person from the camera for at least 0.5 s.
+
+    The person walks a straight line (0.9-1.3 m/s) from 3-4 m ahead of the robot in open space.
+    Each walker crosses the line of sight robot -> person at 35-65 % of the way, at a time when a
+    robot following at the default settings would still be 2.2 m or more behind (a walker passes
+    between with room); its path is tilted so that it crosses the line of sight no faster than
+    0.95 m/s, which makes the person's centre hidden for at least CROSSING_OCCLUSION = 0.6 s on that
+    nominal course; it walks 5 m to and 5 m past the crossing, present only then. Walkers keep
+    clear of the person, of each other and of the nominal robot (the gaps above); a draw that
+    does not is drawn again. Scene id ``crossing-N`` (the built-in scene ``crossing`` is another
+    thing: one person, a box and discs).
+    """
+    rng = np.random.default_rng([index, 17])
+    lead, y0 = float(rng.uniform(3.0, 4.0)), float(rng.uniform(-0.3, 0.3))
+    psi, speed = float(rng.uniform(-0.15, 0.15)), float(rng.uniform(0.9, 1.3))
+    u = np.array([math.cos(psi), math.sin(psi)])
+    start = np.array([lead, y0])
+    times = np.arange(0.0, duration + 1e-9, 0.02)
+    person = start[None, :] + (speed * times)[:, None] * u[None, :]
+    # the nominal robot: on the person's line, the nominal gap behind them
+    robot = person - _nominal_robot(lead, speed, times)[:, None] * u[None, :]
+    robot[0] = (0.0, 0.0)
+    gap = np.hypot(*(person - robot).T)
+    roomy = times[(gap >= 2.2) & (times >= 0.8)]
+    walkers: list[dict[str, Any]] = []
+    paths: list[np.ndarray] = []
+    count = int(rng.integers(1, 4))
+    for _ in range(200):
+        if len(walkers) == count or len(roomy) == 0:
+            break
+        tc = float(rng.choice(roomy))
+        if any(abs(tc - w["_t"]) < 1.2 for w in walkers):
+            continue
+        f, v = float(rng.uniform(0.35, 0.65)), float(rng.uniform(0.8, 1.4))
+        across = float(rng.uniform(0.55, min(1.0, 0.95 / v)))  # sin of the angle to the line of sight
+        side = 1.0 if rng.random() < 0.5 else -1.0
+        ahead = 1.0 if rng.random() < 0.5 else -1.0  # with the robot or towards it
+        k = int(round(tc / 0.02))
+        pc = robot[k] + f * (person[k] - robot[k])
+        normal = np.array([-u[1], u[0]])
+        d = ahead * math.sqrt(1.0 - across * across) * u + side * across * normal
+        t0, t1 = tc - 5.0 / v, tc + 5.0 / v
+        path = pc[None, :] + ((times - tc) * v)[:, None] * d[None, :]
+        on = (times >= t0) & (times <= t1)
+        if not _crossing_ok(path, on, person, robot, paths, times):
+            continue
+        a = max(0.0, t0)
+        p0, p1 = pc + (a - tc) * v * d, pc + (t1 - tc) * v * d
+        walkers.append({"_t": tc, "type": "disc", "r": _WALKER_R, "person": True,
+                        "track": [[round(a, 4), round(float(p0[0]), 4), round(float(p0[1]), 4)],
+                                  [round(t1, 4), round(float(p1[0]), 4), round(float(p1[1]), 4)]],
+                        "appear": round(a, 4), "disappear": round(t1, 4)})
+        paths.append(np.where(on[:, None], path, np.nan))
+    for w in walkers:
+        del w["_t"]
+    end = start + speed * duration * u
+    return {
+        "name": f"crossing-{index}",
+        "duration": duration,
+        "robot": {"x": 0.0, "y": 0.0, "theta": 0.0},
+        "person": {"kind": "waypoints", "x": float(start[0]), "y": float(start[1]), "speed": speed,
+                   "points": [[float(end[0]), float(end[1])]]},
+        "obstacles": walkers,
+    }
+
+
+def _crossing_ok(path: np.ndarray, on: np.ndarray, person: np.ndarray, robot: np.ndarray,
+                 others: list[np.ndarray], times: np.ndarray) -> bool:
+    """A walker's path keeps its gaps and hides the person long enough on the nominal course."""
+    if (np.hypot(*(path[on] - person[on]).T) < 2 * _WALKER_R + CROSSING_GAP_PERSON).any():
+        return False
+    if (np.hypot(*(path[on] - robot[on]).T) < _WALKER_R + 0.25 + CROSSING_GAP_ROBOT).any():
+        return False
+    for other in others:
+        both = on & np.isfinite(other[:, 0])
+        if (np.hypot(*(path[both] - other[both]).T) < 2 * _WALKER_R + CROSSING_GAP_WALKERS).any():
+            return False
+    # the person's centre hidden: the walker's disc meets the segment robot -> person
+    seg = person - robot
+    t = np.clip(((path - robot) * seg).sum(1) / np.maximum((seg * seg).sum(1), 1e-12), 0.0, 1.0)
+    near = np.hypot(*(robot + t[:, None] * seg - path).T) < _WALKER_R
+    hidden = near & on
+    longest, run = 0, 0
+    for h in hidden:
+        run = run + 1 if h else 0
+        longest = max(longest, run)
+    return bool(longest * (times[1] - times[0]) >= CROSSING_OCCLUSION)

@@ -34,7 +34,7 @@ class Key:
     """One key of a section: its check, default, unit and meaning."""
 
     kind: str  # number, positive, nonnegative, count, bool, str, enum, xy, xyz, numbers, range, points, track, path,
-    # section, list, mounts, footprint
+    # section, list, mounts, footprint, detector
     default: Any
     unit: str
     doc: str
@@ -43,6 +43,8 @@ class Key:
 
 def _sections() -> dict[str, dict[str, Key]]:
     from ..follow import FollowerConfig
+    from .detector import Detector
+    from .people import PEOPLE_MODELS, PeopleModel
     from .sensors import Camera, Laser
 
     def dataclass_keys(cls: Any, units: dict[str, str], docs: dict[str, str]) -> dict[str, Key]:
@@ -81,6 +83,28 @@ def _sections() -> dict[str, dict[str, Key]]:
     camera = dataclass_keys(Camera, {"fov_deg": "°", "noise_deg": "°", "range_noise": "", "max_range": "m"},
                             {"fov_deg": "field of view", "noise_deg": "bearing noise σ",
                              "range_noise": "relative noise of the coarse range", "max_range": "detection range"})
+    detector = dataclass_keys(Detector, {
+        "fov_deg": "°", "max_range": "m", "recall": "", "false_positives": "per frame", "bearing_noise_deg": "°",
+        "range_noise": "1/m", "latency": "s", "similarity_target": "", "similarity_other": "",
+        "similarity_noise": "", "visible_fraction": ""},
+        {"fov_deg": "field of view, centred ahead", "max_range": "detection range",
+         "recall": "chance a visible person is detected in a frame",
+         "false_positives": "mean false detections a frame (Poisson), anywhere in view",
+         "bearing_noise_deg": "bearing noise σ", "range_noise": "range noise σ = range_noise x range²",
+         "latency": "image to detection; delivered at the next cycle after it, with its age",
+         "similarity_target": "appearance score's mean for the followed person",
+         "similarity_other": "its mean for anyone (anything) else",
+         "similarity_noise": "its σ (clipped to [0, 1])",
+         "visible_fraction": "share of a body's width that must be unoccluded to be detectable"})
+    people = {
+        "model": Key("enum", PeopleModel.model, "", "how the lasers see people: two legs with a gait, or the body "
+                     "disc (the camera and the contacts always see bodies)", PEOPLE_MODELS),
+        "leg_radius": Key("positive", PeopleModel.leg_radius, "m", "each leg's radius at the scan's height"),
+        "leg_spacing": Key("positive", PeopleModel.leg_spacing, "m", "the legs side by side, centre to centre"),
+        "hip_height": Key("positive", PeopleModel.hip_height, "m", "for the stride length (Alexander 1976)"),
+        "scan_height": Key("nonnegative", PeopleModel.scan_height, "m", "where the lasers cut the legs (below "
+                           "hip_height): the legs are a step x (1 - scan_height / hip_height) apart mid-stride"),
+    }
     return {
         "scenario": {
             "name": Key("str", "the file's name", "", "shown in tables and file names"),
@@ -97,6 +121,10 @@ def _sections() -> dict[str, dict[str, Key]]:
             "rear_laser": Key("section", None, "", "a second laser looking backwards, the laser's keys (below); "
                                                    "its mount is follower.lasers[1], by default [-0.2, 0, π]"),
             "camera": Key("section", None, "", "the camera's parameters (below)"),
+            "people": Key("section", None, "", "how the lasers see people (below); legs by default"),
+            "detector": Key("detector", "model", "", "the person detector: ideal (the oracle camera: the "
+                                                     "followed person alone, at once), model (the detector "
+                                                     "model's defaults) or a mapping of its keys (below)"),
             "description": Key("str", "", "", "free text"),
         },
         "robot": {
@@ -137,6 +165,8 @@ def _sections() -> dict[str, dict[str, Key]]:
             "appear": Key("number", None, "s", "absent before (for the laser, the camera and collisions)"),
             "disappear": Key("number", None, "s", "absent after"),
             "low": Key("bool", False, "", "below the camera's line of sight"),
+            "person": Key("bool", None, "", "a person: legs for the lasers, detected by the detector (default: "
+                                            "true when it moves, false when it is static)"),
         },
         "polygon": {
             "type": Key("enum", None, "", "obstacle type", ("box", "disc", "polygon")),
@@ -155,6 +185,8 @@ def _sections() -> dict[str, dict[str, Key]]:
         "laser": laser,
         "rear_laser": laser,
         "camera": camera,
+        "people": people,
+        "detector": detector,
     }
 
 
@@ -168,7 +200,7 @@ def sections() -> dict[str, dict[str, Key]]:
 
 
 SECTIONS = ("scenario", "robot", "person", "box", "disc", "polygon", "random_obstacles", "follower", "laser",
-            "rear_laser", "camera")
+            "rear_laser", "camera", "people", "detector")
 
 
 def _fail(where: str, key: str, what: str) -> ScenarioError:
@@ -223,6 +255,8 @@ def _check(where: str, key: str, spec: Key, v: Any) -> None:
         ts = [p[0] for p in v]
         if any(b <= a for a, b in zip(ts, ts[1:])):
             raise _fail(where, key, "the times t must increase strictly from sample to sample")
+    if k == "detector" and not (v in ("ideal", "model") or isinstance(v, dict)):
+        raise _fail(where, key, f"expected ideal, model or a mapping of the detector's keys, got {v!r}")
     if k == "section" and not isinstance(v, dict):
         raise _fail(where, key, f"expected a mapping, got {type(v).__name__}")
     if k == "list" and not isinstance(v, list):
@@ -296,9 +330,11 @@ def validate(spec: Any, where: str = "scenario", check: Callable[[dict[str, Any]
                 raise _fail(where, f"{pre}.disappear", f"{ob['disappear']} is before appear {ob['appear']}")
     if spec.get("random_obstacles") is not None:
         _section(where, "random_obstacles", spec["random_obstacles"], s["random_obstacles"])
-    for name in ("follower", "laser", "rear_laser", "camera"):
+    for name in ("follower", "laser", "rear_laser", "camera", "people"):
         if spec.get(name) is not None:
             _section(where, name, spec[name], s[name])
+    if isinstance(spec.get("detector"), dict):
+        _section(where, "detector", spec["detector"], s["detector"])
     if check is not None:
         check(spec)
 

@@ -146,10 +146,9 @@ class Laser:
     def scan(self, world: World, pose: tuple[float, float, float], rng: np.random.Generator,
              mount: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> Array:
         """Ranges (m) per beam from a laser at ``mount`` (x, y, yaw in the robot frame) on a robot
-        at ``pose`` (world frame); ``inf`` where nothing is within range. Returns from the person
-        too, and from the world's map."""
-        p = world.person
-        circles = world.circles(extra=(p.x, p.y, p.radius))
+        at ``pose`` (world frame); ``inf`` where nothing is within range. Returns from the people
+        (their legs with the world's gait, else their bodies) and from the world's map."""
+        circles = world.laser_circles()  # people as legs with a gait, else their bodies
         ox, oy, yaw = mounted(pose, mount) if mount != (0.0, 0.0, 0.0) else pose
         world_angles = self.angles + yaw
         # the world's arrays are already contiguous float64 of the right shapes: no checks needed

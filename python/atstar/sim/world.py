@@ -7,12 +7,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from .. import _core
+
+if TYPE_CHECKING:
+    from .people import Gait
 
 Array = npt.NDArray[np.float64]
 
@@ -33,7 +36,10 @@ class Disc:
     """A disc obstacle. ``velocity`` (m/s) moves it in a straight line; ``track``
     ((k, 3) of t, x, y) along a recorded path instead. It exists only between
     ``appear`` and ``disappear`` (s): absent for the laser, the camera and
-    collisions outside them."""
+    collisions outside them. ``person`` says whether it is a person (two legs
+    for the laser, a body the detector detects); None: a disc that moves (a
+    velocity, a track or an appear / disappear time) is one, a static one is
+    not."""
 
     x: float
     y: float
@@ -43,6 +49,7 @@ class Disc:
     track: Array | None = None
     appear: float = -math.inf
     disappear: float = math.inf
+    person: bool | None = None
 
     def center(self, t: float) -> tuple[float, float]:
         if self.track is not None:
@@ -56,6 +63,10 @@ class Disc:
     def static(self) -> bool:
         return self.track is None and self.velocity == (0.0, 0.0) and math.isinf(self.appear) and \
             math.isinf(self.disappear)
+
+    @property
+    def is_person(self) -> bool:
+        return (not self.static) if self.person is None else bool(self.person)
 
 
 @dataclass
@@ -199,13 +210,16 @@ class MapWorld:
 @dataclass
 class World:
     """Obstacles and the person at time ``t``: polygons (static), discs (static, moving or
-    appearing), and optionally a grid map (static walls)."""
+    appearing), and optionally a grid map (static walls). With a ``gait``
+    (:class:`atstar.sim.people.Gait`) the lasers see people as two legs
+    (:meth:`laser_circles`); the camera and the contacts see their bodies."""
 
     polygons: list[Polygon] = field(default_factory=list)
     discs: list[Disc] = field(default_factory=list)
     person: Person = field(default_factory=Person)
     t: float = 0.0
     map: MapWorld | None = None
+    gait: Gait | None = None
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def _geometry(self, tall_only: bool) -> tuple[Array, npt.NDArray[np.int32]]:
@@ -245,6 +259,14 @@ class World:
             rows = np.vstack([rows, np.asarray(extra, dtype=np.float64)[None]])
         return np.ascontiguousarray(rows) if len(rows) else _NO_CIRCLES
 
+    def laser_circles(self) -> Array:
+        """The discs the lasers see now: every disc present and the followed person's body, or,
+        with a gait, the discs that are not people and two legs for each person."""
+        if self.gait is not None:
+            return self.gait.circles(self)
+        p = self.person
+        return self.circles(extra=(p.x, p.y, p.radius))
+
     def clearance(self, x: float, y: float, static_only: bool = False, present_at: float | None = None) -> float:
         """Distance from (x, y) to the nearest obstacle surface (negative inside a polygon or disc;
         a map's cells within 2 m count, 0 inside one); ``static_only`` leaves the moving discs out,
@@ -260,10 +282,13 @@ class World:
         """Every disc's centre (m, 2) at time ``t`` and whether it is present then, in the order
         of ``discs``; all discs at once (a table of the tracks on the union of their sample
         times, linear between, as :meth:`Disc.center` is)."""
-        hit = self._cache.get("states")
-        if hit is not None and hit[0] == t and hit[1] == len(self.discs):
-            return hit[2], hit[3]
+        for key in ("states", "states_before"):  # the last two times asked for (a cycle's start and end)
+            hit = self._cache.get(key)
+            if hit is not None and hit[0] == t and hit[1] == len(self.discs):
+                return hit[2], hit[3]
         xy, present = self._table().at(t)
+        if "states" in self._cache:
+            self._cache["states_before"] = self._cache["states"]
         self._cache["states"] = (t, len(self.discs), xy, present)
         return xy, present
 
@@ -274,6 +299,7 @@ class World:
             table = (key, _DiscTable(self.discs))
             self._cache["discs"] = table
             self._cache.pop("states", None)
+            self._cache.pop("states_before", None)
         return table[1]
 
     def static_clearance(self, points: npt.ArrayLike) -> Array:
@@ -292,6 +318,8 @@ class World:
     def step(self, dt: float) -> None:
         self.t += dt
         self.person.step(dt, self)
+        if self.gait is not None:
+            self.gait.advance(self, dt)
 
 
 class _DiscTable:
@@ -307,6 +335,7 @@ class _DiscTable:
         self.radius = np.array([d.r for d in discs], dtype=float)
         self.low = np.array([d.low for d in discs], dtype=bool)
         self.static = np.array([d.static for d in discs], dtype=bool)
+        self.person = np.array([d.is_person for d in discs], dtype=bool)
         self.appear = np.array([d.appear for d in discs], dtype=float)
         self.disappear = np.array([d.disappear for d in discs], dtype=float)
         self.tracked = np.array([d.track is not None for d in discs], dtype=bool)
