@@ -47,6 +47,25 @@ void init_raycast(py::module_& m) {
       py::arg("origin_x"), py::arg("origin_y"), py::arg("angles"), py::arg("segments"), py::arg("circles"),
       py::arg("max_range"));
   m.def(
+      "visible_fraction",
+      [](double ox, double oy, const py::array& bodies, const py::array& offsets, const py::array& segments,
+         const py::array& circles, double max_range) {
+        std::size_t n = 0, m = 0, k = 0, c = 0;
+        const double* b = f64_rows(bodies, 3, "bodies", n);
+        const double* o = f64_rows(offsets, 0, "offsets", m);
+        const double* s = f64_rows(segments, 4, "segments", k);
+        const double* d = f64_rows(circles, 3, "circles", c);
+        py::array_t<double> out(static_cast<py::ssize_t>(n));
+        double* dst = out.mutable_data();
+        {
+          py::gil_scoped_release release;
+          atstar::visible_fraction(ox, oy, b, n, o, m, s, k, d, c, max_range, dst);
+        }
+        return out;
+      },
+      py::arg("origin_x"), py::arg("origin_y"), py::arg("bodies"), py::arg("offsets"), py::arg("segments"),
+      py::arg("circles"), py::arg("max_range"));
+  m.def(
       "cast_rays_grid",
       [](double ox, double oy, const py::array& angles, const py::array& obstacles, double resolution, double map_x,
          double map_y, double map_yaw, double max_range) {

@@ -243,6 +243,39 @@ void check_map_pose(const MapPose& pose) {
   }
 }
 
+void visible_fraction(double ox, double oy, const double* bodies, std::size_t body_count, const double* offsets,
+                      std::size_t offset_count, const double* segments, std::size_t segment_count,
+                      const double* circles, std::size_t circle_count, double max_range, double* out) {
+  thread_local std::vector<double> angles, entry, hits;  // scratch, reused
+  angles.assign(body_count * offset_count, 0.0);
+  entry.assign(body_count * offset_count, -kInf);
+  for (std::size_t k = 0; k < body_count; ++k) {
+    const double cx = bodies[3 * k] - ox, cy = bodies[3 * k + 1] - oy, r = bodies[3 * k + 2];
+    const double dist = std::hypot(cx, cy);
+    if (!(dist > r) || !(dist <= max_range)) continue;  // entry stays -inf: never clear
+    const double ux = cx / dist, uy = cy / dist;
+    for (std::size_t j = 0; j < offset_count; ++j) {
+      const double qx = cx - uy * offsets[j] * r, qy = cy + ux * offsets[j] * r;  // across the line of sight
+      const double len = std::hypot(qx, qy);
+      const double along = (qx * cx + qy * cy) / len;  // the centre's distance along the ray
+      const double off2 = std::max(dist * dist - along * along, 0.0);
+      angles[k * offset_count + j] = std::atan2(qy, qx);
+      entry[k * offset_count + j] = along - std::sqrt(std::max(r * r - off2, 0.0));
+    }
+  }
+  hits.resize(angles.size());
+  cast_rays(ox, oy, angles.data(), angles.size(), segments, segment_count, circles, circle_count, max_range,
+            hits.data());
+  for (std::size_t k = 0; k < body_count; ++k) {
+    std::size_t clear = 0;
+    for (std::size_t j = 0; j < offset_count; ++j) {
+      const std::size_t i = k * offset_count + j;
+      if (entry[i] > -kInf && hits[i] >= entry[i] - 1e-9) ++clear;  // nothing met before the body's surface
+    }
+    out[k] = offset_count ? static_cast<double>(clear) / static_cast<double>(offset_count) : 0.0;
+  }
+}
+
 void cast_rays_grid(double ox, double oy, const double* angles, std::size_t count, FreeRef obstacles,
                     const MapPose& pose, double max_range, double* out) {
   check_map_pose(pose);

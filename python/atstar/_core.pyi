@@ -192,6 +192,15 @@ def cast_rays(
     circles: npt.NDArray[np.float64],
     max_range: float,
 ) -> npt.NDArray[np.float64]: ...
+def visible_fraction(
+    origin_x: float,
+    origin_y: float,
+    bodies: npt.NDArray[np.float64],
+    offsets: npt.NDArray[np.float64],
+    segments: npt.NDArray[np.float64],
+    circles: npt.NDArray[np.float64],
+    max_range: float,
+) -> npt.NDArray[np.float64]: ...
 def cast_rays_grid(
     origin_x: float,
     origin_y: float,

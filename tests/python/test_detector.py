@@ -159,3 +159,24 @@ def test_the_model_is_the_default_and_each_parameter_a_scenario_key():
             sim.check_scenario(spec)
     with pytest.raises(ValueError, match="detector: expected a Detector or 'ideal'"):
         sim.SimConfig(detector="perfect")
+
+
+def test_the_cpp_occlusion_equals_the_numpy_one():
+    from atstar import _core
+    from atstar.sim.detector import _SILHOUETTE, visible_share
+
+    rng = np.random.default_rng(8)
+    for _ in range(40):
+        others = [tuple(p) for p in rng.uniform([1.0, -2.0], [7.0, 2.0], size=(int(rng.integers(0, 6)), 2))]
+        boxes = [sim.Polygon.box(float(x), float(y), 0.3, 0.6, float(a))
+                 for x, y, a in rng.uniform([1.0, -2.0, 0.0], [7.0, 2.0, 3.0], size=(int(rng.integers(0, 3)), 3))]
+        world = world_with(tuple(rng.uniform([2.0, -2.0], [7.0, 2.0])), others=others, polygons=boxes)
+        xy = np.array([[world.person.x, world.person.y]] + [d.center(0.0) for d in world.discs])
+        r = np.full(len(xy), 0.3)
+        dist = np.hypot(*xy.T)
+        p = world.person
+        got = _core.visible_fraction(0.0, 0.0, np.ascontiguousarray(np.column_stack([xy, r])), _SILHOUETTE,
+                                     world.segments(tall_only=True),
+                                     world.circles(tall_only=True, extra=(p.x, p.y, p.radius)), 8.0)
+        want = visible_share(world, (0.0, 0.0), xy, r, dist, 8.0)
+        np.testing.assert_array_equal(got, want)

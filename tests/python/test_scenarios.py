@@ -261,8 +261,12 @@ def test_the_fields_metrics():
     assert m["angular_jerk_mean"] == pytest.approx(np.abs(np.diff(log["omega"], 2)).mean() / 0.01, rel=1e-3)
     assert m["intrusion_s"] == pytest.approx((log["people_gap"] < 0.45).sum() * 0.1, abs=1e-6)
     assert m["success"] == bool(m["collisions"] == 0 and dist[-1] <= 2.0)  # every contact fails a run
-    never = sim.simulate({"duration": 3.0, "person": {"kind": "static", "x": -3.0, "y": 0.0}}, "astar")
+    behind = {"duration": 3.0, "person": {"kind": "static", "x": -3.0, "y": 0.0}}
+    never = sim.simulate({**behind, "detector": "ideal"}, "astar")
     assert never.metrics["success"] is False and never.metrics["target_visible_ratio"] == 0.0
+    # the detector model's false positives that look like the person count as sightings (the tracker's)
+    phantoms = sim.simulate(behind, "astar")
+    assert phantoms.metrics["success"] is False and 0.0 < phantoms.metrics["target_visible_ratio"] < 0.2
 
 
 def test_intervals_against_scipy():

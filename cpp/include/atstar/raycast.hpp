@@ -29,6 +29,18 @@ void cast_rays(double origin_x, double origin_y, const double* angles, std::size
                std::size_t segment_count, const double* circles, std::size_t circle_count, double max_range,
                double* out);
 
+/// How much of each body a camera at (origin_x, origin_y) sees: for body k (x, y, r at `bodies`
+/// + 3k), rays from the origin through the points `offsets[j] * r` either side of its centre,
+/// across the line of sight, each clear when nothing of `segments` and `circles` (as for
+/// cast_rays; the bodies themselves may be among the circles) is met before the ray enters that
+/// body; `out[k]` is the share of the `offset_count` rays that are clear (0..1). A body whose
+/// centre is within its radius of the origin, or farther than `max_range`, gives 0. For the
+/// simulator's detector (atstar.sim.detector): a person hidden behind another is not seen.
+void visible_fraction(double origin_x, double origin_y, const double* bodies, std::size_t body_count,
+                      const double* offsets, std::size_t offset_count, const double* segments,
+                      std::size_t segment_count, const double* circles, std::size_t circle_count, double max_range,
+                      double* out);
+
 /// Where a grid map lies in the world (as atstar.maps.GridMap and ROS
 /// map_server): cells of `resolution` metres; (x, y, yaw) is the world pose of
 /// the lower-left corner of the lower-left cell. Row 0 is the map's top row, so

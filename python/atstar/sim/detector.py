@@ -29,7 +29,6 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _core
-from ..frames import wrap
 from .world import World
 
 __all__ = ["Detection", "Detector", "DetectorStream"]
@@ -118,80 +117,116 @@ class Detector:
     def observe(self, world: World, pose: tuple[float, float, float], rng: np.random.Generator,
                 with_range: bool = True) -> list[Detection]:
         """The detections of one frame taken now (age 0), in bearing order."""
-        xy, radius, target = _people(world)
+        xy, radius = _people(world)
         ox, oy, theta = pose
-        rel = xy - (ox, oy)
-        dist = np.hypot(rel[:, 0], rel[:, 1])
-        bearing = np.asarray(wrap(np.arctan2(rel[:, 1], rel[:, 0]) - theta), dtype=np.float64)
+        dx, dy = xy[:, 0] - ox, xy[:, 1] - oy
+        dist = np.hypot(dx, dy)
+        # bearings in the robot frame, wrapped to (-pi, pi]: the visible ones are within the half field of view
+        bearing = np.arctan2(np.sin(np.arctan2(dy, dx) - theta), np.cos(np.arctan2(dy, dx) - theta))
         half = math.radians(self.fov_deg) / 2
-        seen = np.nonzero((np.abs(bearing) <= half) & (dist <= self.max_range) & (dist > radius))[0]
+        seen = np.flatnonzero((np.abs(bearing) <= half) & (dist <= self.max_range) & (dist > radius))
         if len(seen):
             seen = seen[self._visible(world, (ox, oy), xy[seen], radius[seen], dist[seen])]
-        # one draw per candidate, whatever it gives, then the false positives
-        hit = rng.random(len(seen)) < self.recall
-        noise = rng.standard_normal((len(seen), 3))
-        n_false = int(rng.poisson(self.false_positives))
-        false = rng.random((n_false, 2))
-        false_sim = rng.standard_normal(n_false)
+        k = len(seen)
+        # the draws: for each candidate whether it is detected and its three noises, then the false positives
+        u = rng.random(k + 1)
+        n_false = _poisson(self.false_positives, float(u[k]))
+        z = rng.standard_normal(3 * k + n_false)
         out = []
         sigma_b = math.radians(self.bearing_noise_deg)
-        for k, i in enumerate(seen):
-            if not hit[k]:
+        for j in range(k):
+            if u[j] >= self.recall:
                 continue
+            i = int(seen[j])
             r = float(dist[i])
-            mean = self.similarity_target if i == target else self.similarity_other
-            out.append(Detection(float(wrap(bearing[i] + sigma_b * noise[k, 0])),
-                                 float(max(0.0, r + self.range_noise * r * r * noise[k, 1])) if with_range else None,
-                                 _clip(mean + self.similarity_noise * noise[k, 2]), 0.0))
-        for k in range(n_false):
-            b = (2.0 * false[k, 0] - 1.0) * half
-            r = max(_FP_NEAREST, self.max_range * math.sqrt(false[k, 1]))  # uniform over the view's area
-            out.append(Detection(float(b), float(r) if with_range else None,
-                                 _clip(self.similarity_other + self.similarity_noise * false_sim[k]), 0.0))
-        out.sort(key=lambda d: d.bearing)
+            mean = self.similarity_target if i == 0 else self.similarity_other
+            b = float(bearing[i]) + sigma_b * float(z[3 * j])
+            b = b - 2 * math.pi if b > math.pi else b + 2 * math.pi if b <= -math.pi else b
+            out.append(Detection(b, max(0.0, r + self.range_noise * r * r * float(z[3 * j + 1])) if with_range else None,
+                                 _clip(mean + self.similarity_noise * float(z[3 * j + 2])), 0.0))
+        if n_false:
+            where = rng.random((n_false, 2))
+            for j in range(n_false):
+                r = max(_FP_NEAREST, self.max_range * math.sqrt(float(where[j, 1])))  # uniform over the view's area
+                out.append(Detection((2.0 * float(where[j, 0]) - 1.0) * half, r if with_range else None,
+                                     _clip(self.similarity_other + self.similarity_noise * float(z[3 * k + j])), 0.0))
+        if len(out) > 1:
+            out.sort(key=lambda d: d.bearing)
         return out
 
     def _visible(self, world: World, origin: tuple[float, float], centre: Array, radius: Array,
                  dist: Array) -> npt.NDArray[np.bool_]:
         """Which bodies are at least ``visible_fraction`` unoccluded: rays from the camera across
-        each body's width, each blocked by anything tall it meets before it reaches that body."""
-        ox, oy = origin
-        u = (centre - origin) / dist[:, None]
-        normal = np.stack([-u[:, 1], u[:, 0]], axis=1)
-        points = centre[:, None, :] + (_SILHOUETTE[None, :, None] * radius[:, None, None]) * normal[:, None, :]
-        w = points - origin  # (k, S, 2)
-        length = np.hypot(w[..., 0], w[..., 1])
-        angles = np.ascontiguousarray(np.arctan2(w[..., 1], w[..., 0]).reshape(-1))
-        # where each ray enters its own body
-        along = (w[..., 0] * u[:, None, 0] + w[..., 1] * u[:, None, 1]) / length * dist[:, None]
-        off2 = np.maximum(dist[:, None] ** 2 - along**2, 0.0)
-        entry = (along - np.sqrt(np.maximum(radius[:, None] ** 2 - off2, 0.0))).reshape(-1)
-        p = world.person
-        seg = world.segments(tall_only=True)
-        circ = world.circles(tall_only=True, extra=(p.x, p.y, p.radius))
-        hits: Array = _core.cast_rays(float(ox), float(oy), angles, seg, circ, float(self.max_range))
+        each body's width, each blocked by anything tall it meets before it reaches that body
+        (cast in C++, ``atstar._core.visible_fraction``; with a map, in numpy and on the map)."""
         if world.map is not None and world.map.tall:
-            hits = np.minimum(hits, world.map.cast((ox, oy), angles, float(self.max_range)))
-        clear = (hits >= entry - 1e-9).reshape(len(centre), len(_SILHOUETTE))
-        visible: npt.NDArray[np.bool_] = clear.mean(axis=1) >= self.visible_fraction - 1e-12
+            return visible_share(world, origin, centre, radius, dist, self.max_range) >= self.visible_fraction - 1e-12
+        p = world.person
+        bodies = np.ascontiguousarray(np.column_stack([centre, radius]))
+        share: Array = _core.visible_fraction(float(origin[0]), float(origin[1]), bodies, _SILHOUETTE,
+                                              world.segments(tall_only=True),
+                                              world.circles(tall_only=True, extra=(p.x, p.y, p.radius)),
+                                              float(self.max_range))
+        visible: npt.NDArray[np.bool_] = share >= self.visible_fraction - 1e-12
         return visible
+
+
+def visible_share(world: World, origin: tuple[float, float], centre: Array, radius: Array, dist: Array,
+                  max_range: float) -> Array:
+    """The share of each body's silhouette rays that reach it unoccluded, in numpy (and against the
+    world's map): what ``atstar._core.visible_fraction`` computes, for worlds with a map."""
+    ox, oy = origin
+    u = (centre - np.asarray(origin)) / dist[:, None]
+    normal = np.stack([-u[:, 1], u[:, 0]], axis=1)
+    points = centre[:, None, :] + (_SILHOUETTE[None, :, None] * radius[:, None, None]) * normal[:, None, :]
+    w = points - np.asarray(origin)  # (k, S, 2)
+    length = np.hypot(w[..., 0], w[..., 1])
+    angles = np.ascontiguousarray(np.arctan2(w[..., 1], w[..., 0]).reshape(-1))
+    # where each ray enters its own body
+    along = (w[..., 0] * u[:, None, 0] + w[..., 1] * u[:, None, 1]) / length * dist[:, None]
+    off2 = np.maximum(dist[:, None] ** 2 - along**2, 0.0)
+    entry = (along - np.sqrt(np.maximum(radius[:, None] ** 2 - off2, 0.0))).reshape(-1)
+    p = world.person
+    seg = world.segments(tall_only=True)
+    circ = world.circles(tall_only=True, extra=(p.x, p.y, p.radius))
+    hits: Array = _core.cast_rays(float(ox), float(oy), angles, seg, circ, float(max_range))
+    if world.map is not None and world.map.tall:
+        hits = np.minimum(hits, world.map.cast((ox, oy), angles, float(max_range)))
+    clear = (hits >= entry - 1e-9).reshape(len(centre), len(_SILHOUETTE))
+    share: Array = clear.mean(axis=1)
+    return share
 
 
 def _clip(v: float) -> float:
     return float(min(1.0, max(0.0, v)))
 
 
-def _people(world: World) -> tuple[Array, Array, int]:
+def _people(world: World) -> tuple[Array, Array]:
     """Every person's centre (k, 2) and body radius (k,) now, the followed person first (index 0)."""
     p = world.person
     if not world.discs:
-        return np.array([[p.x, p.y]]), np.array([p.radius]), 0
+        return np.array([[p.x, p.y]]), np.array([p.radius])
     xy, present = world.disc_states(world.t)
     table = world._table()
-    keep = present & table.person
-    centres = np.vstack([[[p.x, p.y]], xy[keep]])
-    radius = np.concatenate([[p.radius], table.radius[keep]])
-    return centres, radius, 0
+    keep = np.flatnonzero(present & table.person)
+    centres = np.empty((len(keep) + 1, 2))
+    centres[0] = (p.x, p.y)
+    centres[1:] = xy[keep]
+    radius = np.empty(len(keep) + 1)
+    radius[0] = p.radius
+    radius[1:] = table.radius[keep]
+    return centres, radius
+
+
+def _poisson(mean: float, u: float) -> int:
+    """The Poisson(``mean``) count whose cumulative probability first reaches ``u`` (0 <= u < 1)."""
+    n, term = 0, math.exp(-mean)
+    total = term
+    while total <= u and n < 1000:
+        n += 1
+        term *= mean / n
+        total += term
+    return n
 
 
 class DetectorStream:

@@ -93,8 +93,16 @@ class Gait:
         self.model = model
         table = world._table() if world.discs else None
         self._people = np.nonzero(table.person)[0] if table is not None else np.zeros(0, dtype=np.intp)
-        self._others = np.nonzero(~table.person)[0] if table is not None else np.zeros(0, dtype=np.intp)
+        others = np.nonzero(~table.person)[0] if table is not None else np.zeros(0, dtype=np.intp)
+        # the discs that are not people: static ones are fixed rows, moving ones are placed each time
+        static = table.static[others] if table is not None else np.zeros(0, dtype=bool)
+        self._fixed = np.array([[world.discs[i].x, world.discs[i].y, world.discs[i].r] for i in others[static]],
+                               dtype=np.float64).reshape(-1, 3)
+        self._moving = others[~static]
         m = 1 + len(self._people)
+        self._rows = np.empty((2 * m, 3))  # the legs: (left, right) of each person in turn, (x, y, r)
+        self._rows[:, 2] = model.leg_radius
+        self._present = np.ones(2 * m, dtype=bool)  # which rows are of people present now
         self.phase = np.zeros(m)
         self.heading = np.zeros(m)
         self.speed = np.zeros(m)
@@ -107,6 +115,7 @@ class Gait:
         self.heading = rng.uniform(-math.pi, math.pi, m)
         self.speed = np.zeros(m)
         self._xy = self._positions(world, world.t)
+        self._place(world)
 
     def _positions(self, world: World, t: float) -> Array:
         p = world.person
@@ -124,42 +133,54 @@ class Gait:
         dist = np.hypot(d[:, 0], d[:, 1])
         self.speed = dist / dt
         walking = self.speed > _STANDING
-        if walking.any():
-            self.heading[walking] = np.arctan2(d[walking, 1], d[walking, 0])
-            self.phase[walking] = np.mod(
-                self.phase[walking] + 2.0 * math.pi * dist[walking] / self.model.stride(self.speed[walking]),
-                2.0 * math.pi)
+        stride = self.model.stride(self.speed)
+        self.heading = np.where(walking, np.arctan2(d[:, 1], d[:, 0]), self.heading)
+        turned = self.phase + 2.0 * math.pi * dist / np.where(walking, stride, 1.0)
+        self.phase = np.where(walking, np.mod(turned, 2.0 * math.pi), self.phase)
         self._xy = xy
+        self._place(world, stride)
+
+    def _place(self, world: World, stride: Array | None = None) -> None:
+        """The legs now, and the laser's discs (computed once a step: every laser takes them)."""
+        xy = self._xy
+        if stride is None:
+            stride = self.model.stride(self.speed)
+        # each leg half the separation (a step x (1 - z / h)) ahead or behind, the step half the stride
+        fore = (0.25 * (1.0 - self.model.scan_height / self.model.hip_height)) * stride * np.sin(self.phase)
+        c, s = np.cos(self.heading), np.sin(self.heading)
+        side = 0.5 * self.model.leg_spacing
+        ox, oy = fore * c - side * s, fore * s + side * c  # the left leg's offset; the right's is minus it
+        rows = self._rows
+        rows[0::2, 0], rows[0::2, 1] = xy[:, 0] + ox, xy[:, 1] + oy
+        rows[1::2, 0], rows[1::2, 1] = xy[:, 0] - ox, xy[:, 1] - oy
+        if not (len(self._people) or len(self._moving)):
+            self._circles = (world.t, np.vstack([self._fixed, rows]) if len(self._fixed) else rows.copy())
+            return
+        states, on = world.disc_states(world.t)
+        parts = [self._fixed] if len(self._fixed) else []
+        if len(self._moving):
+            keep = self._moving[on[self._moving]]
+            parts.append(np.column_stack([states[keep], world._table().radius[keep]]))
+        present = self._present
+        present[2:] = np.repeat(on[self._people], 2)
+        parts.append(rows[present])
+        self._circles = (world.t, np.ascontiguousarray(np.vstack(parts)) if len(parts) > 1 else parts[0])
 
     def legs(self, world: World) -> tuple[Array, npt.NDArray[np.bool_]]:
         """Every person's two leg centres ((m, 2, 2): person, left / right, x / y) now, and whether
         each person is present (the followed person always is)."""
-        xy = self._xy
-        present = np.ones(len(xy), dtype=bool)
+        if self._circles[0] != world.t:
+            self._place(world)
+        present = np.ones(len(self._xy), dtype=bool)
         if len(self._people):
             _, on = world.disc_states(world.t)
             present[1:] = on[self._people]
-        c, s = np.cos(self.heading), np.sin(self.heading)
-        fore = 0.5 * self.model.separation(self.speed) * np.sin(self.phase)
-        side = 0.5 * self.model.leg_spacing
-        ox, oy = fore * c - side * s, fore * s + side * c  # the left leg's offset; the right's is minus it
-        out = np.empty((len(xy), 2, 2))
-        out[:, 0, 0], out[:, 0, 1] = xy[:, 0] + ox, xy[:, 1] + oy
-        out[:, 1, 0], out[:, 1, 1] = xy[:, 0] - ox, xy[:, 1] - oy
-        return out, present
+        return self._rows[:, :2].reshape(-1, 2, 2).copy(), present
 
     def circles(self, world: World) -> Array:
         """The laser's discs at the world's time: the discs that are not people (their bodies, present
-        now), then two leg discs per person present (the followed person's last)."""
-        legs, present = self.legs(world)
-        order = np.concatenate([np.arange(1, len(legs)), [0]])  # the followed person last, as the disc model has it
-        order = order[present[order]]
-        r = self.model.leg_radius
-        leg_rows = np.concatenate([legs[order].reshape(-1, 2), np.full((2 * len(order), 1), r)], axis=1)
-        if len(self._others):
-            xy, on = world.disc_states(world.t)
-            keep = self._others[on[self._others]]
-            radius = world._table().radius[keep]
-            bodies = np.concatenate([xy[keep], radius[:, None]], axis=1)
-            return np.ascontiguousarray(np.vstack([bodies, leg_rows]))
-        return np.ascontiguousarray(leg_rows)
+        now), then two leg discs per person present (the followed person's first)."""
+        if self._circles[0] != world.t:  # the world's time was set by hand: place the legs for it
+            self._place(world)
+        out: Array = self._circles[1]
+        return out

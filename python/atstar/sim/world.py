@@ -293,7 +293,8 @@ class World:
         return xy, present
 
     def _table(self) -> _DiscTable:
-        key = tuple(id(d) for d in self.discs)
+        d = self.discs  # the list and its ends: a new list, or one grown, shrunk or with new ends, is seen
+        key = (id(d), len(d), id(d[0]) if d else 0, id(d[-1]) if d else 0)
         table = self._cache.get("discs")
         if table is None or table[0] != key:
             table = (key, _DiscTable(self.discs))
