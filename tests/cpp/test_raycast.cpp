@@ -213,4 +213,26 @@ TEST(swept_polygon_clearance_is_the_least_distance_along_the_segment) {
   }
 }
 
+TEST(visible_fraction_counts_the_rays_that_reach_each_body) {
+  // three bodies of 0.3 m: one 4 m ahead, one 2 m ahead in front of it, one 2 m ahead and 1 m left
+  const double bodies[] = {4.0, 0.0, 0.3, 2.0, 0.0, 0.3, 2.0, 1.0, 0.3};
+  const double offsets[] = {-0.8, -0.4, 0.0, 0.4, 0.8};
+  double out[3];
+  visible_fraction(0.0, 0.0, bodies, 3, offsets, 5, nullptr, 0, bodies, 3, 8.0, out);
+  CHECK_EQ(out[0], 0.0);  // hidden behind the second, wholly
+  CHECK_EQ(out[1], 1.0);  // its own disc is where its rays end: not in the way
+  CHECK_EQ(out[2], 1.0);
+  // a wall segment across the left one's right half
+  const double wall[] = {1.5, 0.75, 1.5, 1.05};
+  visible_fraction(0.0, 0.0, bodies, 3, offsets, 5, wall, 1, bodies, 3, 8.0, out);
+  CHECK(out[2] > 0.0 && out[2] < 1.0);
+  CHECK_EQ(out[1], 1.0);
+  // beyond max_range, or with the origin inside a body: not seen
+  visible_fraction(0.0, 0.0, bodies, 3, offsets, 5, nullptr, 0, bodies, 3, 3.0, out);
+  CHECK_EQ(out[0], 0.0);
+  const double around[] = {0.1, 0.0, 0.3};
+  visible_fraction(0.0, 0.0, around, 1, offsets, 5, nullptr, 0, nullptr, 0, 8.0, out);
+  CHECK_EQ(out[0], 0.0);
+}
+
 ATSTAR_TEST_MAIN

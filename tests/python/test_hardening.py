@@ -263,6 +263,42 @@ def test_fuzz_the_rest(free, path, cell, lookahead, method):
     call(atstar.maps.occupancy_to_free, free)
 
 
+vertices = st.one_of(
+    st.lists(st.tuples(st.floats(-2, 2), st.floats(-2, 2)), max_size=7),
+    st.lists(st.tuples(st.floats(allow_nan=True, allow_infinity=True), st.floats(-1, 1)), min_size=3, max_size=4),
+    st.just([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]), st.just([[1, 2, 3]]), st.just("box"),
+)
+scan_values = st.lists(st.sampled_from([0.0, 0.01, 0.5, 3.0, 9.0, math.inf, -math.inf, math.nan]), min_size=1, max_size=40)
+
+
+@FUZZ
+@given(st.one_of(vertices, reals), vertices, scan_values, reals)
+def test_fuzz_footprint_and_scan_edges(shape, points, ranges, range_min):
+    from atstar.follow import Footprint, Scan, read_scans
+    from atstar.sim.detector import Detection
+    from atstar.sim.runner import detector_inputs
+
+    fp, _ = call(Footprint, shape)
+    if fp is not None:
+        call(fp.distance, points)
+        call(fp.inside, points)
+        if fp.polygon is not None:
+            call(fp.posed, (0.1, 0.2, 0.3))
+    call(FollowerConfig, footprint=shape)
+    scan, _ = call(Scan, ranges, -1.0, 0.05, range_min, 8.0)
+    if scan is not None:
+        reading, _ = call(read_scans, [scan], ((0.0, 0.0, 0.0),), fp)
+        if reading is not None and fp is not None:
+            assert not fp.inside(reading.points).any()
+        cfg, _ = call(FollowerConfig, footprint=shape)
+        follower = atstar.Follower("atstar", cfg or FollowerConfig())
+        cmd, _ = call(follower.step, scan, 0.0, (2.0, 0.0))
+        if cmd is not None:
+            assert cmd.state in atstar.follow.STATES and (cmd.state != "sensor_fault" or cmd.v == cmd.omega == 0.0)
+    dets = [Detection(float(b), r, sim_, 0.1) for b, r, sim_ in ((0.1, 2.0, 0.9), (0.2, None, 0.5), (0.0, 1.0, None))]
+    call(detector_inputs, dets, [(0.1, 0.0, 0.05)], 0.1)
+
+
 def test_fuzz_case_count():
     # run last in this module: the fuzz tests above ran this many calls
     assert CASES["count"] >= 5 * 150
