@@ -14,9 +14,8 @@ from atstar.sim.runner import _Sensors
 from atstar.sim.scenarios import random_scenario
 from atstar.sim.sensors import REAR_MOUNT
 
-#: The first release's sensors (the oracle camera, people as body discs for the laser): the tests of the
-#: following stack's behaviour that were written for them run with them; the same behaviour with the
-#: sensors as they are (the default) waits on the multi-person tracker of issue 22 (xfail below).
+#: The first release's sensors (the oracle camera, people as body discs for the laser), for the test written
+#: for them; it runs again with the sensors as they are (the default).
 FIRST_RELEASE = {"detector": "ideal", "people": {"model": "disc"}}
 
 
@@ -180,7 +179,5 @@ def offset_laser_runs(sensors):
     return [sim.simulate({**random_scenario(i), **sensors}, "atstar", seed=i, config=cfg).metrics for i in range(12)]
 
 
-@pytest.mark.xfail(strict=True, reason="with legs and the detector model a run has a contact: until the tracker "
-                   "joins leg pairs and gates detections (issue 22)")
 def test_walking_with_an_offset_yawed_laser_and_the_sensors_as_they_are():
     assert all(m["collisions"] == 0 for m in offset_laser_runs({}))

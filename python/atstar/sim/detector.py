@@ -162,7 +162,8 @@ class Detector:
         if world.map is not None and world.map.tall:
             return visible_share(world, origin, centre, radius, dist, self.max_range) >= self.visible_fraction - 1e-12
         p = world.person
-        bodies = np.ascontiguousarray(np.column_stack([centre, radius]))
+        bodies = np.empty((len(centre), 3))
+        bodies[:, :2], bodies[:, 2] = centre, radius
         share: Array = _core.visible_fraction(float(origin[0]), float(origin[1]), bodies, _SILHOUETTE,
                                               world.segments(tall_only=True),
                                               world.circles(tall_only=True, extra=(p.x, p.y, p.radius)),

@@ -12,6 +12,7 @@ is the one adapter that turns it into today's ``target`` / ``bearing``.
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 from collections import deque
 from collections.abc import Sequence
@@ -312,7 +313,8 @@ def detector_inputs(detections: list[Detection], motion: Sequence[tuple[float, f
     bearing = best.bearing
     xy = best.xy
     if best.age > 0 and motion:
-        steps = list(motion)[-max(1, int(round(best.age / dt))):]
+        n = max(1, int(round(best.age / dt)))
+        steps = list(itertools.islice(reversed(motion), n))[::-1]  # the last n, oldest first
         x, y = xy if xy is not None else (math.cos(bearing), math.sin(bearing))  # a bearing: turn a unit ray
         for dx, dy, dyaw in steps:  # into each later frame: translate, then rotate
             if xy is not None:

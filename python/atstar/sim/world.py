@@ -183,6 +183,9 @@ class Person:
                     return
 
 
+#: How many times' disc states World keeps (a cycle asks for its start, its end and a few instants between).
+_STATES_KEPT = 8
+
 _NO_CIRCLES = np.zeros((0, 3))
 _NO_CIRCLES.setflags(write=False)
 
@@ -282,15 +285,16 @@ class World:
         """Every disc's centre (m, 2) at time ``t`` and whether it is present then, in the order
         of ``discs``; all discs at once (a table of the tracks on the union of their sample
         times, linear between, as :meth:`Disc.center` is)."""
-        for key in ("states", "states_before"):  # the last two times asked for (a cycle's start and end)
-            hit = self._cache.get(key)
-            if hit is not None and hit[0] == t and hit[1] == len(self.discs):
-                return hit[2], hit[3]
-        xy, present = self._table().at(t)
-        if "states" in self._cache:
-            self._cache["states_before"] = self._cache["states"]
-        self._cache["states"] = (t, len(self.discs), xy, present)
-        return xy, present
+        table = self._table()
+        recent = self._cache.setdefault("states", {})  # the last few times asked for (a cycle's instants)
+        hit = recent.get(t)
+        if hit is not None:
+            return hit
+        states = table.at(t)
+        if len(recent) >= _STATES_KEPT:
+            del recent[next(iter(recent))]  # the oldest
+        recent[t] = states
+        return states
 
     def _table(self) -> _DiscTable:
         d = self.discs  # the list and its ends: a new list, or one grown, shrunk or with new ends, is seen
@@ -300,7 +304,6 @@ class World:
             table = (key, _DiscTable(self.discs))
             self._cache["discs"] = table
             self._cache.pop("states", None)
-            self._cache.pop("states_before", None)
         return table[1]
 
     def static_clearance(self, points: npt.ArrayLike) -> Array:
