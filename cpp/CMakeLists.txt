@@ -18,6 +18,7 @@ add_library(atstar_core STATIC
   src/tracking.cpp
   src/perception.cpp
   src/safety.cpp
+  src/footprint.cpp
 )
 add_library(atstar::core ALIAS atstar_core)
 target_include_directories(atstar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

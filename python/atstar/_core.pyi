@@ -192,6 +192,15 @@ def cast_rays(
     circles: npt.NDArray[np.float64],
     max_range: float,
 ) -> npt.NDArray[np.float64]: ...
+def visible_fraction(
+    origin_x: float,
+    origin_y: float,
+    bodies: npt.NDArray[np.float64],
+    offsets: npt.NDArray[np.float64],
+    segments: npt.NDArray[np.float64],
+    circles: npt.NDArray[np.float64],
+    max_range: float,
+) -> npt.NDArray[np.float64]: ...
 def cast_rays_grid(
     origin_x: float,
     origin_y: float,
@@ -270,7 +279,20 @@ def scan_points(
     laser_x: float,
     laser_y: float,
     laser_yaw: float,
-) -> tuple[_Points, npt.NDArray[np.int64]]: ...
+    footprint: FootprintCore | None = None,
+) -> tuple[_Points, npt.NDArray[np.int64], tuple[int, int, int, int, int]]: ...
+
+class FootprintCore:
+    def __init__(self, radius: float, vertices: _Points | None) -> None: ...
+    def distance(self, points: _Points) -> npt.NDArray[np.float64]: ...
+    @property
+    def reach(self) -> float: ...
+    @property
+    def is_polygon(self) -> bool: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def edges(self) -> npt.NDArray[np.float64]: ...
 
 class PerceptionCore:
     def __init__(

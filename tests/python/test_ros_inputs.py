@@ -358,6 +358,23 @@ def test_a_run_through_messages_is_the_run_up_to_their_rounding(scene):
     assert through.metrics["success"] == plain.metrics["success"]
 
 
+def test_a_rear_laser_goes_through_messages_as_its_own_scan_topic():
+    from atstar.ros.simio import scan_topics
+
+    spec = sim.scenario("moving")
+    spec.update(name="moving_rear", duration=6.0, rear_laser={"fov_deg": 180})
+    simulation = sim.Simulation(spec, seed=2)
+    msgs = SensorMessages().cycle(simulation.sense(), cycle_stamp_ns(0, 0.1))
+    assert scan_topics(2) == ["scan", "scan_1"]
+    assert msgs["scan"]["header"]["frame_id"] == "laser" and msgs["scan_1"]["header"]["frame_id"] == "laser_1"
+    assert len(msgs["scan_1"]["ranges"]) == len(simulation.config.lasers[1].angles)
+    plain = sim.simulate(spec, "atstar", seed=2)
+    through = sim.simulate(spec, "atstar", seed=2, as_messages=True)
+    for key in ("robot_x", "robot_y", "v", "omega"):
+        assert np.allclose(through.log[key], plain.log[key], atol=0.05), key
+    assert through.metrics["success"] == plain.metrics["success"]
+
+
 def test_the_link_refuses_what_the_node_would_drop():
     link = MessageLink(atstar.Follower("astar"), sim.SimConfig())
     bad = {"scan": atstar.Scan(np.full(5, 3.0), -0.2, 0.1), "heading": math.nan, "target": None, "bearing": None,

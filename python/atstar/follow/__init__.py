@@ -10,9 +10,10 @@ A robot, a recorded bag and the simulator drive the same ``Follower.step``.
 from .config import SAFETY_CHECKS, FollowerConfig
 from .control import STATES, Controller
 from .follower import PLANNERS, Command, Follower, make_planner
+from .footprint import Footprint
 from .perception import Perception, WindowView, rasterize
 from .safety import ACTIONS, PredictedPeople, Safety, SafetyResult
-from .scan import Scan, as_scan, as_scans, scan_points, scans_points
+from .scan import Scan, ScanReading, as_scan, as_scans, read_scans, scan_points, scans_points
 from .tracker import Clusters, Estimate, Tracker, cluster_points
 
 __all__ = [
@@ -26,11 +27,13 @@ __all__ = [
     "Estimate",
     "Follower",
     "FollowerConfig",
+    "Footprint",
     "Perception",
     "PredictedPeople",
     "Safety",
     "SafetyResult",
     "Scan",
+    "ScanReading",
     "Tracker",
     "WindowView",
     "as_scan",
@@ -38,6 +41,7 @@ __all__ = [
     "cluster_points",
     "make_planner",
     "rasterize",
+    "read_scans",
     "scan_points",
     "scans_points",
 ]

@@ -20,9 +20,11 @@ __all__ = ["STATES", "Controller"]
 #: waiting: blocked (no path, or the safety layer holds the robot), standing for wait_time;
 #: recovering: still blocked, turning toward the person, backing off or side-stepping for recovery_time;
 #: emergency_stop: the collision monitor brakes harder than decel_max (logged and counted);
-#: lost: not seen for lost_timeout, stopped; no_target: never seen, stopped.
+#: lost: not seen for lost_timeout, stopped; no_target: never seen, stopped;
+#: sensor_fault: a scan with no reading that tells of the world (every beam NaN, an error code, out of
+#: limits or the robot itself), stopped at once (Follower.step).
 STATES = ("following", "close", "searching", "turning", "waiting", "recovering", "emergency_stop", "lost",
-          "no_target")
+          "no_target", "sensor_fault")
 
 # The recovery manoeuvres, tried in turn while the robot stays blocked.
 _MANOEUVRES = ("face", "back_off", "side_step")
@@ -61,6 +63,15 @@ class Controller:
     def sent(self, v: float, omega: float, held: bool) -> None:
         """The command sent this cycle, and whether the safety layer stopped a motion the controller wanted."""
         self.v, self.omega, self._held = v, omega, held
+
+    def halt(self) -> None:
+        """Stop at once (a sensor fault): the next step's speed limits start from standstill, and a
+        manoeuvre under way is dropped."""
+        self._turning = False
+        self._recovery = None
+        self._blocked = 0.0
+        self.v = 0.0
+        self.omega = 0.0
 
     def step(self, estimate: Estimate | None, heading: float | None, ever_seen: bool,
              dt: float) -> tuple[float, float, str]:

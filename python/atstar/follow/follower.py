@@ -20,7 +20,7 @@ from .config import FollowerConfig
 from .control import Controller
 from .perception import Perception
 from .safety import PredictedPeople, Safety, SafetyResult
-from .scan import Scan, as_scans, scans_points
+from .scan import Scan, as_scans, read_scans
 from .tracker import Estimate, Tracker
 
 __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
@@ -80,7 +80,8 @@ class Command:
     robot frame (x, y) m, or None); ``desired_heading`` (the plan's heading
     in the compass frame, radians, or None); ``window`` (the walkable grid
     planned in); ``safety`` (what the check and the monitor did, a
-    :class:`~atstar.follow.SafetyResult`); ``timings`` (µs per stage).
+    :class:`~atstar.follow.SafetyResult`); ``timings`` (µs per stage); ``self_returns`` (laser
+    returns inside ``FollowerConfig.footprint``, the robot itself, dropped this step).
     """
 
     v: float
@@ -94,6 +95,7 @@ class Command:
     estimate: Estimate | None = None
     timings: dict[str, float] = field(default_factory=dict)
     safety: SafetyResult | None = None
+    self_returns: int = 0
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:
@@ -164,7 +166,7 @@ class Follower:
         self._prev_world: float | None = None  # the last accepted desired heading, compass frame
         self._command = (0.0, 0.0)
         self._travel: list[float] = []  # forward distance (m) of each of the last memory / dt cycles
-        self._nearest: list[float] = []  # the nearest obstacle point's distance (m), the last few steps
+        self._nearest: list[float] = []  # the nearest obstacle point's gap to the footprint (m), the last steps
 
     @property
     def prev_heading(self) -> float | None:
@@ -193,7 +195,12 @@ class Follower:
 
         ``scan``: sensor_msgs/LaserScan-like (see :func:`atstar.follow.as_scan`),
         or with several lasers (``config.lasers``) a list of them, one per
-        mount in that order.
+        mount in that order. REP-117: ``+inf`` is "nothing within range",
+        ``-inf`` an obstacle closer than ``range_min``, NaN, ``0.0`` and values
+        outside the limits no reading; returns inside ``config.footprint`` are
+        the robot itself. A scan with no reading that tells of the world (all
+        NaN, say) is a sensor fault: the command is zero and the state
+        ``"sensor_fault"``; an all-``+inf`` scan is valid.
         ``heading``: compass / IMU yaw (radians, world frame). ``target``: the
         person's (x, y) in the robot frame from a detector, or None;
         ``bearing``: a camera bearing to the person (radians, robot frame)
@@ -216,11 +223,14 @@ class Follower:
                       yaw)
         self._heading = yaw
         self.perception.carry(dx, dy, dyaw, dt)
-        points, segments = scans_points(scans, self._mounts)
+        reading = read_scans(scans, self._mounts, cfg.footprint)
+        points, segments = reading.points, reading.segments
         t1 = time.perf_counter()
         estimate = self.tracker.update(points, self._pose, dt, bearing=seen_bearing, detection=detection,
                                        old=self.perception.old_points(cfg.static_after), segments=segments)
         t2 = time.perf_counter()
+        if reading.blind:  # no reading tells of the world: a sensor fault, not free space
+            return self._fault(estimate, reading.self_returns, t0, t1, t2)
         view = self.perception.build(scans, points, estimate)
         t3 = time.perf_counter()
         goal, plan = self._plan(view.free, estimate, (dx, dy, dyaw))
@@ -248,7 +258,7 @@ class Follower:
         timings = {"perception": (t1 - t0 + t3 - t2) * us, "tracking": (t2 - t1) * us, "planning": (t4 - t3) * us,
                    "control": (t5 - t4) * us, "safety": (t6 - t5) * us, "total": (t6 - t0) * us}
         return Command(v, omega, state, plan, goal, None if estimate is None else estimate.xy, desired, view.free,
-                       estimate, timings, safe)
+                       estimate, timings, safe, reading.self_returns)
 
     def _safety_people(self, estimate: Estimate | None) -> PredictedPeople:
         """The people the safety layer checks against, predicted over ``check_horizon`` every ``check_step``
@@ -267,17 +277,26 @@ class Follower:
 
     def _crowded(self, points: npt.NDArray[np.float64], nearest: float) -> float | None:
         """The bearing (rad) of the nearest obstacle point when it lies within people_margin of the
-        footprint and came nearer since the last step while the robot stood (a body closing in on it),
-        else None."""
+        footprint (the polygon's own distance when ``config.footprint`` is one, else the disc's) and
+        came nearer since the last step while the robot stood (a body closing in on it), else None."""
         cfg = self.config
+        fp = cfg.footprint
+        if fp is not None and fp.polygon is not None:
+            gaps = fp.distance(points) if len(points) else np.zeros(0)
+            gap = float(gaps.min()) if len(gaps) else math.inf
+        else:
+            gap = nearest - self.safety.footprint[0]
         history = self._nearest
-        history.append(nearest)
+        history.append(gap)
         del history[:-_CLOSING_CYCLES]
         standing = abs(self._command[0]) < 0.05
-        closing = len(history) == _CLOSING_CYCLES and nearest < history[0] - _CLOSING
-        if not (standing and closing and nearest < self.safety.footprint[0] + cfg.people_margin) or not len(points):
+        closing = len(history) == _CLOSING_CYCLES and gap < history[0] - _CLOSING
+        if not (standing and closing and gap < cfg.people_margin) or not len(points):
             return None
-        k = int(np.argmin(np.einsum("ij,ij->i", points, points)))
+        if fp is not None and fp.polygon is not None:
+            k = int(np.argmin(gaps))
+        else:
+            k = int(np.argmin(np.einsum("ij,ij->i", points, points)))
         return math.atan2(float(points[k, 1]), float(points[k, 0]))
 
     def _note_travel(self, dx: float, dt: float) -> None:
@@ -299,6 +318,20 @@ class Follower:
                 back = float((math.pi - yaw - first) % (2 * math.pi))
                 self._rear = self._rear or span >= 2 * math.pi - 2 * abs(inc) or back <= span
         return self._rear
+
+    def _fault(self, estimate: Estimate | None, self_returns: int, t0: float, t1: float, t2: float) -> Command:
+        """A scan with no reading that tells of the world (every beam NaN, an error code, out of
+        limits, or the robot itself): stop at once, state "sensor_fault". The tracker has predicted
+        (and taken a detection, if one came); no window is built and nothing is planned."""
+        self.controller.halt()
+        self._command = (0.0, 0.0)
+        t3 = time.perf_counter()
+        us = 1e6
+        timings = {"perception": (t1 - t0) * us, "tracking": (t2 - t1) * us, "planning": 0.0,
+                   "control": (t3 - t2) * us, "total": (t3 - t0) * us}
+        n = self.config.window_cells
+        return Command(0.0, 0.0, "sensor_fault", None, None, None if estimate is None else estimate.xy, None,
+                       np.zeros((n, n), dtype=bool), estimate, timings, None, self_returns)
 
     def _plan(self, free: npt.NDArray[np.bool_], estimate: Estimate | None,
               motion: tuple[float, float, float]) -> tuple[tuple[int, int] | None, Plan | None]:

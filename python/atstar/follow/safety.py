@@ -97,17 +97,16 @@ class SafetyResult:
 
 
 def footprint_of(config: FollowerConfig) -> tuple[float, Array | None]:
-    """The robot's footprint for the checks: ``config.footprint`` when the config has one (a radius, or
-    a polygon (k, 2) in the base frame), else the disc of ``robot_radius``. Returns (radius, polygon or None)."""
-    fp = getattr(config, "footprint", None)
+    """The robot's footprint for the checks: ``config.footprint`` (an :class:`atstar.follow.Footprint`,
+    a disc or a polygon in the base frame) when the config has one, else the disc of ``robot_radius``.
+    Returns (radius that reaches every point of it, polygon (k, 2) or None)."""
+    fp = config.footprint
     if fp is None:
         return config.robot_radius, None
-    if isinstance(fp, (int, float)) and not isinstance(fp, bool):
-        return float(fp), None
-    poly = np.ascontiguousarray(np.asarray(fp, dtype=np.float64))
-    if poly.ndim != 2 or poly.shape[1] != 2 or len(poly) < 3:
-        raise ValueError(f"footprint: expected a radius or a polygon of (x, y) vertices, got {fp!r}")
-    return float(np.hypot(poly[:, 0], poly[:, 1]).max()), poly
+    if fp.polygon is None:
+        return float(fp.reach), None
+    poly = np.ascontiguousarray(fp.polygon, dtype=np.float64)
+    return float(fp.reach), poly
 
 
 class Safety:

@@ -120,8 +120,9 @@ FOLLOWER_DESCRIPTIONS = {
     "face_start_deg": "a person seen beyond this bearing is turned to in place (deg)",
 }
 
-#: The follower fields that are not single parameters: the mounts come from laser_poses.
-_NOT_PARAMETERS = ("laser_pose", "lasers")
+#: The follower fields that are not single parameters: the mounts come from laser_poses, the footprint
+#: from the string parameter footprint (as Nav2's costmaps take it).
+_NOT_PARAMETERS = ("laser_pose", "lasers", "footprint")
 
 
 def _follower_params() -> list[Param]:
@@ -156,6 +157,9 @@ def _follower_params() -> list[Param]:
 #: The node's own parameters (beside the follower's).
 NODE_PARAMETERS = (
     Param("planner", "atstar", "the planner", choices=PLANNERS, runtime=True),
+    Param("footprint", "", "the robot's body in base_frame, as Nav2 writes it: \"[[x, y], ...]\" (a polygon, m) or a "
+          "radius \"0.3\" (m); laser returns inside it are the robot itself; empty: the disc of robot_radius",
+          runtime=True),
     Param("scan_topics", ["scan"], "sensor_msgs/LaserScan topics, one per laser; the first drives the cycle"),
     Param("laser_poses", [0.0, 0.0, 0.0], "each laser's mount x, y, yaw in the base frame (m, m, rad), 3 per topic"),
     Param("laser_poses_from", "parameters", "the mounts from laser_poses, or from /tf_static (read once, by the "
@@ -204,6 +208,7 @@ def follower_config(values: dict[str, Any]) -> FollowerConfig:
     names = {f.name for f in fields(FollowerConfig)}
     kwargs: dict[str, Any] = {k: (tuple(v) if isinstance(v, list) else v) for k, v in values.items()
               if k in names and k not in _NOT_PARAMETERS}
+    kwargs["footprint"] = footprint(values.get("footprint", ""))
     poses = mounts(values.get("laser_poses", [0.0, 0.0, 0.0]), len(values.get("scan_topics", ["scan"])))
     kwargs["laser_pose"] = poses[0]
     if len(poses) > 1:
@@ -212,6 +217,25 @@ def follower_config(values: dict[str, Any]) -> FollowerConfig:
                              "(this atstar takes one)")
         kwargs["lasers"] = tuple(poses)
     return FollowerConfig(**kwargs)
+
+
+def footprint(text: Any) -> Any:
+    """The ``footprint`` parameter: "" (None: no footprint), a radius "0.3" or a polygon "[[x, y], ...]"
+    (Nav2's form), as :class:`atstar.follow.Footprint` takes it; a ValueError naming ``footprint`` else."""
+    import yaml
+
+    if not isinstance(text, str):
+        raise ValueError(f"footprint: expected a string such as \"[[0.3, 0.2], [-0.3, 0.2], [-0.3, -0.2]]\" or "
+                         f"\"0.3\", got {text!r}")
+    if not text.strip():
+        return None
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    if isinstance(value, bool) or not isinstance(value, (int, float, list)):
+        raise ValueError(f"footprint: expected a radius \"0.3\" or a polygon \"[[x, y], ...]\" (m), got {text!r}")
+    return value
 
 
 def mounts(flat: Any, count: int) -> list[tuple[float, float, float]]:

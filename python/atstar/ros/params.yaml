@@ -56,6 +56,7 @@ atstar_follower:
     backoff_speed: 0.25
     face_start_deg: 90.0
     planner: atstar
+    footprint: ''
     scan_topics: [scan]
     laser_poses: [0.0, 0.0, 0.0]
     laser_poses_from: parameters

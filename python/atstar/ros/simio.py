@@ -20,7 +20,8 @@ from typing import Any
 from .inputs import FollowerInputs
 from .messages import imu_to_msg, odometry_to_msg, point_to_msg, scan_to_msg
 
-__all__ = ["SIM_T0_NS", "Frames", "MessageLink", "SensorMessages", "cycle_from_state", "cycle_stamp_ns"]
+__all__ = ["SIM_T0_NS", "Frames", "MessageLink", "SensorMessages", "cycle_from_state", "cycle_stamp_ns", "laser_frame",
+           "scan_topics"]
 
 #: The simulated clock's start (ns): 1 s, so that no stamp is the "unset" time 0.
 SIM_T0_NS = 1_000_000_000
@@ -48,9 +49,22 @@ def _compose(pose: tuple[float, float, float], step: tuple[float, float, float])
     return (x + c * dx - s * dy, y + s * dx + c * dy, math.remainder(yaw + dyaw, 2 * math.pi))
 
 
+def scan_topics(lasers: int) -> list[str]:
+    """The scan topics of a simulated robot with ``lasers`` lasers: ``scan`` (the first mount, the one that
+    drives the cycle), then ``scan_1``, ``scan_2``, ... (a scenario's ``rear_laser`` is ``scan_1``); the
+    follower node takes them as ``scan_topics`` with the mounts as ``laser_poses``, in that order."""
+    return ["scan"] + [f"scan_{i}" for i in range(1, lasers)]
+
+
+def laser_frame(base: str, laser: int) -> str:
+    """The frame id of laser ``laser`` (``laser``, ``laser_1``, ...)."""
+    return base if laser == 0 else f"{base}_{laser}"
+
+
 class SensorMessages:
     """One cycle's sensor readings as message dicts, by topic role: ``scan``, ``imu``, ``odom``,
-    ``person`` (None when the camera did not see the person) and ``person_bearing`` (None too)."""
+    ``person`` (None when the camera did not see the person) and ``person_bearing`` (None too); with
+    several lasers, ``scan_1``, ``scan_2``, ... for the other mounts (see :func:`scan_topics`)."""
 
     def __init__(self, frames: Frames = Frames(), dt: float = 0.1) -> None:
         self.frames, self.dt = frames, dt
@@ -63,11 +77,14 @@ class SensorMessages:
         if inputs["odometry"] is not None:
             self.pose = _compose(self.pose, inputs["odometry"])
         target, bearing = inputs["target"], inputs["bearing"]
-        return {"scan": scan_to_msg(inputs["scan"], f.laser, stamp, scan_time=self.dt),
-                "imu": imu_to_msg(inputs["heading"], f.imu, stamp),
-                "odom": odometry_to_msg(self.pose, f.odom, f.base, stamp, twist),
-                "person": None if target is None else point_to_msg(target, f.base, stamp),
-                "person_bearing": None if bearing is None else {"data": float(bearing)}}
+        scans = inputs["scan"] if isinstance(inputs["scan"], (list, tuple)) else [inputs["scan"]]
+        out = {"imu": imu_to_msg(inputs["heading"], f.imu, stamp),
+               "odom": odometry_to_msg(self.pose, f.odom, f.base, stamp, twist),
+               "person": None if target is None else point_to_msg(target, f.base, stamp),
+               "person_bearing": None if bearing is None else {"data": float(bearing)}}
+        for i, (topic, scan) in enumerate(zip(scan_topics(len(scans)), scans)):
+            out[topic] = scan_to_msg(scan, laser_frame(f.laser, i), stamp, scan_time=self.dt)
+        return out
 
 
 class MessageLink:
@@ -77,7 +94,8 @@ class MessageLink:
 
     def __init__(self, follower: Any, config: Any, frames: Frames = Frames()) -> None:
         self.messages = SensorMessages(frames, config.dt)
-        self.inputs = FollowerInputs(follower, base_frame=frames.base, odom_frame=frames.odom)
+        self.lasers = len(config.lasers)
+        self.inputs = FollowerInputs(follower, lasers=self.lasers, base_frame=frames.base, odom_frame=frames.odom)
         self.dt = config.dt
         self.k = 0
         self.last = (0.0, 0.0)
@@ -94,6 +112,8 @@ class MessageLink:
             inp.on_person(msgs["person"], t)
         if msgs["person_bearing"] is not None:
             inp.on_bearing(msgs["person_bearing"], t)
+        for i, topic in enumerate(scan_topics(self.lasers)[1:], 1):  # the other lasers first, as the node's order
+            inp.on_scan(msgs[topic], t, i)
         cycle = inp.on_scan(msgs["scan"], t)
         if cycle is None or cycle.command is None:
             raise RuntimeError(f"the message link dropped the cycle at {t} ns: {dict(inp.dropped)} "

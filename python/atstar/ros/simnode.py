@@ -2,8 +2,10 @@
 
 Each cycle it publishes ``/clock`` (rosgraph_msgs/Clock, for ``use_sim_time``),
 the odometry, the IMU, the person and the bearing when the camera sees them,
-then the scan (the messages of :class:`atstar.ros.simio.SensorMessages`,
-stamped with the cycle's simulated time), and moves the robot with the
+the other lasers' scans (``scan_1``, ... with a rear laser or more mounts),
+then the first laser's ``scan`` (the messages of
+:class:`atstar.ros.simio.SensorMessages`, stamped with the cycle's simulated
+time; run the follower with ``scan_topics`` and ``laser_poses`` to match), and moves the robot with the
 ``cmd_vel`` it receives. The follower node's ``~/state`` (matched by stamp)
 gives what the metrics log (state, branch, headings, the tracked person).
 
@@ -48,7 +50,7 @@ from ..sim import Simulation
 from . import messages as m
 from .node import sensor_qos
 from .rosmsg import to_ros
-from .simio import SensorMessages, cycle_from_state, cycle_stamp_ns
+from .simio import SensorMessages, cycle_from_state, cycle_stamp_ns, scan_topics
 
 __all__ = ["SIM_NODE_NAME", "LockstepTimeout", "SimNode"]
 
@@ -89,10 +91,12 @@ class SimNode(Node):
                                                                                  reliability=ReliabilityPolicy.RELIABLE)),
                      "odom": self.create_publisher(Odometry, "odom", q), "imu": self.create_publisher(Imu, "imu", q),
                      "person": self.create_publisher(PointStamped, "person", q),
-                     "person_bearing": self.create_publisher(Float64, "person_bearing", q),
-                     "scan": self.create_publisher(LaserScan, "scan", q)}
-        self.types = {"odom": Odometry, "imu": Imu, "person": PointStamped, "person_bearing": Float64,
-                      "scan": LaserScan}
+                     "person_bearing": self.create_publisher(Float64, "person_bearing", q)}
+        self.types = {"odom": Odometry, "imu": Imu, "person": PointStamped, "person_bearing": Float64}
+        self.scan_topics = scan_topics(len(sim.config.lasers))  # scan (drives the cycle), scan_1, ...
+        for topic in self.scan_topics:
+            self.pubs[topic] = self.create_publisher(LaserScan, topic, q)
+            self.types[topic] = LaserScan
         self.twists: list[tuple[int | None, float, float]] = []  # (stamp or None, v, omega), as received
         self.create_subscription(TwistStamped if stamped else Twist, "cmd_vel", self._on_twist,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
@@ -157,7 +161,7 @@ class SimNode(Node):
         self.pubs["clock"].publish(to_ros(Clock, m.clock_to_msg({"sec": t // 10**9, "nanosec": t % 10**9})))
         msgs = self.sensors.cycle(sim.sense(), t, self.last)
         sent = []
-        for role in ("odom", "imu", "person", "person_bearing"):
+        for role in ("odom", "imu", "person", "person_bearing", *self.scan_topics[1:]):
             if msgs[role] is not None:
                 self._publish(role, msgs[role])
                 sent.append(role)

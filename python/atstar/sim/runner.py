@@ -1,14 +1,21 @@
 """The simulation loop (ALGORITHM.md §10): the world and the sensors here,
 everything the robot does in :class:`atstar.Follower`:
 
-    sensors (laser, compass, camera, wheel odometry) -> Follower.step -> unicycle kinematics -> world.step
+    sensors (laser, compass, detector, wheel odometry) -> Follower.step -> unicycle kinematics -> world.step
+
+The detector gives a list of :class:`~atstar.sim.detector.Detection` per
+cycle (every person it sees, with their age); until the follower takes that
+list (issue 22's ``Follower.step(..., detections=...)``), :func:`detector_inputs`
+is the one adapter that turns it into today's ``target`` / ``bearing``.
 """
 
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -20,10 +27,12 @@ from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
 from ..frames import wrap
 from ..stats import heading_change_stats
 from .contacts import Contacts
+from .detector import Detection, Detector, DetectorStream
 from .scenarios import build_world, check_scenario, scenario, scenario_config
 from .sensors import REAR_MOUNT, Camera, Compass, Laser
 
-__all__ = ["METRIC_KEYS", "PLANNERS", "Cycle", "RunResult", "SimConfig", "Simulation", "make_planner", "simulate"]
+__all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "RunResult", "SimConfig", "Simulation",
+           "detector_inputs", "make_planner", "simulate"]
 
 METRIC_KEYS = (
     "max_heading_change_deg",
@@ -59,6 +68,9 @@ METRIC_KEYS = (
 INTRUSION = 0.45
 #: A run succeeds when it ends with the person within the following distance plus this (m).
 SUCCESS_MARGIN = 1.0
+#: The adapter takes the detection most like the followed person, if its similarity is at least
+#: this: midway between the default detector's means for the person (0.64) and anyone else (0.30).
+REID_THRESHOLD = 0.47
 
 
 @dataclass(frozen=True)
@@ -73,8 +85,11 @@ class SimConfig:
     ``laser`` from the follower's first mount (``laser_pose``), ``rear_laser``
     (None: no rear laser) from its second; a follower with one mount is given
     :data:`~atstar.sim.sensors.REAR_MOUNT` as the second when a rear laser is
-    set. ``camera_range`` sends the camera's detection with its coarse
-    range (from the person's apparent size) as the follower's ``target``;
+    set. ``detector``: a :class:`~atstar.sim.detector.Detector` (the default:
+    misses, false positives, noise growing with range, latency, an appearance
+    score) or ``"ideal"``, the oracle ``camera`` (the followed person alone,
+    their bearing and a coarse range from their apparent size, at once).
+    ``camera_range`` gives the follower the detection's range (its ``target``);
     without it only the bearing goes in (the paper's method: the range comes
     from the laser). ``latency``: the wheels apply each command this many
     cycles late (0: in the cycle it is sent); the odometry measures the motion
@@ -88,6 +103,7 @@ class SimConfig:
     compass: Compass = field(default_factory=Compass)
     camera: Camera = field(default_factory=Camera)
     camera_range: bool = True
+    detector: Detector | str = field(default_factory=Detector)
     odometry_noise: float = 0.02
     odometry_turn_noise: float = 0.02
     latency: int = 0
@@ -103,6 +119,8 @@ class SimConfig:
                 raise ValueError(f"{name}: expected a finite value >= 0, got {v!r}")
         if not isinstance(self.follower, FollowerConfig):
             raise TypeError(f"follower: expected a FollowerConfig, got {type(self.follower).__name__}")
+        if not (isinstance(self.detector, Detector) or self.detector == "ideal"):
+            raise ValueError(f"detector: expected a Detector or 'ideal', got {self.detector!r}")
         if self.rear_laser is not None and not isinstance(self.rear_laser, Laser):
             raise TypeError(f"rear_laser: expected a Laser or None, got {type(self.rear_laser).__name__}")
         mounts = self.follower.mounts
@@ -141,7 +159,8 @@ class RunResult:
     #: appeared included (they are not in ``metrics["collisions"]``).
     contacts: list[Any] = field(default_factory=list)
     #: With ``simulate(record_inputs=True)``: per cycle, what the follower was given
-    #: (``scan``, ``heading``, ``target``, ``bearing``, ``odometry``, ``dt``): enough to replay the run.
+    #: (``scan``, ``heading``, ``target``, ``bearing``, ``odometry``, ``dt``): enough to replay the run;
+    #: and the cycle's ``detections``, as the detector gave them.
     inputs: list[dict[str, Any]] = field(default_factory=list)
 
     def save_npz(self, path: str) -> None:
@@ -228,6 +247,8 @@ class _Sensors:
         self.laser_rngs = [self.rng] + [np.random.default_rng([seed, 3 + i]) for i in range(len(cfg.lasers) - 1)]
         self.mounts = cfg.follower.mounts
         self.geometry = [lz.beam_geometry for lz in cfg.lasers]
+        self.det_rng = np.random.default_rng([seed, 21])  # the detector model's own stream
+        self.stream = DetectorStream(cfg.detector.latency if isinstance(cfg.detector, Detector) else 0.0)
 
     def scan(self, world: Any, pose: tuple[float, float, float]) -> Scan | list[Scan]:
         """One scan per laser (a list with several lasers), each cast from its mount."""
@@ -256,6 +277,20 @@ class _Sensors:
             return None
         return seen
 
+    def detections(self, world: Any, pose: tuple[float, float, float], t: float) -> list[Detection]:
+        """What the detector delivers this cycle: the ideal camera's sighting of the followed person
+        (similarity 1, age 0), or the detector model's newest frame ready now (each frame is taken
+        at a cycle and delivered ``latency`` later, with its age)."""
+        if self.cfg.detector == "ideal":
+            seen = self.camera(world, pose)
+            if seen is None:
+                return []
+            return [Detection(seen[0], seen[1] if self.cfg.camera_range else None, 1.0, 0.0)]
+        det = self.cfg.detector
+        assert isinstance(det, Detector)
+        self.stream.push(t, det.observe(world, pose, self.det_rng, self.cfg.camera_range))
+        return self.stream.ready(t) or []
+
     def odometry(self, v: float, omega: float) -> tuple[float, float, float]:
         """Wheel odometry of a step (previous robot frame, noisy)."""
         dt = self.cfg.dt
@@ -265,13 +300,47 @@ class _Sensors:
         return (travel * math.cos(turn / 2), travel * math.sin(turn / 2), turn)
 
 
+def detector_inputs(detections: list[Detection], motion: Sequence[tuple[float, float, float]], dt: float,
+                    threshold: float = REID_THRESHOLD) -> tuple[tuple[float, float] | None, float | None]:
+    """The one adapter from a cycle's detections to today's ``Follower.step`` inputs (``target``,
+    ``bearing``), until the follower takes the detections themselves (issue 22).
+
+    The detection most like the followed person (the highest ``similarity``, at least
+    ``threshold``) is the person: nothing else is known of who is who. A late detection (``age``
+    > 0) is moved into the robot's frame now by the robot's own motion since (``motion``: the
+    odometry steps (dx, dy, dyaw) of the last cycles of ``dt`` seconds, oldest first, as the
+    follower was given them; a bearing without a range is only turned); the person's own
+    motion meanwhile is the tracker's to predict.
+    """
+    best, most = None, -math.inf
+    for d in detections:
+        if d.similarity is not None and d.similarity >= threshold and d.similarity > most:
+            best, most = d, d.similarity
+    if best is None:
+        return None, None
+    bearing = best.bearing
+    xy = best.xy
+    if best.age > 0 and motion:
+        n = max(1, int(round(best.age / dt)))
+        steps = list(itertools.islice(reversed(motion), n))[::-1]  # the last n, oldest first
+        x, y = xy if xy is not None else (math.cos(bearing), math.sin(bearing))  # a bearing: turn a unit ray
+        for dx, dy, dyaw in steps:  # into each later frame: translate, then rotate
+            if xy is not None:
+                x, y = x - dx, y - dy
+            c, s = math.cos(dyaw), math.sin(dyaw)
+            x, y = c * x + s * y, -s * x + c * y
+        bearing = math.atan2(y, x)
+        xy = None if xy is None else (x, y)
+    return xy, bearing
+
+
 def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
     """Distance (m) from the robot's disc to the nearest other person (a moving disc present now)."""
     if not world.discs:
         return math.inf
     xy, present = world.disc_states(world.t)
     table = world._table()
-    people = present & ~table.static
+    people = present & table.person
     if not people.any():
         return math.inf
     return float((np.hypot(xy[people, 0] - x, xy[people, 1] - y) - table.radius[people]).min() - radius)
@@ -292,6 +361,9 @@ def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -
         y += v * dt * math.sin(theta)
     return x, y, float(wrap(theta + omega * dt))
 
+
+#: Cycles of odometry the adapter keeps to move a late detection into the present.
+_MOTION_KEPT = 50
 
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
@@ -358,6 +430,8 @@ class Simulation:
         self.name = spec.get("name", "custom")
         self.seed = seed
         world.person.reset(seed + 1)
+        if world.gait is not None:  # the legs' phases and facings: a stream of their own
+            world.gait.reset(np.random.default_rng([seed, 20]), world)
         r0 = spec.get("robot", {})
         self.x, self.y, self.theta = float(r0.get("x", 0.0)), float(r0.get("y", 0.0)), float(r0.get("theta", 0.0))
         self.sensors = _Sensors(cfg, seed, self.theta)
@@ -367,7 +441,13 @@ class Simulation:
         self.rows: list[tuple[Any, ...]] = []  # one tuple per cycle in _LOG_KEYS' order
         self.snapshots: list[dict[str, Any]] = []
         self.inputs: list[dict[str, Any]] = []
-        self.contacts = Contacts(world, cfg.follower.robot_radius, cfg.dt)
+        footprint = cfg.follower.footprint
+        self.contacts = Contacts(world, cfg.follower.robot_radius, cfg.dt, footprint)
+        self._polygon = footprint is not None and footprint.polygon is not None
+        # the robot's body: a disc footprint's radius, else robot_radius (a polygon is measured by Contacts)
+        self._radius = float(footprint.radius) if footprint is not None and footprint.radius is not None \
+            else cfg.follower.robot_radius
+        self.moved: deque[tuple[float, float, float]] = deque(maxlen=_MOTION_KEPT)  # the last cycles' odometry
         self.pending = deque([(0.0, 0.0)] * cfg.latency)  # commands sent and not yet applied (latency)
         self.odometry: tuple[float, float, float] | None = None
         self.state_since: tuple[str, float] = ("", 0.0)
@@ -384,19 +464,20 @@ class Simulation:
 
     def sense(self) -> dict[str, Any]:
         """This cycle's sensor readings as the follower takes them: ``scan``, ``heading``, ``target``
-        (the camera's detection, robot frame, or None), ``bearing``, ``odometry`` (the wheel odometry
-        of the last step, None at the first cycle) and ``dt``."""
+        and ``bearing`` (from the cycle's detections through :func:`detector_inputs`: the robot-frame
+        position and the bearing of the one most like the followed person, or None), ``odometry``
+        (the wheel odometry of the last step, None at the first cycle), ``dt``, and ``detections``
+        (everyone the detector reported this cycle, with their ages)."""
         cfg, sensors, world = self.config, self.sensors, self.world
         pose = (self.x, self.y, self.theta)
         scan = sensors.scan(world, pose)
         heading = sensors.compass(self.theta)
-        seen = sensors.camera(world, pose)
-        detection = None
-        if seen is not None and cfg.camera_range:
-            detection = (seen[1] * math.cos(seen[0]), seen[1] * math.sin(seen[0]))
-        bearing = None if seen is None else seen[0]
+        detections = sensors.detections(world, pose, self.t)
+        # Until Follower.step takes the detections (issue 22), the one adapter; then the follower is
+        # given detections=detections and target / bearing go.
+        detection, bearing = detector_inputs(detections, self.moved, cfg.dt)
         self._sensed = {"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
-                        "odometry": self.odometry, "dt": cfg.dt}
+                        "odometry": self.odometry, "dt": cfg.dt, "detections": detections}
         if self.record_inputs:
             self.inputs.append(self._sensed)
         return self._sensed
@@ -407,8 +488,11 @@ class Simulation:
             raise RuntimeError("Simulation.advance: call sense() first")
         cfg, world = self.config, self.world
         x, y, theta, t, k = self.x, self.y, self.theta, self.t, self.k
-        radius = cfg.follower.robot_radius
-        clearance = _clearance(world, x, y) - radius
+        radius = self._radius
+        if self._polygon:
+            clearance, people_gap = self.contacts.gaps_now(t, (x, y, theta), (world.person.x, world.person.y))
+        else:
+            clearance, people_gap = _clearance(world, x, y) - radius, _people_gap(world, x, y, radius)
         if cycle.state != self.state_since[0]:
             self.state_since = (cycle.state, t)
         tx = ty = math.nan
@@ -419,7 +503,7 @@ class Simulation:
         self.rows.append((t, x, y, theta, world.person.x, world.person.y, tx, ty,
                           goal[0] if goal else -1, goal[1] if goal else -1, cycle.desired_heading,
                           cycle.window_heading, cycle.v, cycle.omega, cycle.planner_ms, clearance,
-                          _people_gap(world, x, y, radius), cycle.branch, cycle.state, cycle.seen, cycle.thinned,
+                          people_gap, cycle.branch, cycle.state, cycle.seen, cycle.thinned,
                           self.sensors.faults, cycle.safety) + self._apply(cycle))
         cmd = cycle.command
         plan = None if cmd is None else cmd.plan
@@ -431,6 +515,7 @@ class Simulation:
                                    "state": cmd.state})
         v, omega = self.rows[-1][-2:]  # what the wheels do this cycle (the command sent latency cycles ago)
         self.odometry = self.sensors.odometry(v, omega)
+        self.moved.append(self.odometry)
         person_before = (world.person.x, world.person.y)
         self.x, self.y, self.theta = _move(x, y, theta, v, omega, cfg.dt)
         world.step(cfg.dt)
