@@ -1,4 +1,4 @@
-"""Rewrite the README's scenario-key tables from atstar.sim.schema (between the two marker lines).
+"""Rewrite the scenario-key tables of docs/scenarios.md from atstar.sim.schema (between the two marker lines).
 
     python tools/readme_scenario_keys.py
 """
@@ -14,11 +14,11 @@ END = "<!-- end of scenario keys -->"
 
 
 def main() -> None:
-    readme = Path(__file__).resolve().parents[1] / "README.md"
-    text = readme.read_text()
+    page = Path(__file__).resolve().parents[1] / "docs" / "scenarios.md"
+    text = page.read_text()
     head, _, rest = text.partition(BEGIN)
     _, _, tail = rest.partition(END)
-    readme.write_text(f"{head}{BEGIN}\n\n{key_table()}\n{END}{tail}")
+    page.write_text(f"{head}{BEGIN}\n\n{key_table()}\n{END}{tail}")
 
 
 if __name__ == "__main__":

@@ -40,7 +40,7 @@ def movingai_dir() -> Path:
 needs_pedestrians = pytest.mark.skipif(
     not (PEDESTRIANS / "biwi_hotel.txt").is_file() or not (PEDESTRIANS / "biwi_eth.txt").is_file(),
     reason=f"ETH BIWI pedestrian files (biwi_hotel.txt, biwi_eth.txt) not found in {PEDESTRIANS}: they are read "
-    "from ../shared/pedestrians beside the checkout (or set ATSTAR_PEDESTRIANS); see the README's Test section",
+    "from ../shared/pedestrians beside the checkout (or set ATSTAR_PEDESTRIANS); see docs/contributing/testing.md",
 )
 
 

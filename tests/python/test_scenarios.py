@@ -276,14 +276,17 @@ def test_intervals_against_scipy():
         wilson_interval(3, 2)
 
 
-def test_readme_documents_every_scenario_key():
-    readme = (REPO / "README.md").read_text()
-    assert key_table() in readme, "README's scenario-key tables differ from atstar.sim.schema.key_table()"
+SCENARIO_DOC = REPO / "docs" / "scenarios.md"
 
 
-def test_the_readme_example_scenario_loads_and_runs(tmp_path):
-    readme = (REPO / "README.md").read_text()
-    block = readme.split("#### Scenario files", 1)[1].split("```yaml\n", 1)[1].split("```", 1)[0]
+def test_the_docs_document_every_scenario_key():
+    page = SCENARIO_DOC.read_text()
+    assert key_table() in page, "docs/scenarios.md's key tables differ from atstar.sim.schema.key_table()"
+
+
+def test_the_docs_example_scenario_loads_and_runs(tmp_path):
+    page = SCENARIO_DOC.read_text()
+    block = page.split("```yaml\n", 1)[1].split("```", 1)[0]
     spec = sim.load_scenario(write(tmp_path, block, "my_scene.yaml"))
     assert spec["name"] == "my_scene" and sim.simulate(spec, "atstar").metrics["cycles"] == 200
 
@@ -397,7 +400,7 @@ def test_numbers_in_exponent_form_are_numbers(tmp_path, capsys):
 def test_the_shipped_plaza_is_an_eth_file_of_walkers_who_never_overlap(tmp_path, capsys):
     """atstar.data's plaza.txt: the ETH/UCY format (tab separated frame ped_id x y, frames stepping by 10),
     10-30 walkers at 0.8-1.5 m/s, no two bodies (0.3 m) overlapping, a followable walker 1; a clone with no
-    ../shared runs the README's command on it."""
+    ../shared runs the documented command on it (docs/tutorials/pedestrians.md)."""
     from atstar import data
 
     path = data.path("plaza.txt")
@@ -426,15 +429,20 @@ def test_the_shipped_plaza_is_an_eth_file_of_walkers_who_never_overlap(tmp_path,
     assert result["scenario"] == "plaza:1" and result["metrics"]["cycles"] > 100
 
 
-def test_the_readme_names_every_test_that_needs_the_real_pedestrians():
-    """The Test section says which tests skip without the ETH BIWI files and where they are read from."""
+def test_the_docs_name_every_test_that_needs_the_real_pedestrians():
+    """How to test (docs/contributing/testing.md, linked from the README's Test section) says which tests
+    skip without the ETH BIWI files and where they are read from; the real files' source is cited."""
     import ast
 
     tree = ast.parse(Path(__file__).read_text())
     needing = [f.name for f in tree.body if isinstance(f, ast.FunctionDef)
                and any(getattr(d, "id", None) == "needs_pedestrians" for d in f.decorator_list)]
+    testing = (REPO / "docs" / "contributing" / "testing.md").read_text()
+    assert len(needing) == 4 and all(f"`{name}`" in testing for name in needing), needing
+    assert "ATSTAR_PEDESTRIANS" in testing and "ATSTAR_MOVINGAI" in testing
     readme = (REPO / "README.md").read_text()
-    test_section = readme[readme.index("\n## Test\n"):readme.index("\n## Use\n")]
-    assert len(needing) == 4 and all(f"`{name}`" in test_section for name in needing), needing
+    test_section = readme[readme.index("\n## Test\n"):readme.index("\n## Three examples\n")]
     assert "ATSTAR_PEDESTRIANS" in test_section and "ATSTAR_MOVINGAI" in test_section
-    assert "Pellegrini" in readme and "Lerner" in readme  # the real files' source is cited
+    assert "(docs/contributing/testing.md)" in test_section and "(docs/tutorials/pedestrians.md)" in test_section
+    pedestrians = (REPO / "docs" / "tutorials" / "pedestrians.md").read_text()
+    assert "Pellegrini" in pedestrians and "Lerner" in pedestrians  # the real files' source is cited

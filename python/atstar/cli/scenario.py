@@ -25,7 +25,7 @@ def _show(args: argparse.Namespace) -> int:
 
     spec = scenario(args.name)
     print(f"# atstar scenario '{args.name}': save as a .yaml file, edit, and run it with"
-          f" atstar run --scenario FILE\n# the keys are in the README (Scenario files)")
+          f" atstar run --scenario FILE\n# the keys are in docs/scenarios.md")
     print(yaml.safe_dump(spec, sort_keys=False, default_flow_style=None).rstrip())
     return 0
 

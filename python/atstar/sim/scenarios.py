@@ -1,6 +1,6 @@
 """Scenarios as data: dicts, or YAML / JSON files of the same shape, checked
-strictly (the format, key by key, is in :mod:`atstar.sim.schema` and the
-README).
+strictly (the format, key by key, is in :mod:`atstar.sim.schema` and
+docs/scenarios.md).
 
 ``scenario(name)`` returns a fresh copy of a built-in one; ``load_scenario(path)``
 reads a user's file and rejects impossible scenes; ``build_world(spec)`` turns

@@ -1,5 +1,5 @@
 """The scenario format, strict: every key with its type, unit, default and
-allowed values, as data (the README's key table is made from it and a test
+allowed values, as data (docs/scenarios.md's key tables are made from it and a test
 checks they agree), and one validator whose errors name the file, the key and
 what is allowed.
 
@@ -302,7 +302,7 @@ def validate(spec: Any, where: str = "scenario", check: Callable[[dict[str, Any]
 
 
 def key_table() -> str:
-    """The scenario format as Markdown tables (the README's), one per section."""
+    """The scenario format as Markdown tables (docs/scenarios.md's), one per section."""
     out = []
     for name in SECTIONS:
         if name == "rear_laser":  # the laser's keys, listed once
