@@ -1,0 +1,58 @@
+"""The documentation site: every page of docs/ is in mkdocs.yml's navigation, every
+navigation entry is a page, and the CLI reference (docs/cli.md, made at build time by
+docs/hooks/cli_reference.py from atstar.cli's parsers) has every command with the help
+it prints. (mkdocs build --strict runs in tools/test.sh; the code blocks run in
+test_readme.py.)"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+
+import yaml
+from conftest import REPO
+
+DOCS = REPO / "docs"
+
+
+def _nav_pages(entries) -> list[str]:
+    pages = []
+    for entry in entries:
+        value = next(iter(entry.values())) if isinstance(entry, dict) else entry
+        pages += _nav_pages(value) if isinstance(value, list) else [value]
+    return pages
+
+
+def test_every_page_is_in_the_navigation_and_every_entry_exists():
+    nav = _nav_pages(yaml.safe_load((REPO / "mkdocs.yml").read_text())["nav"])
+    pages = sorted(str(p.relative_to(DOCS)) for p in DOCS.rglob("*.md"))
+    assert sorted(nav) == pages
+    assert len(nav) == len(set(nav))
+
+
+def _hook():
+    spec = importlib.util.spec_from_file_location("cli_reference", DOCS / "hooks" / "cli_reference.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_cli_reference_is_every_parser_help():
+    from atstar.cli import build_parser
+
+    hook = _hook()
+    page = (DOCS / "cli.md").read_text()
+    assert page.count(hook.MARKER) == 1
+    rendered = hook.on_page_markdown(page, None, None, None)
+    assert hook.MARKER not in rendered
+    parser = build_parser()
+    subs = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    assert {"demo", "run", "scenario", "compare", "sweep", "plan", "thin", "astar", "replay", "ros2"} <= set(subs.choices)
+    for name, sub in subs.choices.items():
+        assert f"\n## atstar {name}\n" in rendered, name
+        assert f"usage: atstar {name}" in rendered, name
+        for option in sub._option_string_actions:
+            assert option in rendered, (name, option)
+    for nested in ("atstar scenario show", "atstar scenario check", "atstar ros2 follow", "atstar ros2 sim"):
+        assert f"\n## {nested}\n" in rendered and f"usage: {nested}" in rendered, nested
+    assert rendered == hook.on_page_markdown(page, None, None, None)  # the same every build
