@@ -212,6 +212,8 @@ class AStar:
     max_expansions : int, optional
         Stop a search after this many expansions (``status == "limit"``).
 
+    Notes
+    -----
     Memory: the workspace holds 16 bytes per grid cell for the nodes (8 more
     once a 4-connected search runs) and 1 byte per cell for the jump point
     search's event words and marks, taken zeroed from the OS so that only the
