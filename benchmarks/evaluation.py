@@ -1,8 +1,8 @@
-"""The evaluation of ALGORITHM.md §10-12 / the README's Results: sweeps over the
+"""The evaluation of ALGORITHM.md §10-12 / the Results (docs/results.md): sweeps over the
 scene families with every planner, paired by scene, and their tables.
 
     python benchmarks/evaluation.py run [--out eval] [--workers 2]     # the sweeps (offline, about an hour)
-    python benchmarks/evaluation.py report [--out eval]                # the README tables from rows.csv files
+    python benchmarks/evaluation.py report [--out eval]                # the Results' tables from rows.csv files
 
 The sweeps (scene indices 0-199; the tuning scenes of benchmarks/tune.py are
 10000 on, disjoint):

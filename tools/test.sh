@@ -69,7 +69,7 @@ echo "== typing and lint: the stub of atstar._core against the module, mypy on p
 "$VENV/bin/ruff" check python tests benchmarks docs/hooks
 
 echo "== the documentation site (mkdocs build --strict: no warning, every page in the navigation, the API from the docstrings)"
-"$VPY" -m mkdocs build --strict --quiet --site-dir build/site
+NO_MKDOCS_2_WARNING=1 "$VPY" -m mkdocs build --strict --quiet --site-dir build/site
 
 echo "== Python tests (pytest)"
 "$VPY" -m pytest "$@"
