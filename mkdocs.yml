@@ -77,6 +77,7 @@ nav:
       - Layout: contributing/layout.md
       - How to test: contributing/testing.md
       - How to add a planner: contributing/planners.md
+      - Writing documentation: contributing/docs.md
   - API reference:
       - atstar: api/atstar.md
       - atstar.follow: api/follow.md

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import re
 
 import yaml
 from conftest import REPO
@@ -28,6 +29,15 @@ def test_every_page_is_in_the_navigation_and_every_entry_exists():
     pages = sorted(str(p.relative_to(DOCS)) for p in DOCS.rglob("*.md"))
     assert sorted(nav) == pages
     assert len(nav) == len(set(nav))
+
+
+def test_the_readme_is_a_front_page():
+    """At most 250 lines, with the install and test commands, and its links into the site resolve."""
+    readme = (REPO / "README.md").read_text()
+    assert len(readme.splitlines()) <= 250
+    assert "python -m pip install . && atstar demo" in readme and "bash tools/test.sh" in readme
+    for target in re.findall(r"\]\((docs/[^)#]+)", readme):
+        assert (REPO / target).exists(), target
 
 
 def _hook():
