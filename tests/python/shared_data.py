@@ -8,6 +8,8 @@ beside the checkout (the development machines' layout):
   (https://movingai.com/benchmarks/grids.html; ``arena.map``, ``brc202d.map``, ...).
 - ``ATSTAR_PEDESTRIANS``: the ETH BIWI / UCY pedestrian files in the
   ``frame ped_id x y`` format (``biwi_hotel.txt``, ``biwi_eth.txt``, ...).
+- ``ATSTAR_REALSCANS``: two real Hokuyo recordings (ROS 1 bags) from leg_tracker
+  (``positive_1.bag``, ``demo_stationary_simple_environment.bag``).
 
 A test that needs a folder skips, saying which variable to set, when it is absent.
 """
@@ -17,7 +19,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["MOVINGAI", "PEDESTRIANS", "REPO", "shared_folder"]
+__all__ = ["MOVINGAI", "PEDESTRIANS", "REALSCANS", "REPO", "shared_folder"]
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -30,3 +32,4 @@ def shared_folder(variable: str, *default: str) -> Path:
 
 MOVINGAI = shared_folder("ATSTAR_MOVINGAI", "benchdata", "movingai")
 PEDESTRIANS = shared_folder("ATSTAR_PEDESTRIANS", "pedestrians")
+REALSCANS = shared_folder("ATSTAR_REALSCANS", "realscans")

@@ -8,17 +8,13 @@ the tests skip, saying so, where it (or rosbags) is absent."""
 from __future__ import annotations
 
 import math
-import os
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_data import REALSCANS  # $ATSTAR_REALSCANS, or ../shared/realscans
 
 from atstar.follow import STATES, Follower, FollowerConfig, as_scan, read_scans
-
-REPO = Path(__file__).resolve().parents[2]
-REALSCANS = Path(os.environ.get("ATSTAR_REALSCANS", REPO.parent / "shared" / "realscans"))
 
 # The wheelchair of positive_1.bag (leg_tracker's urdf/FRMI_model.urdf.xacro): its right laser, the one
 # recorded on "right_scan", at (0.862, -0.232) m facing -45 deg in base_link; the base a 0.72 x 0.65 m box
