@@ -408,6 +408,19 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
   const double cluster_r[2][2] = {{kClusterSigma * kClusterSigma, 0.0}, {0.0, kClusterSigma * kClusterSigma}};
   long chosen = -1;
   bool seen = false;
+  bool camera = bearing.has_value();  // the camera's bearing counts (not the bearing of a false sighting)
+  if (detection != nullptr && has_state_) {
+    // A detector errs (false positives that pass its appearance score): a detection farther than
+    // gate_max from the person's prediction is not them. The track coasts on; should the person
+    // really be that far, the track is dropped after lost_timeout and the next detection starts anew.
+    // The camera's bearing of that sighting is the same false sighting: dropped with it.
+    const double dx = x_[0] - pose[0], dy = x_[1] - pose[1];
+    const double predx = c * dx + s * dy, predy = -s * dx + c * dy;
+    if (std::hypot(detection[0] - predx, detection[1] - predy) > o.gate_max) {
+      detection = nullptr;
+      camera = false;
+    }
+  }
   if (detection != nullptr) {
     const double detx = detection[0], dety = detection[1];
     double best = kInf;
@@ -434,7 +447,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     seen = true;
   } else {
     auto confirmed = [&](std::size_t i) {
-      return bearing && cl.span[2 * i] - kBearingSlack <= *bearing && *bearing <= cl.span[2 * i + 1] + kBearingSlack;
+      return camera && cl.span[2 * i] - kBearingSlack <= *bearing && *bearing <= cl.span[2 * i + 1] + kBearingSlack;
     };
     if (has_state_) {
       const double dx = x_[0] - pose[0], dy = x_[1] - pose[1];
@@ -469,7 +482,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
         }
       }
       chosen = any_confirmed >= 0 ? any_confirmed : any;  // confirmed clusters first
-    } else if (bearing) {
+    } else if (camera) {
       double best = kInf;
       for (std::size_t i = 0; i < n; ++i) {
         if (!(person(i) && confirmed(i))) continue;
@@ -484,7 +497,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       const double px = cl.centre[2 * chosen], py = cl.centre[2 * chosen + 1];
       position_update(odom_x(px, py), odom_y(px, py), cluster_r);
       seen = true;
-    } else if (bearing && has_state_) {
+    } else if (camera && has_state_) {
       bearing_update(*bearing + pose[2], pose);
       seen = true;
     }

@@ -185,6 +185,23 @@ def stays_on_the_person(run):
     assert err.max() <= 0.3, err.max()  # never captured by the box 0.25 m beside the person's route
 
 
+def test_tracker_ignores_a_detection_far_from_the_prediction():
+    # A detector's false positive that passed its appearance score, 5 m from where the person stands
+    # (the static demo, seed 0, cycle 34 with the detector model): not the person; nor is its bearing.
+    t = Tracker(CFG)
+    pose = (0.0, 0.0, 0.0)
+    body = np.column_stack([np.full(5, 3.0), np.linspace(-0.12, 0.12, 5)])
+    wall = np.column_stack([np.full(9, 6.0), np.linspace(4.6, 5.4, 9)])  # something person-wide there
+    for _ in range(5):
+        est = t.update(np.concatenate([body, wall]), pose, 0.1, detection=(3.05, 0.0), bearing=0.0)
+    assert est is not None and est.seen and est.xy[0] == pytest.approx(3.1, abs=0.15)
+    est = t.update(wall, pose, 0.1, detection=(6.1, 5.0), bearing=math.atan2(5.0, 6.1))
+    assert est is not None and not est.seen and math.hypot(est.xy[0] - 3.1, est.xy[1]) < 0.3
+    # within gate_max of the prediction a detection is taken
+    est = t.update(np.concatenate([body, wall]), pose, 0.1, detection=(3.5, 0.5))
+    assert est.seen
+
+
 def test_tracker_does_not_take_a_static_obstacle_for_a_walking_person():
     t = Tracker(CFG)
     box = np.column_stack([np.full(6, 2.0), np.linspace(0.6, 0.9, 6)])  # a box face 2 m ahead, left
