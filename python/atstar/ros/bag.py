@@ -474,22 +474,6 @@ class ReplayWriter:
             self.csv_path.unlink()
 
 
-def laser_pose(text: str | None) -> tuple[float, float, float]:
-    """``--laser-pose X,Y,YAW`` (metres, metres, radians)."""
-    if text is None:
-        return (0.0, 0.0, 0.0)
-    parts = text.replace(" ", "").split(",")
-    try:
-        if len(parts) != 3:
-            raise ValueError
-        x, y, yaw = (float(p) for p in parts)
-    except ValueError:
-        raise ValueError(f"--laser-pose: expected three numbers X,Y,YAW (m, m, rad), got {text!r}") from None
-    if not all(math.isfinite(v) for v in (x, y, yaw)):
-        raise ValueError(f"--laser-pose: expected finite numbers, got {text!r}")
-    return (x, y, yaw)
-
-
 def replay_steps(inputs: Iterable[ScanInput], follower: Any, *, on_step: Any = None, every: int = 0,
                  t0_ns: int = 0) -> tuple[list[Step], list[dict[str, Any]]]:
     """Step the follower on every scan input; ``on_step(input, command, step)`` after each. Returns the
