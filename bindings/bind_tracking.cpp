@@ -45,24 +45,65 @@ class PyTracker {
 
   py::object update(const py::array& points, const py::array& segments, double pose_x, double pose_y,
                     double pose_yaw, double dt, std::optional<double> bearing,
-                    std::optional<std::array<double, 2>> detection, const py::array& old) {
+                    std::optional<std::array<double, 2>> detection, const py::array& old,
+                    const py::array& others) {
     BusyGuard guard(busy_, "this tracker");
-    std::size_t n = 0, m = 0;
+    std::size_t n = 0, m = 0, k = 0;
     const double* xy = f64_rows(points, 2, "points", n);
     const double* o = f64_rows(old, 2, "old", m);
+    const double* det = f64_rows(others, 2, "detections", k);
     read_segments(segments, segments_);
     const double pose[3] = {pose_x, pose_y, pose_yaw};
     std::optional<atstar::TrackEstimate> e;
     {
       py::gil_scoped_release release;
       e = tracker_.update(xy, n, segments_.data(), segments_.size(), pose, dt, bearing,
-                          detection ? detection->data() : nullptr, o, m);
+                          detection ? detection->data() : nullptr, o, m, det, k);
     }
     if (!e) return py::none();
-    return py::make_tuple(e->x, e->y, e->vx, e->vy, e->seen, e->age, e->first, e->last);
+    return py::make_tuple(e->x, e->y, e->vx, e->vy, e->seen, e->age, e->first, e->last, e->id);
   }
 
   atstar::Tracker& tracker() { return tracker_; }
+
+  // Every track (robot frame): ids, xy (k, 2), velocity (k, 2), covariance (k, 3: xx, xy, yy),
+  // confirmed, followed, seen (k,), age (k,), points (k, 2: first, last), still (k,).
+  py::tuple people() const {
+    const auto& p = tracker_.people();
+    const auto k = static_cast<py::ssize_t>(p.size());
+    py::array_t<std::int64_t> ids(k), pts({k, py::ssize_t{2}});
+    py::array_t<double> xy({k, py::ssize_t{2}}), vel({k, py::ssize_t{2}}), cov({k, py::ssize_t{3}}), age(k);
+    py::array_t<bool> confirmed(k), followed(k), seen(k), still(k);
+    auto* pi = ids.mutable_data();
+    auto* pp = pts.mutable_data();
+    auto* px = xy.mutable_data();
+    auto* pv = vel.mutable_data();
+    auto* pc = cov.mutable_data();
+    auto* pa = age.mutable_data();
+    auto* fc = confirmed.mutable_data();
+    auto* ff = followed.mutable_data();
+    auto* fs = seen.mutable_data();
+    auto* ft = still.mutable_data();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto& e = p[i];
+      pi[i] = e.id;
+      pp[2 * i] = e.first;
+      pp[2 * i + 1] = e.last;
+      px[2 * i] = e.x;
+      px[2 * i + 1] = e.y;
+      pv[2 * i] = e.vx;
+      pv[2 * i + 1] = e.vy;
+      pc[3 * i] = e.cxx;
+      pc[3 * i + 1] = e.cxy;
+      pc[3 * i + 2] = e.cyy;
+      pa[i] = e.age;
+      fc[i] = e.confirmed;
+      ff[i] = e.followed;
+      fs[i] = e.seen;
+      ft[i] = e.still;
+    }
+    return py::make_tuple(ids, xy, vel, cov, confirmed, followed, seen, age, pts, still);
+  }
 
  private:
   atstar::Tracker tracker_;
@@ -96,8 +137,19 @@ void init_tracking(py::module_& m) {
   py::class_<PyTracker>(m, "TrackerCore")
       .def(py::init([](double cluster_gap, double person_radius, double person_max_width, double detector_gate,
                        double gate_min, double gate_growth, double gate_max, double accel_noise, double coast_time,
-                       double lost_timeout) {
+                       double lost_timeout, double people_timeout, double tentative_timeout, double leg_width,
+                       double leg_pair_distance, double legs_width, double leg_radius, double mahalanobis_gate,
+                       int confirm_hits, double confirm_travel) {
              atstar::TrackerOptions o;
+             o.people_timeout = people_timeout;
+             o.tentative_timeout = tentative_timeout;
+             o.leg_width = leg_width;
+             o.leg_pair_distance = leg_pair_distance;
+             o.legs_width = legs_width;
+             o.leg_radius = leg_radius;
+             o.mahalanobis_gate = mahalanobis_gate;
+             o.confirm_hits = confirm_hits;
+             o.confirm_travel = confirm_travel;
              o.cluster_gap = cluster_gap;
              o.person_radius = person_radius;
              o.person_max_width = person_max_width;
@@ -112,11 +164,17 @@ void init_tracking(py::module_& m) {
            }),
            py::arg("cluster_gap"), py::arg("person_radius"), py::arg("person_max_width"), py::arg("detector_gate"),
            py::arg("gate_min"), py::arg("gate_growth"), py::arg("gate_max"), py::arg("accel_noise"),
-           py::arg("coast_time"), py::arg("lost_timeout"))
+           py::arg("coast_time"), py::arg("lost_timeout"), py::arg("people_timeout") = 2.0,
+           py::arg("tentative_timeout") = 0.3, py::arg("leg_width") = 0.25, py::arg("leg_pair_distance") = 0.55,
+           py::arg("legs_width") = 0.40, py::arg("leg_radius") = 0.07, py::arg("mahalanobis_gate") = 9.21,
+           py::arg("confirm_hits") = 3, py::arg("confirm_travel") = 0.5)
       .def("update", &PyTracker::update, py::arg("points"), py::arg("segments"), py::arg("pose_x"),
            py::arg("pose_y"), py::arg("pose_yaw"), py::arg("dt"), py::arg("bearing"), py::arg("detection"),
-           py::arg("old"))
+           py::arg("old"), py::arg("others"))
       .def("reset", [](PyTracker& self) { self.tracker().reset(); })
+      .def("people", &PyTracker::people)
+      .def("follow", [](PyTracker& self, std::int64_t id) { return self.tracker().follow(id); }, py::arg("id"))
+      .def("unfollow", [](PyTracker& self) { self.tracker().unfollow(); })
       .def_property_readonly("has_track", [](PyTracker& self) { return self.tracker().has_track(); })
       .def_property_readonly("ever_seen", [](PyTracker& self) { return self.tracker().ever_seen(); })
       .def_property_readonly("state",

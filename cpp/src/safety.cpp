@@ -219,10 +219,12 @@ void rollout_people(const Footprint& fp, const SafetyOptions& o, const Motion& m
     double x0, y0, r0;
     person_at(p, i, 0, x0, y0, r0);
     const double rx0 = robot[0], ry0 = robot[1];
-    {  // already within reach: counts only if the robot's own motion brings it closer
+    {  // already within reach: unsafe if the command's motion (both pieces) brings the robot closer,
+       // whatever its speed now; a command that keeps or opens the gap is not held against it
       const double dx = x0 - rx0, dy = y0 - ry0, reach = body + r0 + margin;
       if (dx * dx + dy * dy <= reach * reach) {
-        if (m.v0 * dx > 0) slot = 0.0;
+        const double ex = x0 - robot[2], ey = y0 - robot[3];
+        if (pieces > 0 && ex * ex + ey * ey < dx * dx + dy * dy - 1e-12) slot = 0.0;
         if (!followed) out.gap = std::min(out.gap, norm2(dx, dy) - body - r0);
         continue;
       }

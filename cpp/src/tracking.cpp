@@ -267,6 +267,77 @@ Clusters cluster_segments(const double* xy, std::size_t count, double gap, doubl
   return out;
 }
 
+void cluster_segments_into(const double* xy, std::size_t count, double gap, double body_radius,
+                           const ScanSegment* segments, std::size_t segment_count, const double* old,
+                           std::size_t old_count, const double* previous, std::size_t previous_count, Clusters& out) {
+  fill_clusters(xy, count, gap, body_radius, segments, segment_count, old, old_count, previous, previous_count, out);
+}
+
+void assign_least_cost(const double* cost, std::size_t rows, std::size_t cols, std::vector<long>& out) {
+  out.assign(rows, -1);
+  if (rows == 0 || cols == 0) return;
+  // The Hungarian method with potentials (Kuhn-Munkres, O(n^2 m)) on a square matrix padded with a
+  // large finite cost; forbidden (+inf) pairs cost `big`, and assignments of cost >= big are dropped.
+  const std::size_t n = std::max(rows, cols);
+  double finite_max = 0.0;
+  for (std::size_t k = 0; k < rows * cols; ++k)
+    if (std::isfinite(cost[k])) finite_max = std::max(finite_max, std::fabs(cost[k]));
+  const double big = 2.0 * (finite_max + 1.0) * static_cast<double>(n) + 1.0;
+  auto at = [&](std::size_t r, std::size_t c) {
+    if (r >= rows || c >= cols) return big;
+    const double v = cost[r * cols + c];
+    return std::isfinite(v) ? v : big;
+  };
+  // 1-based arrays of the classic formulation
+  std::vector<double> u(n + 1, 0.0), v(n + 1, 0.0), minv(n + 1);
+  std::vector<std::size_t> p(n + 1, 0), way(n + 1, 0);
+  std::vector<char> used(n + 1);
+  for (std::size_t i = 1; i <= n; ++i) {
+    p[0] = i;
+    std::size_t j0 = 0;
+    std::fill(minv.begin(), minv.end(), kInf);
+    std::fill(used.begin(), used.end(), 0);
+    do {
+      used[j0] = 1;
+      const std::size_t i0 = p[j0];
+      double delta = kInf;
+      std::size_t j1 = 0;
+      for (std::size_t j = 1; j <= n; ++j) {
+        if (used[j]) continue;
+        const double cur = at(i0 - 1, j - 1) - u[i0] - v[j];
+        if (cur < minv[j]) {
+          minv[j] = cur;
+          way[j] = j0;
+        }
+        if (minv[j] < delta) {  // ties: the lowest column (deterministic)
+          delta = minv[j];
+          j1 = j;
+        }
+      }
+      for (std::size_t j = 0; j <= n; ++j) {
+        if (used[j]) {
+          u[p[j]] += delta;
+          v[j] -= delta;
+        } else {
+          minv[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (p[j0] != 0);
+    do {
+      const std::size_t j1 = way[j0];
+      p[j0] = p[j1];
+      j0 = j1;
+    } while (j0);
+  }
+  for (std::size_t j = 1; j <= n; ++j) {
+    const std::size_t r = p[j] - 1, c = j - 1;
+    if (p[j] == 0 || r >= rows || c >= cols) continue;
+    if (std::isfinite(cost[r * cols + c])) out[r] = static_cast<long>(c);
+  }
+}
+
+
 void check_tracker_options(const TrackerOptions& o) {
   check_finite_positive(o.cluster_gap, "cluster_gap");
   check_finite_positive(o.person_radius, "person_radius");
@@ -280,7 +351,235 @@ void check_tracker_options(const TrackerOptions& o) {
   check_finite_positive(o.accel_noise, "accel_noise");
   check_finite_positive(o.coast_time, "coast_time");
   check_finite_positive(o.lost_timeout, "lost_timeout");
+  check_finite_positive(o.people_timeout, "people_timeout");
+  check_finite_positive(o.tentative_timeout, "tentative_timeout");
+  check_finite_positive(o.leg_width, "leg_width");
+  check_finite_positive(o.leg_pair_distance, "leg_pair_distance");
+  check_finite_positive(o.legs_width, "legs_width");
+  check_finite_positive(o.leg_radius, "leg_radius");
+  check_finite_positive(o.mahalanobis_gate, "mahalanobis_gate");
+  if (o.confirm_hits < 1) {
+    throw std::invalid_argument("confirm_hits: " + std::to_string(o.confirm_hits) + " must be at least 1");
+  }
+  if (!std::isfinite(o.confirm_travel) || o.confirm_travel < 0.0) {
+    throw std::invalid_argument("confirm_travel: " + std::to_string(o.confirm_travel) + " must be a finite number >= 0");
+  }
 }
+
+namespace {
+
+// Measurement noise (m) of the others' candidates: a body-sized cluster, a leg pair or both legs seen
+// as one, a lone leg (the body's centre lies up to a leg's spacing from it).
+constexpr double kLegsSigma = 0.08;
+constexpr double kLegSigma = 0.12;
+// A tentative track this close (m) to the followed person, or to an older track, is the same person.
+constexpr double kSamePerson = 0.35;
+// A return this far in bearing (radians) from a cluster's end is its neighbour (several beams of any
+// laser of 0.25-1 degree resolution); farther, the beams between returned nothing.
+constexpr double kAdjacent = 2.0 * kPi / 180.0;
+// The followed person's detection must fit their prediction within this Mahalanobis distance squared
+// (chi-square, 2 degrees of freedom, 99.9 %): a detector's false positive that passes its appearance
+// score is not taken for them.
+constexpr double kTargetGate = 13.82;
+
+void predict(Track& t, double dt, const TrackerOptions& o) {
+  double f[4][4] = {{1, 0, dt, 0}, {0, 1, 0, dt}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  if (t.age > 0) f[2][2] = f[3][3] = std::exp(-dt / o.coast_time);  // unseen: the speed fades
+  const double a2 = o.accel_noise * o.accel_noise;
+  const double q_pp = a2 * (std::pow(dt, 4.0) / 4), q_pv = a2 * (std::pow(dt, 3.0) / 2), q_vv = a2 * (dt * dt);
+  double x[4], fp[4][4];
+  for (int i = 0; i < 4; ++i) {
+    x[i] = 0.0;
+    for (int k = 0; k < 4; ++k) x[i] += f[i][k] * t.x[k];
+    for (int j = 0; j < 4; ++j) {
+      fp[i][j] = 0.0;
+      for (int k = 0; k < 4; ++k) fp[i][j] += f[i][k] * t.p[k][j];
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    t.x[i] = x[i];
+    for (int j = 0; j < 4; ++j) {
+      double v = 0.0;
+      for (int k = 0; k < 4; ++k) v += fp[i][k] * f[j][k];
+      t.p[i][j] = v;
+    }
+  }
+  // Q: the white-acceleration model on each axis, (px, vx) and (py, vy).
+  t.p[0][0] += q_pp;
+  t.p[0][2] += q_pv;
+  t.p[2][0] += q_pv;
+  t.p[2][2] += q_vv;
+  t.p[1][1] += q_pp;
+  t.p[1][3] += q_pv;
+  t.p[3][1] += q_pv;
+  t.p[3][3] += q_vv;
+}
+
+// A new track at (zx, zy) with measurement covariance r, standing still, velocity uncertain (1 m/s).
+void start(Track& t, double zx, double zy, const double r[2][2]) {
+  t.x[0] = zx;
+  t.x[1] = zy;
+  t.x[2] = t.x[3] = 0.0;
+  for (auto& row : t.p) std::fill(row, row + 4, 0.0);
+  t.p[0][0] = r[0][0];
+  t.p[1][1] = r[1][1];
+  t.p[2][2] = t.p[3][3] = 1.0;
+  t.birth[0] = zx;
+  t.birth[1] = zy;
+}
+
+void position_update(Track& t, double zx, double zy, const double r[2][2]) {
+  // H = [I 0]: S = P[:2, :2] + R, K = P[:, :2] S^-1.
+  const double s00 = t.p[0][0] + r[0][0], s01 = t.p[0][1] + r[0][1], s10 = t.p[1][0] + r[1][0],
+               s11 = t.p[1][1] + r[1][1];
+  const double det = s00 * s11 - s01 * s10;
+  const double i00 = s11 / det, i01 = -s01 / det, i10 = -s10 / det, i11 = s00 / det;
+  double k[4][2];
+  for (int i = 0; i < 4; ++i) {
+    k[i][0] = t.p[i][0] * i00 + t.p[i][1] * i10;
+    k[i][1] = t.p[i][0] * i01 + t.p[i][1] * i11;
+  }
+  const double y0 = zx - t.x[0], y1 = zy - t.x[1];
+  for (int i = 0; i < 4; ++i) t.x[i] += k[i][0] * y0 + k[i][1] * y1;
+  double p[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) p[i][j] = t.p[i][j] - (k[i][0] * t.p[0][j] + k[i][1] * t.p[1][j]);  // (I - K H) P
+  std::copy(&p[0][0], &p[0][0] + 16, &t.p[0][0]);
+}
+
+void bearing_update(Track& t, double bearing_odom, const double pose[3]) {
+  const double dx = t.x[0] - pose[0], dy = t.x[1] - pose[1];
+  const double d2 = std::max(dx * dx + dy * dy, 1e-6);
+  const double h[4] = {-dy / d2, dx / d2, 0.0, 0.0};
+  const double residual = std::remainder(bearing_odom - std::atan2(dy, dx), 2.0 * kPi);
+  double ph[4];  // P H^T
+  for (int i = 0; i < 4; ++i) ph[i] = t.p[i][0] * h[0] + t.p[i][1] * h[1];
+  const double s = h[0] * ph[0] + h[1] * ph[1] + kBearingSigma * kBearingSigma;
+  double k[4];
+  for (int i = 0; i < 4; ++i) {
+    k[i] = ph[i] / s;
+    t.x[i] += k[i] * residual;
+  }
+  double hp[4];  // H P
+  for (int j = 0; j < 4; ++j) hp[j] = h[0] * t.p[0][j] + h[1] * t.p[1][j];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) t.p[i][j] -= k[i] * hp[j];
+}
+
+// Just lost: coast only on a velocity the filter is sure of (speed above 2 sigma).
+void forget_unsure_velocity(Track& t) {
+  const double sigma = std::sqrt(std::max(t.p[2][2] + t.p[3][3], 0.0) / 2);
+  if (std::hypot(t.x[2], t.x[3]) < 2.0 * sigma) t.x[2] = t.x[3] = 0.0;
+}
+
+// A detector's position (robot frame) as a measurement in the odometry frame: its range and bearing errors.
+void detector_noise(double detx, double dety, double yaw, double r[2][2]) {
+  const double rng = std::max(std::hypot(detx, dety), 0.1);
+  const double b = std::atan2(dety, detx) + yaw;
+  const double ux = std::cos(b), uy = std::sin(b), vx = -uy, vy = ux;
+  const double sr = (kDetectorRangeSigma * rng) * (kDetectorRangeSigma * rng);
+  const double sb = (kDetectorBearingSigma * rng) * (kDetectorBearingSigma * rng);
+  r[0][0] = ux * ux * sr + vx * vx * sb;
+  r[0][1] = ux * uy * sr + vx * vy * sb;
+  r[1][0] = uy * ux * sr + vy * vx * sb;
+  r[1][1] = uy * uy * sr + vy * vy * sb;
+}
+
+// Where the points of one step stand as people: which laser each cluster is of, raw centroids, and
+// the body centre of a cluster or of two clusters taken together (a leg pair).
+struct PersonGeometry {
+  const double* xy;
+  std::size_t n;
+  const Clusters& cl;
+  const ScanSegment* segs;
+  std::size_t seg_count;
+  const TrackerOptions& o;
+
+  std::size_t laser_of(std::size_t i) const {
+    std::size_t s = 0;
+    const auto a = static_cast<std::size_t>(cl.start[i]);
+    while (s + 1 < seg_count && segs[s + 1].begin <= a) ++s;
+    return s;
+  }
+  void centroid(std::size_t i, double& x, double& y) const {
+    const auto a = static_cast<std::size_t>(cl.start[i]), b = static_cast<std::size_t>(cl.stop[i]);
+    double sx = 0, sy = 0;
+    for (std::size_t k = a; k < b; ++k) {
+      sx += xy[2 * k];
+      sy += xy[2 * k + 1];
+    }
+    x = sx / static_cast<double>(b - a);
+    y = sy / static_cast<double>(b - a);
+  }
+  bool leg(std::size_t i) const { return cl.width[i] <= o.leg_width; }
+  // The leg-like cluster beside i (i - 1 or i + 1, the same laser, centroids within leg_pair_distance;
+  // the nearer of two), or -1; `free` says which clusters may be taken.
+  long partner(std::size_t i, const std::vector<std::uint8_t>* taken) const {
+    if (!leg(i)) return -1;
+    double cx, cy;
+    centroid(i, cx, cy);
+    long best = -1;
+    double best_d = o.leg_pair_distance;
+    const std::size_t own = laser_of(i);
+    for (long j : {static_cast<long>(i) - 1, static_cast<long>(i) + 1}) {
+      if (j < 0 || j >= static_cast<long>(cl.size())) continue;
+      const auto u = static_cast<std::size_t>(j);
+      if ((taken != nullptr && (*taken)[u]) || !leg(u) || laser_of(u) != own) continue;
+      double x, y;
+      centroid(u, x, y);
+      const double d = std::hypot(x - cx, y - cy);
+      if (d <= best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+    return best;
+  }
+  // The body centre (robot frame) of cluster i, or of clusters i and j (j = -1: i alone): a cluster
+  // wider than legs_width, or one not in the foreground (a body partly hidden by what is nearer), is a
+  // body (its centre as clustering put it); legs are where their centres are.
+  void centre(std::size_t i, long j, double& x, double& y) const {
+    if (j < 0 && (cl.width[i] > o.legs_width || !foreground(i, i))) {  // a body (perhaps partly hidden)
+      x = cl.centre[2 * i];
+      y = cl.centre[2 * i + 1];
+      return;
+    }
+    double ax, ay;
+    centroid(i, ax, ay);
+    if (j >= 0) {
+      double bx, by;
+      centroid(static_cast<std::size_t>(j), bx, by);
+      ax = 0.5 * (ax + bx);
+      ay = 0.5 * (ay + by);
+    }
+    const ScanSegment& s = segs[laser_of(i)];
+    const double rx = ax - s.origin_x, ry = ay - s.origin_y, d = std::max(std::hypot(rx, ry), 1e-9);
+    const double off = 2.0 / kPi * o.leg_radius;
+    x = ax + rx / d * off;
+    y = ay + ry / d * off;
+  }
+  // Clusters lo..hi (adjacent) in the foreground: the points just before and after them are farther.
+  bool foreground(std::size_t lo, std::size_t hi) const {
+    const std::size_t s = laser_of(lo);
+    const std::size_t begin = segs[s].begin, end = s + 1 < seg_count ? segs[s + 1].begin : n;
+    const auto a = static_cast<std::size_t>(cl.start[lo]), b = static_cast<std::size_t>(cl.stop[hi]);
+    const double ox = segs[s].origin_x, oy = segs[s].origin_y;
+    auto range = [&](std::size_t k) { return std::hypot(xy[2 * k] - ox, xy[2 * k + 1] - oy); };
+    // a neighbour counts only when it is the next return in bearing: past a gap of no returns (open
+    // space, beyond the range) the body stands before nothing
+    auto beside = [&](std::size_t k, std::size_t end_point) {
+      const double d = std::remainder(std::atan2(xy[2 * k + 1] - oy, xy[2 * k] - ox) -
+                                          std::atan2(xy[2 * end_point + 1] - oy, xy[2 * end_point] - ox),
+                                      2.0 * kPi);
+      return std::fabs(d) <= kAdjacent;
+    };
+    const bool before = (a > begin && beside(a - 1, a) ? range(a - 1) : kInf) > range(a);
+    const bool after = (b < end && beside(b, b - 1) ? range(b) : kInf) > range(b - 1);
+    return before && after;
+  }
+};
+
+}  // namespace
 
 Tracker::Tracker(const TrackerOptions& options) : options_(options) {
   check_tracker_options(options_);
@@ -288,108 +587,62 @@ Tracker::Tracker(const TrackerOptions& options) : options_(options) {
 }
 
 void Tracker::reset() {
-  has_state_ = false;
-  std::fill(x_, x_ + 4, 0.0);
-  for (auto& row : p_) std::fill(row, row + 4, 0.0);
-  age_ = 0.0;
+  tracks_.clear();
+  followed_ = -1;
+  next_id_ = 0;
   ever_seen_ = false;
   previous_.clear();
+  people_.clear();
 }
 
-void Tracker::predict(double dt) {
-  double f[4][4] = {{1, 0, dt, 0}, {0, 1, 0, dt}, {0, 0, 1, 0}, {0, 0, 0, 1}};
-  if (age_ > 0) f[2][2] = f[3][3] = std::exp(-dt / options_.coast_time);  // unseen: the speed fades
-  const double a2 = options_.accel_noise * options_.accel_noise;
-  const double q_pp = a2 * (std::pow(dt, 4.0) / 4), q_pv = a2 * (std::pow(dt, 3.0) / 2), q_vv = a2 * (dt * dt);
-  double x[4], fp[4][4];
-  for (int i = 0; i < 4; ++i) {
-    x[i] = 0.0;
-    for (int k = 0; k < 4; ++k) x[i] += f[i][k] * x_[k];
-    for (int j = 0; j < 4; ++j) {
-      fp[i][j] = 0.0;
-      for (int k = 0; k < 4; ++k) fp[i][j] += f[i][k] * p_[k][j];
-    }
-  }
-  for (int i = 0; i < 4; ++i) {
-    x_[i] = x[i];
-    for (int j = 0; j < 4; ++j) {
-      double v = 0.0;
-      for (int k = 0; k < 4; ++k) v += fp[i][k] * f[j][k];
-      p_[i][j] = v;
-    }
-  }
-  // Q: the white-acceleration model on each axis, (px, vx) and (py, vy).
-  p_[0][0] += q_pp;
-  p_[0][2] += q_pv;
-  p_[2][0] += q_pv;
-  p_[2][2] += q_vv;
-  p_[1][1] += q_pp;
-  p_[1][3] += q_pv;
-  p_[3][1] += q_pv;
-  p_[3][3] += q_vv;
+const double* Tracker::state() const {
+  static const double zeros[4] = {0, 0, 0, 0};
+  return followed_ >= 0 ? tracks_[static_cast<std::size_t>(followed_)].x : zeros;
 }
 
-void Tracker::position_update(double zx, double zy, const double r[2][2]) {
-  if (!has_state_) {
-    has_state_ = true;
-    x_[0] = zx;
-    x_[1] = zy;
-    x_[2] = x_[3] = 0.0;
-    for (auto& row : p_) std::fill(row, row + 4, 0.0);
-    p_[0][0] = r[0][0];
-    p_[1][1] = r[1][1];
-    p_[2][2] = p_[3][3] = 1.0;
-    return;
-  }
-  // H = [I 0]: S = P[:2, :2] + R, K = P[:, :2] S^-1.
-  const double s00 = p_[0][0] + r[0][0], s01 = p_[0][1] + r[0][1], s10 = p_[1][0] + r[1][0], s11 = p_[1][1] + r[1][1];
-  const double det = s00 * s11 - s01 * s10;
-  const double i00 = s11 / det, i01 = -s01 / det, i10 = -s10 / det, i11 = s00 / det;
-  double k[4][2];
-  for (int i = 0; i < 4; ++i) {
-    k[i][0] = p_[i][0] * i00 + p_[i][1] * i10;
-    k[i][1] = p_[i][0] * i01 + p_[i][1] * i11;
-  }
-  const double y0 = zx - x_[0], y1 = zy - x_[1];
-  for (int i = 0; i < 4; ++i) x_[i] += k[i][0] * y0 + k[i][1] * y1;
-  double p[4][4];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) p[i][j] = p_[i][j] - (k[i][0] * p_[0][j] + k[i][1] * p_[1][j]);  // (I - K H) P
-  std::copy(&p[0][0], &p[0][0] + 16, &p_[0][0]);
+const double* Tracker::covariance() const {
+  static const double zeros[16] = {};
+  return followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)].p[0][0] : zeros;
 }
 
-void Tracker::bearing_update(double bearing_odom, const double pose[3]) {
-  const double dx = x_[0] - pose[0], dy = x_[1] - pose[1];
-  const double d2 = std::max(dx * dx + dy * dy, 1e-6);
-  const double h[4] = {-dy / d2, dx / d2, 0.0, 0.0};
-  const double residual = std::remainder(bearing_odom - std::atan2(dy, dx), 2.0 * kPi);
-  double ph[4];  // P H^T
-  for (int i = 0; i < 4; ++i) ph[i] = p_[i][0] * h[0] + p_[i][1] * h[1];
-  const double s = h[0] * ph[0] + h[1] * ph[1] + kBearingSigma * kBearingSigma;
-  double k[4];
-  for (int i = 0; i < 4; ++i) {
-    k[i] = ph[i] / s;
-    x_[i] += k[i] * residual;
+bool Tracker::follow(std::int64_t id) {
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (tracks_[i].id != id) continue;
+    if (followed_ != static_cast<long>(i)) previous_.clear();
+    followed_ = static_cast<long>(i);
+    tracks_[i].confirmed = true;
+    ever_seen_ = ever_seen_ || tracks_[i].hits > 0;
+    return true;
   }
-  double hp[4];  // H P
-  for (int j = 0; j < 4; ++j) hp[j] = h[0] * p_[0][j] + h[1] * p_[1][j];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) p_[i][j] -= k[i] * hp[j];
+  return false;
+}
+
+void Tracker::unfollow() {
+  followed_ = -1;
+  previous_.clear();
 }
 
 std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count, const ScanSegment* segments,
                                              std::size_t segment_count, const double pose[3], double dt,
                                              std::optional<double> bearing, const double* detection,
-                                             const double* old, std::size_t old_count) {
+                                             const double* old, std::size_t old_count, const double* others,
+                                             std::size_t other_count) {
   const TrackerOptions& o = options_;
   const double c = std::cos(pose[2]), s = std::sin(pose[2]);
   // Robot frame -> odometry frame and back.
   auto odom_x = [&](double x, double y) { return pose[0] + (c * x - s * y); };
   auto odom_y = [&](double x, double y) { return pose[1] + (s * x + c * y); };
-  const bool was_seen = has_state_ && age_ == 0.0;
-  if (has_state_) {
-    predict(dt);
-    age_ += dt;
+  for (Track& t : tracks_) {
+    t.seen = false;
+    t.still = false;
+    t.first = t.last = 0;
+  }
+  Track* f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
+  const bool was_seen = f != nullptr && f->age == 0.0;
+  const double* target_detection = detection;  // the others' detections of the followed person are theirs
+  for (Track& t : tracks_) {
+    predict(t, dt, o);
+    t.age += dt;
   }
   previous_here_.clear();
   for (std::size_t k = 0; k + 1 < previous_.size(); k += 2) {  // last step's person points, seen from here
@@ -399,24 +652,102 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
   }
   fill_clusters(xy, count, o.cluster_gap, o.person_radius, segments, segment_count, old, old_count,
                 previous_here_.data(), previous_here_.size() / 2, clusters_);
+  const ScanSegment whole;
+  const ScanSegment* segs = segment_count == 0 ? &whole : segments;
+  const std::size_t seg_count = segment_count == 0 ? 1 : segment_count;
   const Clusters& cl = clusters_;
+  const PersonGeometry geo{xy, count, cl, segs, seg_count, o};
   const std::size_t n = cl.size();
+  taken_.assign(n, 0);
   auto person = [&](std::size_t i) { return cl.width[i] <= o.person_max_width; };
+  // Per cluster, as one person's body: its leg partner, the body's centre, in the foreground and static
+  // with the partner (a leg seen beside the other is no fragment past an edge).
+  partner_.assign(n, -1);
+  body_.resize(2 * n);
+  fg_.assign(n, 0);
+  static_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long j = geo.partner(i, nullptr);
+    partner_[i] = j;
+    geo.centre(i, j, body_[2 * i], body_[2 * i + 1]);
+    if (j < 0) {
+      fg_[i] = cl.foreground[i] || geo.foreground(i, i);
+      static_[i] = cl.is_static[i];
+    } else {
+      const auto u = static_cast<std::size_t>(j);
+      fg_[i] = geo.foreground(std::min(i, u), std::max(i, u)) ? 1 : 0;
+      static_[i] = cl.is_static[i] && cl.is_static[u] ? 1 : 0;
+    }
+  }
   auto distance_to = [&](std::size_t i, double x, double y) {
-    return std::hypot(cl.centre[2 * i] - x, cl.centre[2 * i + 1] - y);
+    return std::hypot(body_[2 * i] - x, body_[2 * i + 1] - y);
   };
   const double cluster_r[2][2] = {{kClusterSigma * kClusterSigma, 0.0}, {0.0, kClusterSigma * kClusterSigma}};
   long chosen = -1;
   bool seen = false;
   bool camera = bearing.has_value();  // the camera's bearing counts (not the bearing of a false sighting)
-  if (detection != nullptr && has_state_) {
+  // A new followed track at an odometry-frame point: an existing track of someone there is taken over
+  // (their identity and motion kept), else a new one starts.
+  auto acquire = [&](double zx, double zy, const double r[2][2]) {
+    long near = -1;
+    double best = o.detector_gate;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      const double d = std::hypot(tracks_[i].x[0] - zx, tracks_[i].x[1] - zy);
+      if (d <= best) {
+        best = d;
+        near = static_cast<long>(i);
+      }
+    }
+    if (near >= 0) {
+      followed_ = near;
+      f = &tracks_[static_cast<std::size_t>(near)];
+      position_update(*f, zx, zy, r);
+    } else {
+      tracks_.emplace_back();
+      followed_ = static_cast<long>(tracks_.size()) - 1;
+      f = &tracks_.back();
+      f->id = next_id_++;
+      start(*f, zx, zy, r);
+    }
+    f->confirmed = true;
+  };
+  // The followed person's measurement from cluster i: with the leg beside it when it is one of a pair.
+  auto measure_followed = [&](std::size_t i) {
+    const long j = partner_[i];
+    const double px = body_[2 * i], py = body_[2 * i + 1];
+    taken_[i] = 1;
+    if (j >= 0) taken_[static_cast<std::size_t>(j)] = 1;
+    const double zx = odom_x(px, py), zy = odom_y(px, py);
+    if (f == nullptr) {
+      acquire(zx, zy, cluster_r);
+    } else {
+      position_update(*f, zx, zy, cluster_r);
+    }
+    const std::size_t lo = j >= 0 ? std::min<std::size_t>(i, static_cast<std::size_t>(j)) : i;
+    const std::size_t hi = j >= 0 ? std::max<std::size_t>(i, static_cast<std::size_t>(j)) : i;
+    f->first = cl.start[lo];
+    f->last = cl.stop[hi];
+  };
+  if (detection != nullptr && f != nullptr) {
     // A detector errs (false positives that pass its appearance score): a detection farther than
     // gate_max from the person's prediction is not them. The track coasts on; should the person
     // really be that far, the track is dropped after lost_timeout and the next detection starts anew.
     // The camera's bearing of that sighting is the same false sighting: dropped with it.
-    const double dx = x_[0] - pose[0], dy = x_[1] - pose[1];
+    // Nearer than gate_max, it must also fit the prediction's uncertainty (the Mahalanobis gate, with
+    // the detector's range and bearing errors), unless it is within gate_min of the prediction.
+    const double dx = f->x[0] - pose[0], dy = f->x[1] - pose[1];
     const double predx = c * dx + s * dy, predy = -s * dx + c * dy;
-    if (std::hypot(detection[0] - predx, detection[1] - predy) > o.gate_max) {
+    const double miss = std::hypot(detection[0] - predx, detection[1] - predy);
+    bool fits = miss <= o.gate_min;
+    if (!fits && miss <= o.gate_max) {
+      double r[2][2];
+      detector_noise(detection[0], detection[1], pose[2], r);
+      const double y0 = odom_x(detection[0], detection[1]) - f->x[0], y1 = odom_y(detection[0], detection[1]) - f->x[1];
+      const double s00 = f->p[0][0] + r[0][0], s01 = f->p[0][1] + r[0][1], s11 = f->p[1][1] + r[1][1];
+      const double det = s00 * s11 - s01 * s01;
+      fits = det > 0 && (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det <= kTargetGate;
+    }
+    if (!fits) {
       detection = nullptr;
       camera = false;
     }
@@ -432,44 +763,43 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       }
     }
     if (chosen >= 0) {
-      const double px = cl.centre[2 * chosen], py = cl.centre[2 * chosen + 1];
-      position_update(odom_x(px, py), odom_y(px, py), cluster_r);
+      measure_followed(static_cast<std::size_t>(chosen));
     } else {  // the detector's own position: its range and bearing errors
-      const double rng = std::max(std::hypot(detx, dety), 0.1);
-      const double b = std::atan2(dety, detx) + pose[2];
-      const double ux = std::cos(b), uy = std::sin(b), vx = -uy, vy = ux;
-      const double sr = (kDetectorRangeSigma * rng) * (kDetectorRangeSigma * rng);
-      const double sb = (kDetectorBearingSigma * rng) * (kDetectorBearingSigma * rng);
-      const double r[2][2] = {{ux * ux * sr + vx * vx * sb, ux * uy * sr + vx * vy * sb},
-                              {uy * ux * sr + vy * vx * sb, uy * uy * sr + vy * vy * sb}};
-      position_update(odom_x(detx, dety), odom_y(detx, dety), r);
+      double r[2][2];
+      detector_noise(detx, dety, pose[2], r);
+      if (f == nullptr) {
+        acquire(odom_x(detx, dety), odom_y(detx, dety), r);
+      } else {
+        position_update(*f, odom_x(detx, dety), odom_y(detx, dety), r);
+      }
     }
     seen = true;
   } else {
     auto confirmed = [&](std::size_t i) {
       return camera && cl.span[2 * i] - kBearingSlack <= *bearing && *bearing <= cl.span[2 * i + 1] + kBearingSlack;
     };
-    if (has_state_) {
-      const double dx = x_[0] - pose[0], dy = x_[1] - pose[1];
+    if (f != nullptr) {
+      const double dx = f->x[0] - pose[0], dy = f->x[1] - pose[1];
       const double predx = c * dx + s * dy, predy = -s * dx + c * dy;
-      const double gate = std::min(o.gate_min + o.gate_growth * age_, o.gate_max);
-      const bool walking = std::hypot(x_[2], x_[3]) > kWalking;
+      const double age = f->age;
+      const double gate = std::min(o.gate_min + o.gate_growth * age, o.gate_max);
+      const bool walking = std::hypot(f->x[2], f->x[3]) > kWalking;
       double best = kInf, best_confirmed = kInf;
       long any = -1, any_confirmed = -1;
       for (std::size_t i = 0; i < n; ++i) {
         const double d = distance_to(i, predx, predy);
         bool ok = person(i) && d <= gate;
         // a walking person is not where something stood a while ago, unless it is them, stopping
-        if (walking) ok = ok && (!cl.is_static[i] || cl.continues[i]);
-        if (age_ > kStale) {
+        if (walking) ok = ok && (!static_[i] || cl.continues[i]);
+        if (age > kStale) {
           // After a gap: the camera's confirmation, or a moving body in the open near where the
           // person's own motion would have taken them. The wide gate is for confirmed clusters
           // only: a face of a box that the robot has just come round is not where obstacles were a
           // while ago either, and 2 m from the prediction it was taken for the person standing
           // behind the box, whose phantom velocity the robot then chased.
-          ok = ok && (confirmed(i) || (cl.foreground[i] && !cl.is_static[i] && d <= o.gate_min + kUnconfirmed * age_));
+          ok = ok && (confirmed(i) || (fg_[i] && !static_[i] && d <= o.gate_min + kUnconfirmed * age));
         } else {  // a fragment seen past an edge is a wall's end, unless it is the person going behind it
-          ok = ok && (confirmed(i) || cl.foreground[i] || cl.continues[i]);
+          ok = ok && (confirmed(i) || fg_[i] || cl.continues[i]);
         }
         if (!ok) continue;
         if (d < best) {
@@ -486,7 +816,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       double best = kInf;
       for (std::size_t i = 0; i < n; ++i) {
         if (!(person(i) && confirmed(i))) continue;
-        const double d = std::hypot(cl.centre[2 * i], cl.centre[2 * i + 1]);
+        const double d = std::hypot(body_[2 * i], body_[2 * i + 1]);
         if (d < best) {
           best = d;
           chosen = static_cast<long>(i);
@@ -494,38 +824,216 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       }
     }
     if (chosen >= 0) {
-      const double px = cl.centre[2 * chosen], py = cl.centre[2 * chosen + 1];
-      position_update(odom_x(px, py), odom_y(px, py), cluster_r);
+      measure_followed(static_cast<std::size_t>(chosen));
       seen = true;
-    } else if (camera && has_state_) {
-      bearing_update(*bearing + pose[2], pose);
+    } else if (camera && f != nullptr) {
+      bearing_update(*f, *bearing + pose[2], pose);
       seen = true;
     }
   }
-  if (seen) {
-    age_ = 0.0;
-    ever_seen_ = true;
-  } else if (was_seen && has_state_) {  // just lost: coast only on a velocity the filter is sure of
-    const double sigma = std::sqrt(std::max(p_[2][2] + p_[3][3], 0.0) / 2);
-    if (std::hypot(x_[2], x_[3]) < 2.0 * sigma) x_[2] = x_[3] = 0.0;
+  if (f != nullptr) {
+    if (seen) {
+      f->age = 0.0;
+      f->seen = true;
+      ++f->hits;
+      f->laser = f->laser || chosen >= 0;
+      ever_seen_ = true;
+    } else if (was_seen) {
+      forget_unsure_velocity(*f);
+    }
   }
-  if (!has_state_) return std::nullopt;
-  if (age_ > o.lost_timeout) {
-    has_state_ = false;
-    return std::nullopt;
+
+  // Everyone else: candidates from the clusters the followed person left and from the detections.
+  // cand_ rows: x, y (odometry frame), r00, r01, r11, static, foreground, detected, laser, first, last, legs
+  constexpr std::size_t kW = 12;
+  cand_.clear();
+  auto add = [&](double x, double y, const double r[2][2], bool is_static, bool fg, bool det, bool laser,
+                 std::int64_t first, std::int64_t last) {
+    const double row[kW] = {x, y, r[0][0], r[0][1], r[1][1], is_static ? 1.0 : 0.0, fg ? 1.0 : 0.0,
+                            det ? 1.0 : 0.0, laser ? 1.0 : 0.0, static_cast<double>(first),
+                            static_cast<double>(last), 0.0};
+    cand_.insert(cand_.end(), row, row + kW);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (taken_[i] || !person(i)) continue;
+    const long j = (i + 1 < n && geo.partner(i, &taken_) == static_cast<long>(i + 1)) ? static_cast<long>(i + 1) : -1;
+    double px, py;
+    geo.centre(i, j, px, py);
+    const std::size_t hi = j >= 0 ? i + 1 : i;
+    const double sigma = cl.width[i] > o.legs_width ? kClusterSigma : (j >= 0 || cl.width[i] > o.leg_width) ? kLegsSigma
+                                                                                                           : kLegSigma;
+    const double r[2][2] = {{sigma * sigma, 0.0}, {0.0, sigma * sigma}};
+    const bool is_static = cl.is_static[i] && cl.is_static[hi];
+    add(odom_x(px, py), odom_y(px, py), r, is_static, geo.foreground(i, hi), false, true, cl.start[i], cl.stop[hi]);
+    taken_[i] = 1;
+    if (j >= 0) taken_[hi] = 1;
   }
-  TrackEstimate e;
-  const double dx = x_[0] - pose[0], dy = x_[1] - pose[1];
-  e.x = c * dx + s * dy;
-  e.y = -s * dx + c * dy;
-  e.vx = c * x_[2] + s * x_[3];
-  e.vy = -s * x_[2] + c * x_[3];
-  e.seen = seen;
-  e.age = age_;
+  const std::size_t laser_cands = cand_.size() / kW;
+  auto detected = [&](double detx, double dety) {
+    const double zx = odom_x(detx, dety), zy = odom_y(detx, dety);
+    long near = -1;
+    double best = o.detector_gate;
+    for (std::size_t k = 0; k < laser_cands; ++k) {
+      const double d = std::hypot(cand_[kW * k] - zx, cand_[kW * k + 1] - zy);
+      if (d <= best) {
+        best = d;
+        near = static_cast<long>(k);
+      }
+    }
+    if (near >= 0) {
+      cand_[kW * static_cast<std::size_t>(near) + 7] = 1.0;
+      return;
+    }
+    double r[2][2];
+    detector_noise(detx, dety, pose[2], r);
+    add(zx, zy, r, false, true, true, false, 0, 0);
+  };
+  for (std::size_t k = 0; k < other_count; ++k) {
+    const double dx = others[2 * k], dy = others[2 * k + 1];
+    if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
+    if (target_detection != nullptr &&
+        std::hypot(dx - target_detection[0], dy - target_detection[1]) <= o.detector_gate) {
+      continue;  // the followed person's own detection, given twice
+    }
+    detected(dx, dy);
+  }
+  const std::size_t m = cand_.size() / kW;
+  // One global assignment of the others' tracks to the candidates: Mahalanobis distance, gated.
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (static_cast<long>(i) != followed_) rows.push_back(i);
+  cost_.assign(rows.size() * m, kInf);
+  for (std::size_t a = 0; a < rows.size(); ++a) {
+    const Track& t = tracks_[rows[a]];
+    for (std::size_t k = 0; k < m; ++k) {
+      const double* q = &cand_[kW * k];
+      const double y0 = q[0] - t.x[0], y1 = q[1] - t.x[1];
+      if (std::hypot(y0, y1) > o.gate_max) continue;
+      const double s00 = t.p[0][0] + q[2], s01 = t.p[0][1] + q[3], s11 = t.p[1][1] + q[4];
+      const double det = s00 * s11 - s01 * s01;
+      if (!(det > 0)) continue;
+      const double d2 = (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det;
+      if (d2 <= o.mahalanobis_gate) cost_[a * m + k] = d2;
+    }
+  }
+  assign_least_cost(cost_.data(), rows.size(), m, assign_);
+  std::vector<std::uint8_t> used(m, 0);
+  for (std::size_t a = 0; a < rows.size(); ++a) {
+    Track& t = tracks_[rows[a]];
+    const long k = assign_[a];
+    if (k < 0) {
+      if (t.age <= dt + 1e-12) forget_unsure_velocity(t);  // just lost
+      continue;
+    }
+    const double* q = &cand_[kW * static_cast<std::size_t>(k)];
+    used[static_cast<std::size_t>(k)] = 1;
+    const double r[2][2] = {{q[2], q[3]}, {q[3], q[4]}};
+    position_update(t, q[0], q[1], r);
+    t.age = 0.0;
+    t.seen = true;
+    ++t.hits;
+    t.laser = t.laser || q[8] > 0;
+    t.first = static_cast<std::int64_t>(q[9]);
+    t.last = static_cast<std::int64_t>(q[10]);
+    t.still = q[8] > 0 && q[5] > 0;
+    if (q[7] > 0 && q[8] > 0 && ++t.detected >= 2) t.confirmed = true;  // the detector and the laser agree, twice
+    if (q[8] > 0 && q[5] == 0) ++t.moving;  // where nothing stood static_after s ago
+    if (t.moving >= o.confirm_hits && q[5] == 0 &&
+        std::hypot(t.x[0] - t.birth[0], t.x[1] - t.birth[1]) >= o.confirm_travel) {
+      t.confirmed = true;  // it moved through the open: a person
+    }
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    const double* q = &cand_[kW * k];
+    const bool birth = q[7] > 0 || (q[8] > 0 && q[5] == 0 && q[6] > 0);  // detected, or moving in the open
+    if (used[k] || !birth) continue;
+    Track t;
+    t.id = next_id_++;
+    const double r[2][2] = {{q[2], q[3]}, {q[3], q[4]}};
+    start(t, q[0], q[1], r);
+    t.hits = 1;
+    t.moving = q[8] > 0 && q[5] == 0 ? 1 : 0;
+    t.detected = q[7] > 0 && q[8] > 0 ? 1 : 0;
+    t.still = q[8] > 0 && q[5] > 0;
+    t.seen = true;
+    t.laser = q[8] > 0;
+    t.first = static_cast<std::int64_t>(q[9]);
+    t.last = static_cast<std::int64_t>(q[10]);
+    tracks_.push_back(t);
+    f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
+  }
+  // Deaths: the followed person after lost_timeout, the others after people_timeout (tentative ones
+  // after tentative_timeout); a track on the followed person or on an older track is a duplicate.
+  std::size_t keep = 0;
+  long new_followed = -1;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    const bool is_followed = static_cast<long>(i) == followed_;
+    bool dead = is_followed ? t.age > o.lost_timeout
+                            : t.age > (t.confirmed ? o.people_timeout : o.tentative_timeout);
+    if (!dead && !is_followed) {
+      for (std::size_t j = 0; j < tracks_.size() && !dead; ++j) {
+        if (j == i) continue;
+        const Track& u = tracks_[j];
+        const bool u_followed = static_cast<long>(j) == followed_;
+        const bool older = u_followed || (u.confirmed && !t.confirmed) ||
+                           (u.confirmed == t.confirmed && (u.hits > t.hits || (u.hits == t.hits && u.id < t.id)));
+        if (older && !(t.confirmed && !u_followed) && std::hypot(t.x[0] - u.x[0], t.x[1] - u.x[1]) < kSamePerson) {
+          dead = true;
+        }
+      }
+    }
+    if (dead) continue;
+    if (is_followed) new_followed = static_cast<long>(keep);
+    if (keep != i) tracks_[keep] = tracks_[i];
+    ++keep;
+  }
+  tracks_.resize(keep);
+  followed_ = new_followed;
+  f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
+
+  // Everyone in the robot frame, the followed person first.
+  people_.clear();
+  auto report = [&](const Track& t, bool is_followed) {
+    PersonEstimate e;
+    e.id = t.id;
+    const double dx = t.x[0] - pose[0], dy = t.x[1] - pose[1];
+    e.x = c * dx + s * dy;
+    e.y = -s * dx + c * dy;
+    e.vx = c * t.x[2] + s * t.x[3];
+    e.vy = -s * t.x[2] + c * t.x[3];
+    // R^T P R with R the robot's rotation: the covariance in the robot's axes
+    const double pxx = t.p[0][0], pxy = t.p[0][1], pyy = t.p[1][1];
+    e.cxx = c * c * pxx + 2 * c * s * pxy + s * s * pyy;
+    e.cxy = -c * s * pxx + (c * c - s * s) * pxy + c * s * pyy;
+    e.cyy = s * s * pxx - 2 * c * s * pxy + c * c * pyy;
+    e.confirmed = t.confirmed;
+    e.followed = is_followed;
+    e.seen = t.seen;
+    e.still = t.still;
+    e.age = t.age;
+    e.first = t.first;
+    e.last = t.last;
+    people_.push_back(e);
+  };
+  if (f != nullptr) report(*f, true);
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (static_cast<long>(i) != followed_) report(tracks_[i], false);
+
   previous_.clear();
-  if (chosen >= 0) {
-    e.first = cl.start[static_cast<std::size_t>(chosen)];
-    e.last = cl.stop[static_cast<std::size_t>(chosen)];
+  if (f == nullptr) return std::nullopt;
+  TrackEstimate e;
+  const PersonEstimate& me = people_.front();
+  e.x = me.x;
+  e.y = me.y;
+  e.vx = me.vx;
+  e.vy = me.vy;
+  e.seen = seen;
+  e.age = f->age;
+  e.id = f->id;
+  if (f->seen && f->last > f->first) {
+    e.first = f->first;
+    e.last = f->last;
     for (auto k = static_cast<std::size_t>(e.first); k < static_cast<std::size_t>(e.last); ++k) {
       previous_.push_back(odom_x(xy[2 * k], xy[2 * k + 1]));
       previous_.push_back(odom_y(xy[2 * k], xy[2 * k + 1]));

@@ -247,6 +247,15 @@ class TrackerCore:
         accel_noise: float,
         coast_time: float,
         lost_timeout: float,
+        people_timeout: float = 2.0,
+        tentative_timeout: float = 0.3,
+        leg_width: float = 0.25,
+        leg_pair_distance: float = 0.55,
+        legs_width: float = 0.40,
+        leg_radius: float = 0.07,
+        mahalanobis_gate: float = 9.21,
+        confirm_hits: int = 3,
+        confirm_travel: float = 0.5,
     ) -> None: ...
     def update(
         self,
@@ -259,8 +268,25 @@ class TrackerCore:
         bearing: float | None,
         detection: Sequence[float] | None,
         old: _Points,
-    ) -> tuple[float, float, float, float, bool, float, int, int] | None: ...
+        others: _Points,
+    ) -> tuple[float, float, float, float, bool, float, int, int, int] | None: ...
     def reset(self) -> None: ...
+    def people(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.int64],
+        _Points,
+        _Points,
+        npt.NDArray[np.float64],
+        _BoolGrid,
+        _BoolGrid,
+        _BoolGrid,
+        npt.NDArray[np.float64],
+        npt.NDArray[np.int64],
+        _BoolGrid,
+    ]: ...
+    def follow(self, id: int) -> bool: ...
+    def unfollow(self) -> None: ...
     @property
     def has_track(self) -> bool: ...
     @property

@@ -2,6 +2,8 @@
 // flags against brute force, and the tracker's association and filter.
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -177,6 +179,148 @@ TEST(tracker_detections_bearings_and_frames) {
   bad = TrackerOptions{};
   bad.coast_time = 0.0;
   CHECK_THROWS(Tracker{bad}, std::invalid_argument, "coast_time");
+}
+
+
+// Two legs of a person at (cx, cy) seen from the origin: two small arcs `spacing` apart across the ray.
+std::vector<double> legs(double cx, double cy, double spacing = 0.2, double radius = 0.07) {
+  const double d = std::hypot(cx, cy), ux = cx / d, uy = cy / d;
+  std::vector<double> xy;
+  for (double side : {-0.5, 0.5}) {  // right leg first (beam order runs right to left)
+    const std::vector<double> one = body(cx - uy * side * spacing, cy + ux * side * spacing, radius, 4);
+    xy.insert(xy.end(), one.begin(), one.end());
+  }
+  return xy;
+}
+
+TEST(least_cost_assignment_equals_brute_force) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 10.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t rows = 1 + rng() % 4, cols = 1 + rng() % 4;
+    std::vector<double> cost(rows * cols);
+    for (double& c : cost) c = (rng() % 5 == 0) ? std::numeric_limits<double>::infinity() : u(rng);
+    std::vector<long> got;
+    assign_least_cost(cost.data(), rows, cols, got);
+    // brute force: the most pairs first (every allowed pair is worth taking), then the least cost
+    std::vector<long> pick(rows, -1);
+    double best_cost = std::numeric_limits<double>::infinity();
+    int best_pairs = -1;
+    std::vector<long> best(rows, -1);
+    std::vector<char> used(cols, 0);
+    std::function<void(std::size_t, int, double)> go = [&](std::size_t r, int pairs, double total) {
+      if (r == rows) {
+        if (pairs > best_pairs || (pairs == best_pairs && total < best_cost - 1e-9)) {
+          best_pairs = pairs;
+          best_cost = total;
+          best = pick;
+        }
+        return;
+      }
+      pick[r] = -1;
+      go(r + 1, pairs, total);
+      for (std::size_t c = 0; c < cols; ++c) {
+        if (used[c] || !std::isfinite(cost[r * cols + c])) continue;
+        used[c] = 1;
+        pick[r] = static_cast<long>(c);
+        go(r + 1, pairs + 1, total + cost[r * cols + c]);
+        used[c] = 0;
+        pick[r] = -1;
+      }
+    };
+    go(0, 0, 0.0);
+    int pairs = 0;
+    double total = 0.0;
+    std::vector<char> seen(cols, 0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (got[r] < 0) continue;
+      CHECK(!seen[static_cast<std::size_t>(got[r])]);
+      seen[static_cast<std::size_t>(got[r])] = 1;
+      CHECK(std::isfinite(cost[r * cols + static_cast<std::size_t>(got[r])]));
+      ++pairs;
+      total += cost[r * cols + static_cast<std::size_t>(got[r])];
+    }
+    CHECK_EQ(pairs, best_pairs);
+    CHECK_NEAR(total, best_cost, 1e-9);
+  }
+}
+
+TEST(tracker_tracks_everyone_as_bodies_from_their_legs) {
+  Tracker t;
+  const double pose[3] = {0.0, 0.0, 0.0};
+  const double det[2] = {3.0, 0.0};
+  std::optional<TrackEstimate> e;
+  // the followed person stands 3 m ahead; a walker crosses from the right 2 m ahead at 1 m/s
+  for (int k = 0; k < 15; ++k) {
+    std::vector<double> pts = legs(2.0, -2.5 + 0.1 * k);  // to the right of the person: first in beam order
+    const std::vector<double> me = legs(3.0, 0.0);
+    pts.insert(pts.end(), me.begin(), me.end());
+    e = t.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, k == 0 ? det : nullptr, nullptr, 0);
+  }
+  CHECK(e && e->seen);
+  // the followed person's estimate is the legs' centre (within 5 cm), not a body beyond them
+  CHECK_NEAR(e->x, 3.0, 0.05);
+  CHECK_NEAR(e->y, 0.0, 0.05);
+  CHECK_EQ(e->last - e->first, std::int64_t{8});  // both legs are theirs
+  const auto& people = t.people();
+  CHECK_EQ(people.size(), std::size_t{2});
+  CHECK(people[0].followed && people[0].id == e->id);
+  const PersonEstimate walker = people[1];  // a copy: people() is rebuilt by the next update
+  CHECK(walker.confirmed && !walker.followed);
+  CHECK_NEAR(walker.x, 2.0, 0.08);
+  CHECK_NEAR(walker.y, -2.5 + 0.1 * 14, 0.1);
+  CHECK(std::fabs(walker.vy - 1.0) < 0.3 && std::fabs(walker.vx) < 0.3);
+  // follow the walker instead: the same tracks, the other one followed
+  CHECK(t.follow(walker.id));
+  CHECK(!t.follow(12345));
+  std::vector<double> pts = legs(2.0, -1.0);
+  const std::vector<double> me = legs(3.0, 0.0);
+  pts.insert(pts.end(), me.begin(), me.end());
+  e = t.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, nullptr, nullptr, 0);
+  CHECK(e && e->id == walker.id && std::fabs(e->x - 2.0) < 0.1 && std::fabs(e->y + 1.0) < 0.1);
+  CHECK_EQ(t.people().size(), std::size_t{2});
+}
+
+TEST(tracker_makes_no_tracks_of_the_static_background) {
+  Tracker t;
+  const double pose[3] = {0.0, 0.0, 0.0};
+  // posts and a wall that were there before (the old points are the same): never born
+  std::vector<double> pts;
+  add_line(pts, 2.0, -1.0, 2.05, -0.95, 3);
+  add_line(pts, 3.0, 0.0, 3.0, 0.1, 4);
+  add_line(pts, 4.0, 1.0, 4.0, 3.0, 30);
+  for (int k = 0; k < 20; ++k) t.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, nullptr,
+                                        pts.data(), pts.size() / 2);
+  CHECK(t.people().empty());
+  // the same posts appearing for the first time are tentative bodies, never confirmed while they stand
+  Tracker fresh;
+  for (int k = 0; k < 20; ++k) fresh.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, nullptr,
+                                            k >= 5 ? pts.data() : nullptr, k >= 5 ? pts.size() / 2 : 0);
+  for (const PersonEstimate& p : fresh.people()) CHECK(!p.confirmed && p.still);
+  // a detection where no laser cluster is: a tentative track that dies when it is not seen again
+  Tracker phantom;
+  const double ghost[2] = {1.0, 1.0};
+  phantom.update(nullptr, 0, nullptr, 0, pose, 0.1, std::nullopt, nullptr, nullptr, 0, ghost, 1);
+  CHECK_EQ(phantom.people().size(), std::size_t{1});
+  CHECK(!phantom.people()[0].confirmed);
+  for (int k = 0; k < 5; ++k) phantom.update(nullptr, 0, nullptr, 0, pose, 0.1, std::nullopt, nullptr, nullptr, 0);
+  CHECK(phantom.people().empty());
+}
+
+TEST(tracker_ignores_a_false_detection_that_does_not_fit_the_prediction) {
+  Tracker t;
+  const double pose[3] = {0.0, 0.0, 0.0};
+  const double det[2] = {3.0, 0.0};
+  std::optional<TrackEstimate> e;
+  for (int k = 0; k < 10; ++k) {
+    const std::vector<double> pts = legs(3.0, 0.0);
+    e = t.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, det, nullptr, 0);
+  }
+  // a false positive 1.5 m away (within gate_max): outside the prediction's 99.9 % gate, not taken
+  const double wrong[2] = {3.0, 1.5};
+  std::vector<double> pts = legs(3.0, 0.0);
+  e = t.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, wrong, nullptr, 0);
+  CHECK(e && std::fabs(e->y) < 0.05);
 }
 
 TEST(clusters_of_two_lasers_never_chain_and_use_their_own_origin) {

@@ -32,7 +32,7 @@ from atstar.sim.scenarios import l_corridor, person_path_problem, random_scenari
 CFG = FollowerConfig()
 #: The first release's sensors (the oracle camera, people as body discs for the laser): the tests of the
 #: following stack's behaviour that were written for them run with them, and again with the sensors as
-#: they are (the default); where those fail, they wait on the multi-person tracker of issue 22 (xfail).
+#: they are (the default): since the multi-person tracker (issue 30) both pass.
 FIRST_RELEASE = {"detector": "ideal", "people": {"model": "disc"}}
 
 
@@ -132,14 +132,24 @@ def test_perception_clears_the_person_and_remembers_what_it_passed():
         p.carry(0.0, 0.0, 0.0, 0.1)
         view = p.build(empty, scan_points(empty)[0], None)
     assert len(view.points) == 0  # forgotten after `memory` seconds
-    # the person's own returns are cleared around a fresh estimate, not around a stale one
+    # the person's own returns (their track's points) are cleared for a fresh estimate, not for a stale one
     person = Scan(np.full(361, np.inf), -math.pi / 2, math.radians(0.5), 0.0, 8.0)
     person.ranges[175:186] = 2.0
     pts, _ = scan_points(person)
-    seen = Estimate((2.3, 0.0), (0.0, 0.0), True, 0.0, np.zeros(0, dtype=np.intp))
-    stale = Estimate((2.3, 0.0), (0.0, 0.0), False, 1.0, np.zeros(0, dtype=np.intp))
+    seen = Estimate((2.1, 0.0), (0.0, 0.0), True, 0.0, np.arange(len(pts), dtype=np.intp))
+    stale = Estimate((2.1, 0.0), (0.0, 0.0), False, 1.0, np.arange(len(pts), dtype=np.intp))
     assert Perception(CFG).build(person, pts, seen).free.all()
     assert not Perception(CFG).build(person, pts, stale).free.all()
+    # a bystander beside them (0.4 m to the side, within person_radius + person_clear of the estimate)
+    # is not the person: their returns stay obstacles
+    bystander = Scan(np.full(361, np.inf), -math.pi / 2, math.radians(0.5), 0.0, 8.0)
+    bystander.ranges[175:186] = 2.0
+    bystander.ranges[192:196] = 2.05
+    pts, _ = scan_points(bystander)
+    own = np.arange(11, dtype=np.intp)  # the person's eleven returns come first in beam order
+    view = Perception(CFG).build(bystander, pts, Estimate((2.1, 0.0), (0.0, 0.0), True, 0.0, own))
+    assert len(view.points) == 4 and (view.points[:, 1] > 0.2).all()
+    assert not view.free.all()
 
 
 # ------------------------------------------------------------------ tracking
@@ -208,7 +218,7 @@ def test_tracker_does_not_take_a_static_obstacle_for_a_walking_person():
     pose = (0.0, 0.0, 0.0)
     # a person walking away at 1 m/s, straight ahead, seen by the laser
     for k in range(10):
-        body = np.column_stack([np.full(5, 1.5 + 0.1 * k), np.linspace(-0.12, 0.12, 5)])
+        body = np.column_stack([np.full(9, 1.5 + 0.1 * k), np.linspace(-0.27, 0.27, 9)])  # a body, not legs
         est = t.update(np.concatenate([body, box]), pose, 0.1, bearing=0.0, old=box if k else None)
     assert est is not None and est.seen and est.velocity[0] == pytest.approx(1.0, abs=0.25)
     # the person vanishes; the box is near the prediction, but static: the track coasts on
@@ -227,7 +237,7 @@ def test_after_a_gap_an_unconfirmed_cluster_must_be_near_the_prediction():
     # but too far from where a standing person can be without the camera's confirmation.
     t = Tracker(CFG)
     pose = (0.0, 0.0, 0.0)
-    body = np.column_stack([np.full(5, 4.0), np.linspace(-0.12, 0.12, 5)])
+    body = np.column_stack([np.full(9, 4.0), np.linspace(-0.27, 0.27, 9)])  # wider than legs: a body
     centre = 4.0 + 2 / math.pi * 0.3
     for _ in range(5):
         est = t.update(body, pose, 0.1, bearing=0.0)
@@ -369,7 +379,8 @@ def test_follower_step_input_errors():
 def test_stepping_a_follower_by_hand_gives_the_simulators_commands(planner):
     run = sim.simulate("moving", planner, seed=2, record_inputs=True)
     f = Follower(planner)
-    got = [f.step(i["scan"], i["heading"], i["target"], bearing=i["bearing"], odometry=i["odometry"], dt=i["dt"])
+    got = [f.step(i["scan"], i["heading"], i["target"], bearing=i["bearing"], odometry=i["odometry"], dt=i["dt"],
+                  detections=i["people"])
            for i in run.inputs]
     assert np.array_equal([c.v for c in got], run.log["v"])
     assert np.array_equal([c.omega for c in got], run.log["omega"])
@@ -396,8 +407,6 @@ def test_lost_target_round_a_corner():
     assert good >= 18
 
 
-@pytest.mark.xfail(strict=True, reason="with legs and the detector model 15 of 20 end within 2 m without contact: "
-                   "until the tracker joins leg pairs and gates detections (issue 22)")
 def test_lost_target_round_a_corner_with_the_sensors_as_they_are():
     good, _ = lost_round_a_corner({})
     assert good >= 18
@@ -437,8 +446,6 @@ def test_keeps_up_with_a_walker():
     keeps_up(FIRST_RELEASE)
 
 
-@pytest.mark.xfail(strict=True, reason="with legs and the detector model the robot loses a walker (3.7 m behind on "
-                   "average): until the tracker joins leg pairs and gates detections (issue 22)")
 def test_keeps_up_with_a_walker_with_the_sensors_as_they_are():
     keeps_up({})
 

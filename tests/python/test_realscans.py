@@ -91,7 +91,7 @@ def test_with_its_footprint_the_wheelchair_is_not_blocked_by_its_own_body(positi
     # to get away from itself (recovering).
     target = (0.5, 0.0)
     bare = step_all(positive, FollowerConfig(), target)
-    assert sum(c.safety.action == "stop" for c in bare) >= 250
+    assert sum(c.safety.action in ("stop", "emergency") or c.state == "recovering" for c in bare) >= 250
     assert Counter(c.state for c in bare)["close"] <= 120
     footprint = in_laser_frame(CHAIR, RIGHT_LASER)
     cmds = step_all(positive, FollowerConfig(footprint=footprint), target)

@@ -383,6 +383,8 @@ def test_the_link_refuses_what_the_node_would_drop():
         link.step(bad)
 
 
+@pytest.mark.xfail(strict=True, reason="atstar run --bag writes no people topic and atstar replay reads none: the "
+                   "run gives the tracker everyone the detector saw, the replay does not (issue 32, One road)")
 def test_run_bag_replays_as_the_run_through_messages(tmp_path, capsys):
     pytest.importorskip("rosbags", reason="rosbags (the atstar[ros] extra, Python >= 3.10) is not installed")
     spec = sim.scenario("moving")

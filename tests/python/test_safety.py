@@ -171,10 +171,15 @@ def test_alpha_max_and_the_speed_limits_hold_in_closed_loop():
     for name in ("crossing", "cluttered", "moving"):
         run = sim.simulate(name, "atstar", seed=1)
         v, w, state = run.log["v"], run.log["omega"], run.log["state"][1:]
-        dv, dw = np.diff(v) / 0.1, np.diff(w) / 0.1
+        dw = np.diff(w) / 0.1
         assert (np.abs(dw) <= CFG.alpha_max + 1e-6).all(), name
         normal = state != "emergency_stop"
-        assert (dv[normal] >= -CFG.decel_max - 1e-6).all() and (dv <= CFG.accel_max + 1e-6).all(), name
+        # braking (|v| falls, through zero too) within decel_max, speeding up (|v| grows) within accel_max
+        v0, v1 = v[:-1], v[1:]
+        same = v0 * v1 >= 0
+        up = np.where(same, np.maximum(np.abs(v1) - np.abs(v0), 0.0), np.abs(v1)) / 0.1
+        down = np.where(same, np.maximum(np.abs(v0) - np.abs(v1), 0.0), np.abs(v0)) / 0.1
+        assert (down[normal] <= CFG.decel_max + 1e-6).all() and (up <= CFG.accel_max + 1e-6).all(), name
         assert (np.abs(w) <= CFG.omega_max + 1e-9).all() and (v <= CFG.v_max + 1e-9).all()
 
 
@@ -194,16 +199,11 @@ def test_blocked_waits_then_recovers_instead_of_standing():
 
 #: The first release's sensors (the oracle camera, people as body discs for the laser), as in test_follow.
 FIRST_RELEASE = {"detector": "ideal", "people": {"model": "disc"}}
-#: Why a scene where the person stops at the end of their route still ends in contact with the sensors as
-#: they are: the lone-leg / leg-pair estimate lies 0.2 m beyond the person who stopped (the contact cycles of
-#: "moving" with latency 2 and of door-31, door-37), so the robot brakes too late; the multi-person tracker
-#: of issue 22 joins leg pairs.
-LEGS_REASON = ("with legs and the detector model the estimate lies 0.2 m beyond a person who stops: contact; "
-               "until the tracker joins leg pairs (issue 22)")
+#: The sensors as they are (legs with a gait, the detector model): the scenario's defaults.
+AS_THEY_ARE: dict = {}
 
 
-@pytest.mark.parametrize("sensors", [FIRST_RELEASE, pytest.param({}, marks=pytest.mark.xfail(strict=True,
-                                                                                             reason=LEGS_REASON))])
+@pytest.mark.parametrize("sensors", [FIRST_RELEASE, AS_THEY_ARE], ids=["first_release", "as_they_are"])
 def test_latency_applies_commands_late_and_the_loop_stays_safe(sensors):
     spec = {**sim.scenario("moving"), **sensors}
     late = sim.simulate({**spec, "latency": 2}, "atstar", seed=0,
@@ -269,8 +269,7 @@ def test_the_office_door_frame_runs_without_contact():
     assert longest * 0.1 <= 3.0
 
 
-@pytest.mark.parametrize("sensors", [FIRST_RELEASE, pytest.param({}, marks=pytest.mark.xfail(strict=True,
-                                                                                             reason=LEGS_REASON))])
+@pytest.mark.parametrize("sensors", [FIRST_RELEASE, AS_THEY_ARE], ids=["first_release", "as_they_are"])
 def test_fifty_door_passages_run_without_contact(sensors):
     contacts = []
     for i in range(50):

@@ -67,6 +67,11 @@ Clusters cluster_segments(const double* xy, std::size_t count, double gap, doubl
                           const ScanSegment* segments, std::size_t segment_count, const double* old,
                           std::size_t old_count, const double* previous, std::size_t previous_count);
 
+/// The same, into `out` (its buffers keep their capacity between calls).
+void cluster_segments_into(const double* xy, std::size_t count, double gap, double body_radius,
+                           const ScanSegment* segments, std::size_t segment_count, const double* old,
+                           std::size_t old_count, const double* previous, std::size_t previous_count, Clusters& out);
+
 /// Parameters of the Tracker (the tracker's fields of atstar.FollowerConfig).
 struct TrackerOptions {
   /// Points closer than this (m) chain into one cluster.
@@ -85,15 +90,36 @@ struct TrackerOptions {
   double accel_noise = 1.0;
   /// Time constant (s) with which an unseen person's predicted speed fades.
   double coast_time = 2.0;
-  /// A track unseen for longer than this (s) is dropped.
+  /// The followed person's track unseen for longer than this (s) is dropped.
   double lost_timeout = 5.0;
+  /// Everyone else's track: unseen for longer than this (s), a confirmed track is dropped (a tentative
+  /// one after `tentative_timeout`).
+  double people_timeout = 2.0;
+  double tentative_timeout = 0.3;
+  /// Two leg-like clusters (each at most leg_width wide) side by side in beam order, their centroids
+  /// at most leg_pair_distance apart, are one person's legs (m).
+  double leg_width = 0.25;
+  double leg_pair_distance = 0.55;
+  /// A cluster at most legs_width wide in the foreground is a person's legs (one, or both seen as
+  /// one): the body's centre is the legs' centre; wider ones, and ones partly hidden, are a body seen
+  /// as a disc of person_radius (m).
+  double legs_width = 0.40;
+  /// Radius of a leg (m): a leg's centre lies 2 / pi x this behind its points' centroid.
+  double leg_radius = 0.07;
+  /// Mahalanobis gate of the association (chi-square, 2 degrees of freedom; 9.21: 99 %).
+  double mahalanobis_gate = 9.21;
+  /// A tentative track is confirmed once measured `confirm_hits` times where nothing stood
+  /// static_after s before and `confirm_travel` m from where it was born, or by two detections that
+  /// a laser cluster supports.
+  int confirm_hits = 3;
+  double confirm_travel = 0.5;
 };
 
 /// Throws std::invalid_argument naming the first field that is not finite and
 /// > 0 (gate_growth: >= 0).
 void check_tracker_options(const TrackerOptions& options);
 
-/// What one Tracker::update returns when there is a track.
+/// What one Tracker::update returns when there is a followed track.
 struct TrackEstimate {
   /// The person's position (m) and velocity over ground (m/s), robot frame.
   double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
@@ -103,53 +129,112 @@ struct TrackEstimate {
   double age = 0.0;
   /// The scan points taken for the person: [first, last) (empty when none).
   std::int64_t first = 0, last = 0;
+  /// The followed track's id.
+  std::int64_t id = -1;
 };
 
-/// The followed person's track: association of clusters, a detector's
-/// position or a camera bearing, and a constant-velocity Kalman filter.
+/// One person's track (odometry frame inside the tracker; robot frame in `Tracker::people`).
+struct Track {
+  std::int64_t id = 0;
+  /// Constant-velocity state (px, py, vx, vy) and its covariance (row-major 4 x 4).
+  double x[4] = {0, 0, 0, 0};
+  double p[4][4] = {};
+  /// Seconds since the last measurement; measurements taken; where it was born (odometry frame).
+  double age = 0.0;
+  int hits = 0;
+  /// Laser measurements where nothing stood static_after s before (a body moving through the open).
+  int moving = 0;
+  /// Laser measurements a detection agreed with.
+  int detected = 0;
+  double birth[2] = {0, 0};
+  bool confirmed = false;
+  /// A laser cluster was among its measurements (not a detector's alone).
+  bool laser = false;
+  /// Measured this step.
+  bool seen = false;
+  /// Measured this step by a laser cluster where something already stood static_after s before.
+  bool still = false;
+  /// The scan points of its measurement this step: [first, last) (empty when none).
+  std::int64_t first = 0, last = 0;
+};
+
+/// A track as `Tracker::people` reports it, in the robot frame now.
+struct PersonEstimate {
+  std::int64_t id = 0;
+  double x = 0, y = 0, vx = 0, vy = 0;
+  /// Position covariance (xx, xy, yy), m^2.
+  double cxx = 0, cxy = 0, cyy = 0;
+  bool confirmed = false, followed = false, seen = false, still = false;
+  double age = 0.0;
+  std::int64_t first = 0, last = 0;
+};
+
+/// Everyone's tracks: the followed person's (association of clusters, leg pairs, a detector's
+/// position or a camera bearing, as `update` says) and everyone else's (person candidates from
+/// leg-like clusters, leg pairs, body-sized clusters and detections; constant-velocity Kalman
+/// filters; a Mahalanobis gate; one global assignment of the candidates the followed person left,
+/// by the Hungarian method, per step; births, confirmation, coasting and deaths).
 class Tracker {
  public:
   /// \throws as check_tracker_options.
   explicit Tracker(const TrackerOptions& options = TrackerOptions());
 
-  /// Forget the track.
+  /// Forget every track.
   void reset();
 
   /// One step. `xy` / `count`: this step's points (robot frame, each laser's
   /// in beam order, one laser after the other as `segments` say, see
   /// cluster_segments); `pose`: the robot's dead-reckoned (x, y, yaw) in the
   /// odometry frame; `dt`: seconds since the last step; `bearing`: a camera
-  /// bearing (radians, robot frame); `detection`: a detector's (x, y) (robot
-  /// frame); `old`: the obstacle points of some time ago (robot frame).
-  /// Returns the estimate, or nothing when there is no track (never seen, or
-  /// lost for longer than lost_timeout).
+  /// bearing to the followed person (radians, robot frame); `detection`: a
+  /// detector's (x, y) of the followed person (robot frame); `others`: the
+  /// detector's (x, y) of everyone else (`other_count` pairs, robot frame);
+  /// `old`: the obstacle points of some time ago (robot frame).
+  /// Returns the followed person's estimate, or nothing when there is none
+  /// (never seen, or lost for longer than lost_timeout). Every track is in `people()`.
   std::optional<TrackEstimate> update(const double* xy, std::size_t count, const ScanSegment* segments,
                                       std::size_t segment_count, const double pose[3], double dt,
                                       std::optional<double> bearing, const double* detection, const double* old,
-                                      std::size_t old_count);
+                                      std::size_t old_count, const double* others = nullptr,
+                                      std::size_t other_count = 0);
 
-  bool has_track() const { return has_state_; }
+  /// Follow the track `id` from now on (false: there is no such track).
+  bool follow(std::int64_t id);
+  /// Follow no one (every track is kept).
+  void unfollow();
+
+  bool has_track() const { return followed_ >= 0; }
   bool ever_seen() const { return ever_seen_; }
-  /// The filter's state (px, py, vx, vy), odometry frame, and its 4 x 4 covariance (row-major).
-  const double* state() const { return x_; }
-  const double* covariance() const { return &p_[0][0]; }
+  /// The followed track's state (px, py, vx, vy), odometry frame, and its 4 x 4 covariance (row-major);
+  /// zeros when there is none.
+  const double* state() const;
+  const double* covariance() const;
   /// The clusters of the last update.
   const Clusters& clusters() const { return clusters_; }
+  /// Every track after the last update, robot frame (the followed one first when there is one).
+  const std::vector<PersonEstimate>& people() const { return people_; }
 
  private:
-  void predict(double dt);
-  void position_update(double zx, double zy, const double r[2][2]);
-  void bearing_update(double bearing_odom, const double pose[3]);
-
   TrackerOptions options_;
-  bool has_state_ = false;
-  double x_[4] = {0, 0, 0, 0};
-  double p_[4][4] = {};
-  double age_ = 0.0;
+  std::vector<Track> tracks_;
+  long followed_ = -1;
+  std::int64_t next_id_ = 0;
   bool ever_seen_ = false;
   std::vector<double> previous_;  // the person's points of the last step (odometry frame)
   std::vector<double> previous_here_;
   Clusters clusters_;
+  std::vector<PersonEstimate> people_;
+  // scratch of the others' association
+  std::vector<double> cand_, cost_, body_;
+  std::vector<long> partner_;
+  std::vector<std::uint8_t> fg_, static_;
+  std::vector<std::uint8_t> taken_;
+  std::vector<long> assign_;
 };
+
+/// The Hungarian method on an `rows` x `cols` cost matrix (row-major): the assignment of rows to
+/// columns of least total cost, each row and column used at most once; a cost of +infinity is a
+/// pair that may not be assigned. `out[r]` is row r's column or -1.
+void assign_least_cost(const double* cost, std::size_t rows, std::size_t cols, std::vector<long>& out);
 
 }  // namespace atstar

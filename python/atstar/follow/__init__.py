@@ -14,7 +14,7 @@ from .footprint import Footprint
 from .perception import Perception, WindowView, rasterize
 from .safety import ACTIONS, PredictedPeople, Safety, SafetyResult
 from .scan import Scan, ScanReading, as_scan, as_scans, read_scans, scan_points, scans_points
-from .tracker import Clusters, Estimate, Tracker, cluster_points
+from .tracker import Clusters, Estimate, People, Person, Tracker, cluster_points
 
 __all__ = [
     "ACTIONS",
@@ -25,6 +25,8 @@ __all__ = [
     "Command",
     "Controller",
     "Estimate",
+    "People",
+    "Person",
     "Follower",
     "FollowerConfig",
     "Footprint",

@@ -18,6 +18,7 @@ _POSITIVE = (
     "cell", "robot_radius", "v_max", "omega_max", "accel_max", "decel_max", "follow_distance", "steer_gain",
     "speed_gain", "lost_timeout", "lookahead", "turn_delay", "cluster_gap", "person_radius", "person_max_width", "gate_min",
     "detector_gate", "accel_noise", "static_after", "memory", "gate_max", "coast_time", "atstar_threshold_deg",
+    "people_timeout",
     "alpha_max", "check_horizon", "check_step", "emergency_decel", "backoff_speed", "recovery_time", "slowdown_ratio",
 )
 _NONNEGATIVE = ("look_distance", "safety_margin", "person_clear", "gate_growth", "clearance", "heading_threshold_deg",
@@ -97,8 +98,14 @@ class FollowerConfig:
     s ago is static and not taken for a walking person; ``accel_noise``
     (m/s²) is the constant-velocity filter's process noise, and an unseen
     person's predicted speed fades with time constant ``coast_time``; the
-    person's own returns are cleared within ``person_radius + person_clear``
-    of a fresh estimate.
+    person's own returns (the points of their track's measurement: both legs
+    of a pair) are cleared, and remembered points within ``person_clear`` of
+    a fresh estimate; a bystander beside them stays an obstacle. Everyone else
+    is tracked too (``track_people``): their tracks die unseen for
+    ``people_timeout`` s, and every track reaches the safety layer as a body
+    of ``person_radius`` (confirmed tracks at their predicted velocity,
+    tentative ones seen this step standing); ``track_people=False`` keeps
+    only the followed person's track (the first releases' loop).
 
     Vehicle limits and safety (docs/algorithm.md §11): ``alpha_max`` (rad/s²)
     bounds the change of the turn rate. ``safety_check`` (one of
@@ -160,6 +167,8 @@ class FollowerConfig:
     static_after: float = 0.5
     accel_noise: float = 1.0
     coast_time: float = 2.0
+    people_timeout: float = 2.0
+    track_people: bool = True
     alpha_max: float = 6.0
     safety_check: str = "rollout"
     check_horizon: float = 2.0
@@ -207,7 +216,7 @@ class FollowerConfig:
             raise ValueError(f"slowdown_ratio: expected a value in (0, 1], got {self.slowdown_ratio!r}")
         if self.path_mode not in PATH_MODES:
             raise ValueError(f"path_mode: expected 'pulled' or 'grid', got {self.path_mode!r}")
-        for flag in ("shadows_blocked", "commitment"):
+        for flag in ("shadows_blocked", "commitment", "track_people"):
             if not isinstance(getattr(self, flag), bool):
                 raise ValueError(f"{flag}: expected true or false, got {getattr(self, flag)!r}")
         try:

@@ -21,7 +21,7 @@ from .control import Controller
 from .perception import Perception
 from .safety import PredictedPeople, Safety, SafetyResult
 from .scan import Scan, as_scans, read_scans
-from .tracker import Estimate, Tracker
+from .tracker import Estimate, People, Tracker
 
 __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
 
@@ -81,7 +81,10 @@ class Command:
     in the compass frame, radians, or None); ``window`` (the walkable grid
     planned in); ``safety`` (what the check and the monitor did, a
     :class:`~atstar.follow.SafetyResult`); ``timings`` (µs per stage); ``self_returns`` (laser
-    returns inside ``FollowerConfig.footprint``, the robot itself, dropped this step).
+    returns inside ``FollowerConfig.footprint``, the robot itself, dropped this step);
+    ``people`` (every track, the followed person first: :class:`~atstar.follow.People`, whose items
+    are :class:`~atstar.follow.Person` objects with ``id``, ``xy``, ``velocity``, ``covariance``,
+    ``confirmed`` and ``followed``, robot frame).
     """
 
     v: float
@@ -96,6 +99,7 @@ class Command:
     timings: dict[str, float] = field(default_factory=dict)
     safety: SafetyResult | None = None
     self_returns: int = 0
+    people: People = field(default_factory=People.none)
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:
@@ -106,6 +110,33 @@ def _triple(value: Any, name: str) -> tuple[float, float, float]:
 def _pair(value: Any, name: str) -> tuple[float, float]:
     x, y = as_reals(value, name, "x, y", " in metres")
     return (x, y)
+
+
+_NO_DETECTIONS: npt.NDArray[np.float64] = np.zeros((0, 2))
+
+
+def _detections(value: Any) -> npt.NDArray[np.float64]:
+    """``detections`` as a (k, 2) array of (x, y) m: items (x, y) or (x, y, similarity, ...)."""
+    if value is None:
+        return _NO_DETECTIONS
+    if isinstance(value, np.ndarray) and value.dtype == np.float64 and value.ndim == 2 and value.shape[1] >= 2:
+        rows = value[:, :2]
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            raise TypeError(f"detections: expected a list of (x, y) positions in metres, got "
+                            f"{type(value).__name__}") from None
+        if not items:
+            return _NO_DETECTIONS
+        try:
+            rows = np.array([(float(d[0]), float(d[1])) for d in items], dtype=np.float64)
+        except (TypeError, ValueError, IndexError):
+            raise TypeError(f"detections: expected items (x, y) or (x, y, similarity) in metres, got "
+                            f"{items[0]!r}") from None
+    if not np.isfinite(rows).all():
+        raise ValueError("detections: expected finite (x, y) positions in metres")
+    return np.ascontiguousarray(rows)
 
 
 def _angle(value: Any, name: str) -> float:
@@ -150,6 +181,7 @@ class Follower:
         self._people_xy = np.zeros((1, steps, 2))
         self._followed_person = PredictedPeople(self._people_xy, (cfg.person_radius + cfg.people_spread * self._people_t)
                                                 [None, :].copy(), np.ones(1, dtype=bool), cfg.check_step)
+        self._spread = cfg.person_radius + cfg.people_spread * self._people_t
         window = self.config.window
         self._robot, self._cell, self._half = window.robot_cell, window.cell, window.cells // 2
         self.reset()
@@ -165,6 +197,7 @@ class Follower:
         self._heading: float | None = None
         self._prev_world: float | None = None  # the last accepted desired heading, compass frame
         self._command = (0.0, 0.0)
+        self._estimate: Estimate | None = None  # the followed person's estimate of the last step
         self._travel: list[float] = []  # forward distance (m) of each of the last memory / dt cycles
         self._nearest: list[float] = []  # the nearest obstacle point's gap to the footprint (m), the last steps
 
@@ -189,8 +222,19 @@ class Follower:
                 dx, dy = v * dt, 0.0
         return (dx, dy, dyaw)
 
+    def set_target(self, track_id: int) -> bool:
+        """Follow the tracked person ``track_id`` (an ``id`` of :attr:`Command.people`) from the next
+        step on; False (and nothing changes) when there is no such track."""
+        return self.tracker.follow(track_id)
+
+    def predicted_people(self, people: People | None = None) -> PredictedPeople:
+        """Every track of the last step (or ``people``) as the safety layer takes them: bodies of
+        ``person_radius`` (the uncertainty growing by ``people_spread`` m/s) predicted over
+        ``check_horizon`` every ``check_step`` s, robot frame (see :meth:`_safety_people`)."""
+        return self._safety_people(self._estimate, self.tracker.people if people is None else people)
+
     def step(self, scan: Any, heading: float, target: Any = None, *, bearing: float | None = None,
-             odometry: Any = None, dt: float = 0.1) -> Command:
+             odometry: Any = None, dt: float = 0.1, detections: Any = None) -> Command:
         """One cycle: the scan, the compass heading, and the person if a detector saw them.
 
         ``scan``: sensor_msgs/LaserScan-like (see :func:`atstar.follow.as_scan`),
@@ -207,6 +251,9 @@ class Follower:
         whose range comes from the scan's cluster. ``odometry``: the robot's
         motion since the previous step ``(dx, dy, dyaw)`` in the previous robot
         frame; None assumes the last command was executed for ``dt`` seconds.
+        ``detections``: the other people a detector saw, (x, y) in the robot frame
+        (or (x, y, similarity) items, as the ROS node passes them); they feed the
+        tracker, which tracks everyone (``config.track_people``).
         """
         t0 = time.perf_counter()
         scans = as_scans(scan, len(self._mounts))
@@ -214,6 +261,7 @@ class Follower:
         detection = None if target is None else _pair(target, "target")
         seen_bearing = None if bearing is None else _angle(bearing, "bearing")
         odo = None if odometry is None else _triple(odometry, "odometry")
+        others = _detections(detections)
         if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt: expected a time step in seconds > 0, got {dt!r}")
         cfg = self.config
@@ -227,8 +275,10 @@ class Follower:
         points, segments = reading.points, reading.segments
         t1 = time.perf_counter()
         estimate = self.tracker.update(points, self._pose, dt, bearing=seen_bearing, detection=detection,
-                                       old=self.perception.old_points(cfg.static_after), segments=segments)
+                                       old=self.perception.old_points(cfg.static_after), segments=segments,
+                                       detections=others)
         t2 = time.perf_counter()
+        self._estimate = estimate
         if reading.blind:  # no reading tells of the world: a sensor fault, not free space
             return self._fault(estimate, reading.self_returns, t0, t1, t2)
         view = self.perception.build(scans, points, estimate)
@@ -242,7 +292,7 @@ class Follower:
         self.controller.crowded = self._crowded(view.points, view.nearest)
         v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
         t5 = time.perf_counter()
-        people = self._safety_people(estimate)
+        people = self._safety_people(estimate, self.tracker.people)
         safe = self.safety.step((v_d, w_d), self._command, view.points, people, dt,
                                 -cfg.backoff_speed if may_reverse else 0.0)
         v, omega = safe.v, safe.omega
@@ -258,16 +308,42 @@ class Follower:
         timings = {"perception": (t1 - t0 + t3 - t2) * us, "tracking": (t2 - t1) * us, "planning": (t4 - t3) * us,
                    "control": (t5 - t4) * us, "safety": (t6 - t5) * us, "total": (t6 - t0) * us}
         return Command(v, omega, state, plan, goal, None if estimate is None else estimate.xy, desired, view.free,
-                       estimate, timings, safe, reading.self_returns)
+                       estimate, timings, safe, reading.self_returns, self.tracker.people)
 
-    def _safety_people(self, estimate: Estimate | None) -> PredictedPeople:
+    def _safety_people(self, estimate: Estimate | None, people: People) -> PredictedPeople:
         """The people the safety layer checks against, predicted over ``check_horizon`` every ``check_step``
-        s (robot frame): the ONE adapter between the tracker and the checks. Today the tracker follows one
-        person, so this is the followed person alone, seen this cycle (their returns are out of the
-        obstacle points then), at constant velocity, the radius growing by ``people_spread`` m/s; everyone
-        else is in the obstacle points. With the multi-person tracker it is every track's prediction."""
-        if estimate is None or not estimate.seen:
-            return self._no_people
+        s (robot frame): the ONE adapter between the tracker and the checks. Every body that may be a
+        person is a body of ``person_radius``, its radius growing by ``people_spread`` m/s: the followed
+        person when seen this cycle (their returns are out of the obstacle points then) at constant
+        velocity; every other confirmed track at its constant velocity (a track coasting unseen, from
+        where it is predicted now); every other tentative track seen this cycle where nothing stood
+        ``static_after`` s before, standing where it is (a leg pair or a lone leg that appeared or
+        moves). A tentative track on a cluster that was there before is a post, a chair leg or a
+        person standing out of the detector's view: the laser cannot tell which, and it stays an
+        obstacle as its points. With ``config.track_people`` off, the followed
+        person alone (everyone else is in the obstacle points)."""
+        followed_seen = estimate is not None and estimate.seen
+        others = ~people.followed & (people.confirmed | (people.seen & ~people.still)) \
+            if self.config.track_people and len(people) else None
+        if others is None or not others.any():
+            if not followed_seen:
+                return self._no_people
+            return self._followed_alone(estimate)  # type: ignore[arg-type]
+        t = self._people_t
+        xy0, vel = people.xy[others], people.velocity[others].copy()
+        vel[~people.confirmed[others]] = 0.0  # tentative: standing until it moves
+        if followed_seen:
+            assert estimate is not None
+            xy0 = np.vstack([np.asarray(estimate.xy, dtype=np.float64)[None, :], xy0])
+            vel = np.vstack([np.asarray(estimate.velocity, dtype=np.float64)[None, :], vel])
+        xy = xy0[:, None, :] + vel[:, None, :] * t[None, :, None]
+        radius = np.broadcast_to(self._spread, (len(xy), len(t))).copy()
+        followed = np.zeros(len(xy), dtype=bool)
+        followed[0] = followed_seen
+        return PredictedPeople(np.ascontiguousarray(xy), radius, followed, self.config.check_step)
+
+    def _followed_alone(self, estimate: Estimate) -> PredictedPeople:
+        """The followed person alone, at constant velocity (preallocated: the common case)."""
         t, xy = self._people_t, self._people_xy  # buffers: the checks read them within this step only
         np.multiply(t, estimate.velocity[0], out=xy[0, :, 0])
         xy[0, :, 0] += estimate.xy[0]

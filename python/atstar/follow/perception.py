@@ -52,7 +52,8 @@ class Perception:
         self.config = config or FollowerConfig()
         cfg = self.config
         self._core = _core.PerceptionCore(cfg.window_cells, cfg.cell, cfg.inflation, cfg.robot_radius, cfg.memory,
-                                          cfg.static_after, cfg.person_radius + cfg.person_clear)
+                                          cfg.static_after,
+                                          cfg.person_clear if cfg.track_people else cfg.person_radius + cfg.person_clear)
         self._mounts = cfg.mounts
         self._views = np.zeros((len(self._mounts), 5))
         self._views[:, :3] = self._mounts

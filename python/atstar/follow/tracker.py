@@ -23,7 +23,7 @@ import numpy.typing as npt
 from .. import _core
 from .config import FollowerConfig
 
-__all__ = ["Clusters", "Estimate", "Tracker", "cluster_points"]
+__all__ = ["Clusters", "Estimate", "Person", "Tracker", "cluster_points"]
 
 Array = npt.NDArray[np.float64]
 
@@ -96,6 +96,7 @@ class Estimate:
     seen: bool  # a measurement (cluster, detector or camera bearing) this step
     age: float  # seconds since the last measurement
     points: npt.NDArray[np.intp]  # indices of the scan points that are the person's (may be empty)
+    id: int = -1  # the followed track's id (Command.people), -1 when not from the tracker
 
     @property
     def distance(self) -> float:
@@ -106,8 +107,77 @@ class Estimate:
         return math.atan2(self.xy[1], self.xy[0])
 
 
+@dataclass(frozen=True)
+class Person:
+    """One tracked person, in the robot frame (REP-103: x forward, y left) now.
+
+    ``id`` (the track's, kept while it lives), ``xy`` (m), ``velocity`` over
+    ground in the robot's axes (m/s), ``covariance`` of the position
+    ((xx, xy), (xy, yy), m²), ``confirmed`` (a person: the detector and the
+    laser agreed, or it moved; tentative tracks are bodies that may be one),
+    ``followed`` (the person being followed), ``seen`` (measured this step),
+    ``age`` (seconds since the last measurement).
+    """
+
+    id: int
+    xy: tuple[float, float]
+    velocity: tuple[float, float]
+    covariance: tuple[tuple[float, float], tuple[float, float]]
+    confirmed: bool
+    followed: bool
+    seen: bool
+    age: float
+
+    @property
+    def distance(self) -> float:
+        return math.hypot(*self.xy)
+
+
+@dataclass(frozen=True)
+class People:
+    """Every track of one step as arrays (robot frame): ``ids`` (k,), ``xy`` (k, 2) m,
+    ``velocity`` (k, 2) m/s, ``covariance`` (k, 3: xx, xy, yy) m², ``confirmed``,
+    ``followed``, ``seen`` (k,) flags, ``age`` (k,) s, ``points`` (k, 2) the
+    [first, last) scan points of each track's measurement this step,
+    ``still`` (k,) measured this step by a cluster where something already
+    stood ``static_after`` s before. The followed person, when there is one,
+    comes first. Iterating gives :class:`Person` objects."""
+
+    ids: npt.NDArray[np.int64]
+    xy: Array
+    velocity: Array
+    covariance: Array
+    confirmed: npt.NDArray[np.bool_]
+    followed: npt.NDArray[np.bool_]
+    seen: npt.NDArray[np.bool_]
+    age: Array
+    points: npt.NDArray[np.int64]
+    still: npt.NDArray[np.bool_]
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    def __getitem__(self, i: int) -> Person:
+        c = self.covariance[i]
+        return Person(int(self.ids[i]), (float(self.xy[i, 0]), float(self.xy[i, 1])),
+                      (float(self.velocity[i, 0]), float(self.velocity[i, 1])),
+                      ((float(c[0]), float(c[1])), (float(c[1]), float(c[2]))), bool(self.confirmed[i]),
+                      bool(self.followed[i]), bool(self.seen[i]), float(self.age[i]))
+
+    def __iter__(self) -> Any:
+        return (self[i] for i in range(len(self)))
+
+    @classmethod
+    def none(cls) -> People:
+        z2 = np.zeros((0, 2))
+        nb = np.zeros(0, dtype=bool)
+        return cls(np.zeros(0, dtype=np.int64), z2, z2, np.zeros((0, 3)), nb, nb, nb, np.zeros(0),
+                   np.zeros((0, 2), dtype=np.int64), nb)
+
+
 class Tracker:
-    """Tracks the followed person from scan clusters, a detector or a camera bearing.
+    """Tracks everyone: the followed person from scan clusters, a detector or a camera bearing,
+    and everyone else from leg-like clusters, leg pairs, body-sized clusters and detections.
 
     ``update(points, pose, dt, bearing=None, detection=None, old=None,
     segments=None)`` each step, with the scans' points (robot frame, each
@@ -120,10 +190,33 @@ class Tracker:
     (robot frame), and the obstacle points of ``static_after`` seconds ago
     (robot frame). Returns an :class:`Estimate`, or None when there is no
     track (never seen, or lost for longer than ``lost_timeout``).
+    ``detections``: the detector's (x, y) of the other people it saw (robot
+    frame; a detection of the followed person among them is recognised and
+    left out). After each update :attr:`people` holds every track.
+
+    Everyone else (``cpp/src/tracking.cpp``): two leg-like clusters side by side
+    (each at most 0.25 m wide, centroids within 0.55 m) are one person's legs
+    and a cluster at most 0.40 m wide one person's legs seen together (the
+    body's centre is the legs' centre); a wider person-sized cluster is a body.
+    These candidates, and the detections that no laser candidate within
+    ``detector_gate`` explains, are shared among the tracks by one global
+    assignment per step (the Hungarian method on the Mahalanobis distance,
+    gated at chi-square 9.21, 99 %, and ``gate_max``); a candidate no track
+    takes starts a tentative track when a detector saw it or it is in the
+    open where nothing stood ``static_after`` s ago. A track is confirmed
+    when the detector and the laser agree on it twice, or once measured 3 times
+    where nothing stood ``static_after`` s before and 0.5 m from where it was
+    born; tracks die unseen for ``people_timeout``
+    (tentative ones after 0.3 s); one within 0.35 m of the followed person or
+    of an older track is a duplicate and dies. The followed person's own
+    association comes first, as below, and takes both legs of a pair.
 
     Association and the filter run in C++ (``atstar._core.TrackerCore``,
     ``cpp/include/atstar/tracking.hpp``): a detector's position is refined by
-    the person-sized cluster within ``detector_gate`` of it; otherwise the
+    the person-sized cluster within ``detector_gate`` of it (a detection of the
+    followed person must fit the prediction: within ``gate_min`` of it, or within
+    ``gate_max`` and the 99.9 % Mahalanobis gate of the prediction's covariance and
+    the detector's errors); otherwise the
     nearest person-sized cluster within the gate around the prediction is
     taken, clusters that contain the camera bearing first; a static cluster is
     not taken for a walking person (above 0.4 m/s) unless it continues the
@@ -139,10 +232,23 @@ class Tracker:
         self.config = config or FollowerConfig()
         c = self.config
         self._core = _core.TrackerCore(c.cluster_gap, c.person_radius, c.person_max_width, c.detector_gate, c.gate_min,
-                                       c.gate_growth, c.gate_max, c.accel_noise, c.coast_time, c.lost_timeout)
+                                       c.gate_growth, c.gate_max, c.accel_noise, c.coast_time, c.lost_timeout,
+                                       people_timeout=c.people_timeout)
+        self.people = People.none()
 
     def reset(self) -> None:
         self._core.reset()
+        self.people = People.none()
+
+    def follow(self, track_id: int) -> bool:
+        """Follow the track ``track_id`` from now on; False when there is no such track."""
+        if isinstance(track_id, bool) or not isinstance(track_id, (int, np.integer)):
+            raise TypeError(f"track_id: expected a track's id (an int), got {track_id!r}")
+        return bool(self._core.follow(int(track_id)))
+
+    def unfollow(self) -> None:
+        """Follow no one (the tracks are kept)."""
+        self._core.unfollow()
 
     @property
     def has_track(self) -> bool:
@@ -155,11 +261,13 @@ class Tracker:
 
     def update(self, points: Array, pose: tuple[float, float, float], dt: float, bearing: float | None = None,
                detection: tuple[float, float] | None = None, old: Array | None = None,
-               segments: Array | None = None) -> Estimate | None:
+               segments: Array | None = None, detections: Array | None = None) -> Estimate | None:
         segs = _CENTRED if segments is None else segments
         out = self._core.update(_pairs(points, "points"), segs, pose[0], pose[1], pose[2], dt, bearing, detection,
-                                _EMPTY if old is None else _pairs(old, "old"))
+                                _EMPTY if old is None else _pairs(old, "old"),
+                                _EMPTY if detections is None else _pairs(detections, "detections"))
+        self.people = People(*self._core.people())
         if out is None:
             return None
-        x, y, vx, vy, seen, age, first, last = out
-        return Estimate((x, y), (vx, vy), seen, age, np.arange(first, last, dtype=np.intp))
+        x, y, vx, vy, seen, age, first, last, tid = out
+        return Estimate((x, y), (vx, vy), seen, age, np.arange(first, last, dtype=np.intp), tid)

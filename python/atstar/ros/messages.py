@@ -57,6 +57,7 @@ __all__ = [
     "markers_to_msg",
     "odometry_to_msg",
     "people_from_msg",
+    "people_to_msg",
     "point_to_msg",
     "scan_to_msg",
     "stamp_ns",
@@ -699,6 +700,15 @@ def point_to_msg(xy: tuple[float, float], frame_id: str, stamp: Any) -> dict[str
     """A geometry_msgs/PointStamped (dict)."""
     x, y = (_number(v, "point") for v in xy)
     return {"header": _header(frame_id, stamp), "point": {"x": x, "y": y, "z": 0.0}}
+
+
+def people_to_msg(points: Any, frame_id: str, stamp: Any) -> dict[str, Any]:
+    """A geometry_msgs/PoseArray (dict) of people's (x, y) positions, identity orientations."""
+    poses = []
+    for xy in points:
+        x, y = (_number(v, "people") for v in xy[:2])
+        poses.append({"position": {"x": x, "y": y, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}})
+    return {"header": _header(frame_id, stamp), "poses": poses}
 
 
 def clock_to_msg(stamp: Any) -> dict[str, Any]:

@@ -332,6 +332,8 @@ class FollowerNode(LifecycleNode):
             "goal_row": None if cmd.goal is None else int(cmd.goal[0]),
             "goal_col": None if cmd.goal is None else int(cmd.goal[1]),
             "seen": bool(cmd.estimate is not None and cmd.estimate.seen),
+            "target_id": -1 if cmd.estimate is None else int(getattr(cmd.estimate, "id", -1)),
+            "people": len(getattr(cmd, "people", ())),
             "thinned": plan is not None and plan.skeleton is not None,
             "safety": "none" if cmd.safety is None else cmd.safety.action,
             "planner_ms": cmd.timings["planning"] / 1e3 if plan is not None else math.nan,

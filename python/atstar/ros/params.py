@@ -100,6 +100,8 @@ FOLLOWER_DESCRIPTIONS = {
     "static_after": "a cluster where obstacles were this long ago is static (s)",
     "accel_noise": "person filter process noise (m/s^2)",
     "coast_time": "an unseen person's predicted speed fades with this time constant (s)",
+    "people_timeout": "another person's confirmed track unseen this long is dropped (s)",
+    "track_people": "track everyone and give the safety layer their bodies (false: the followed person alone)",
     "alpha_max": "largest change of the turn rate (rad/s^2)",
     "safety_check": "how a command is checked over the horizon",
     "check_horizon": "the command is checked this far ahead (s)",

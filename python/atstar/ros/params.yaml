@@ -37,6 +37,8 @@ atstar_follower:
     static_after: 0.5
     accel_noise: 1.0
     coast_time: 2.0
+    people_timeout: 2.0
+    track_people: true
     alpha_max: 6.0
     safety_check: rollout
     check_horizon: 2.0

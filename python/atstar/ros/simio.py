@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .inputs import FollowerInputs
-from .messages import imu_to_msg, odometry_to_msg, point_to_msg, scan_to_msg
+from .messages import imu_to_msg, odometry_to_msg, people_to_msg, point_to_msg, scan_to_msg
 
 __all__ = ["SIM_T0_NS", "Frames", "MessageLink", "SensorMessages", "cycle_from_state", "cycle_stamp_ns", "laser_frame",
            "scan_topics"]
@@ -63,7 +63,8 @@ def laser_frame(base: str, laser: int) -> str:
 
 class SensorMessages:
     """One cycle's sensor readings as message dicts, by topic role: ``scan``, ``imu``, ``odom``,
-    ``person`` (None when the camera did not see the person) and ``person_bearing`` (None too); with
+    ``person`` (None when the camera did not see the person), ``person_bearing`` (None too) and
+    ``people`` (everyone else the detector saw, a PoseArray in the base frame); with
     several lasers, ``scan_1``, ``scan_2``, ... for the other mounts (see :func:`scan_topics`)."""
 
     def __init__(self, frames: Frames = Frames(), dt: float = 0.1) -> None:
@@ -81,7 +82,8 @@ class SensorMessages:
         out = {"imu": imu_to_msg(inputs["heading"], f.imu, stamp),
                "odom": odometry_to_msg(self.pose, f.odom, f.base, stamp, twist),
                "person": None if target is None else point_to_msg(target, f.base, stamp),
-               "person_bearing": None if bearing is None else {"data": float(bearing)}}
+               "person_bearing": None if bearing is None else {"data": float(bearing)},
+               "people": people_to_msg(inputs.get("people") or (), f.base, stamp)}
         for i, (topic, scan) in enumerate(zip(scan_topics(len(scans)), scans)):
             out[topic] = scan_to_msg(scan, laser_frame(f.laser, i), stamp, scan_time=self.dt)
         return out
@@ -90,7 +92,7 @@ class SensorMessages:
 class MessageLink:
     """The follower behind messages, in process: each cycle's readings become the messages
     ``atstar ros2 sim`` publishes and go through :class:`FollowerInputs` as in ``atstar ros2 follow``
-    (received in the node's order: odometry, IMU, person, bearing, then the scan)."""
+    (received in the node's order: odometry, IMU, person, bearing, people, then the scan)."""
 
     def __init__(self, follower: Any, config: Any, frames: Frames = Frames()) -> None:
         self.messages = SensorMessages(frames, config.dt)
@@ -112,6 +114,7 @@ class MessageLink:
             inp.on_person(msgs["person"], t)
         if msgs["person_bearing"] is not None:
             inp.on_bearing(msgs["person_bearing"], t)
+        inp.on_people(msgs["people"], t)
         for i, topic in enumerate(scan_topics(self.lasers)[1:], 1):  # the other lasers first, as the node's order
             inp.on_scan(msgs[topic], t, i)
         cycle = inp.on_scan(msgs["scan"], t)
@@ -138,4 +141,5 @@ def cycle_from_state(values: dict[str, str], v: float, omega: float) -> Any:
     goal = None if not values.get("goal_row") else (int(values["goal_row"]), int(values["goal_col"]))
     return Cycle(v, omega, values["state"], values["branch"], target, goal, number("desired_heading"),
                  number("window_heading"), number("planner_ms"), values.get("seen") == "True",
-                 values.get("thinned") == "True", values.get("safety", "none"))
+                 values.get("thinned") == "True", values.get("safety", "none"),
+                 target_id=int(values["target_id"]) if values.get("target_id") else -1)

@@ -36,7 +36,7 @@ from typing import Any, Callable
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PointStamped, Twist, TwistStamped
+from geometry_msgs.msg import PointStamped, PoseArray, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
@@ -91,8 +91,10 @@ class SimNode(Node):
                                                                                  reliability=ReliabilityPolicy.RELIABLE)),
                      "odom": self.create_publisher(Odometry, "odom", q), "imu": self.create_publisher(Imu, "imu", q),
                      "person": self.create_publisher(PointStamped, "person", q),
-                     "person_bearing": self.create_publisher(Float64, "person_bearing", q)}
-        self.types = {"odom": Odometry, "imu": Imu, "person": PointStamped, "person_bearing": Float64}
+                     "person_bearing": self.create_publisher(Float64, "person_bearing", q),
+                     "people": self.create_publisher(PoseArray, "people", q)}
+        self.types = {"odom": Odometry, "imu": Imu, "person": PointStamped, "person_bearing": Float64,
+                      "people": PoseArray}
         self.scan_topics = scan_topics(len(sim.config.lasers))  # scan (drives the cycle), scan_1, ...
         for topic in self.scan_topics:
             self.pubs[topic] = self.create_publisher(LaserScan, topic, q)
@@ -142,7 +144,7 @@ class SimNode(Node):
             subs = all(self.pubs[k].get_subscription_count() > 0 for k in self.types)
             return subs and self.count_publishers("cmd_vel") > 0 and (not self.follower_state or bool(self.states))
 
-        self._spin_until(ready, "follower (its scan, imu, odom, person and person_bearing subscriptions, cmd_vel "
+        self._spin_until(ready, "follower (its scan, imu, odom, person, person_bearing and people subscriptions, cmd_vel "
                          "and state)", wait)
         end = time.monotonic() + settle
         while time.monotonic() < end:
@@ -161,7 +163,7 @@ class SimNode(Node):
         self.pubs["clock"].publish(to_ros(Clock, m.clock_to_msg({"sec": t // 10**9, "nanosec": t % 10**9})))
         msgs = self.sensors.cycle(sim.sense(), t, self.last)
         sent = []
-        for role in ("odom", "imu", "person", "person_bearing", *self.scan_topics[1:]):
+        for role in ("odom", "imu", "person", "person_bearing", "people", *self.scan_topics[1:]):
             if msgs[role] is not None:
                 self._publish(role, msgs[role])
                 sent.append(role)

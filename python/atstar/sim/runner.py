@@ -32,7 +32,7 @@ from .scenarios import build_world, check_scenario, scenario, scenario_config
 from .sensors import REAR_MOUNT, Camera, Compass, Laser
 
 __all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "RunResult", "SimConfig", "Simulation",
-           "detector_inputs", "make_planner", "simulate"]
+           "detected_people", "detector_inputs", "make_planner", "simulate"]
 
 METRIC_KEYS = (
     "max_heading_change_deg",
@@ -60,6 +60,8 @@ METRIC_KEYS = (
     "target_visible_ratio",
     "following_zone_ratio",
     "intrusion_s",
+    "target_error_m",
+    "target_id_switches",
     "jerk_mean",
     "angular_jerk_mean",
 )
@@ -200,6 +202,10 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
         return f(np.abs(np.diff(x, 2)).mean() / dt**2) if len(x) > 2 else None
 
     n = len(dist)
+    err = np.hypot(log["target_x"] - log["person_x"], log["target_y"] - log["person_y"])
+    err = err[np.isfinite(err)]  # the follower's target against the true person, where it had one
+    ids = log["target_id"][log["target_id"] >= 0] if "target_id" in log else np.zeros(0)
+    switches = int(np.sum(ids[1:] != ids[:-1]))  # the followed track's identity changed
     counted = contacts.counted
     at_fault = sum(c.at_fault for c in counted)
     states = log["state"]
@@ -229,6 +235,8 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
         "target_visible_ratio": f(seen.mean()) if n else None,
         "following_zone_ratio": f((np.abs(dist - follow) <= 0.5).mean()) if n else None,
         "intrusion_s": f((log["people_gap"] < INTRUSION).sum() * dt) if n else None,
+        "target_error_m": f(err.mean()) if len(err) else None,
+        "target_id_switches": switches,
         "jerk_mean": jerk(log["v"]),
         "angular_jerk_mean": jerk(log["omega"]),
     }
@@ -312,16 +320,28 @@ def detector_inputs(detections: list[Detection], motion: Sequence[tuple[float, f
     follower was given them; a bearing without a range is only turned); the person's own
     motion meanwhile is the tracker's to predict.
     """
+    best = _most_like(detections, threshold)
+    if best is None:
+        return None, None
+    return _carried(best, motion, dt)
+
+
+def _most_like(detections: list[Detection], threshold: float) -> Detection | None:
+    """The detection most like the followed person (the highest similarity, at least ``threshold``)."""
     best, most = None, -math.inf
     for d in detections:
         if d.similarity is not None and d.similarity >= threshold and d.similarity > most:
             best, most = d, d.similarity
-    if best is None:
-        return None, None
-    bearing = best.bearing
-    xy = best.xy
-    if best.age > 0 and motion:
-        n = max(1, int(round(best.age / dt)))
+    return best
+
+
+def _carried(d: Detection, motion: Sequence[tuple[float, float, float]],
+             dt: float) -> tuple[tuple[float, float] | None, float]:
+    """A detection's position and bearing moved into the robot's frame now (a late one by the robot's motion)."""
+    bearing = d.bearing
+    xy = d.xy
+    if d.age > 0 and motion:
+        n = max(1, int(round(d.age / dt)))
         steps = list(itertools.islice(reversed(motion), n))[::-1]  # the last n, oldest first
         x, y = xy if xy is not None else (math.cos(bearing), math.sin(bearing))  # a bearing: turn a unit ray
         for dx, dy, dyaw in steps:  # into each later frame: translate, then rotate
@@ -332,6 +352,21 @@ def detector_inputs(detections: list[Detection], motion: Sequence[tuple[float, f
         bearing = math.atan2(y, x)
         xy = None if xy is None else (x, y)
     return xy, bearing
+
+
+def detected_people(detections: list[Detection], motion: Sequence[tuple[float, float, float]], dt: float,
+                    threshold: float = REID_THRESHOLD) -> list[tuple[float, float]]:
+    """Everyone else the detector saw (those with a range, but the one :func:`detector_inputs` takes
+    for the followed person), robot frame now: ``Follower.step(..., detections=...)``."""
+    best = _most_like(detections, threshold)
+    out = []
+    for d in detections:
+        if d is best or d.range is None:
+            continue
+        xy, _ = _carried(d, motion, dt)
+        if xy is not None:
+            out.append(xy)
+    return out
 
 
 def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
@@ -367,8 +402,8 @@ _MOTION_KEPT = 50
 
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
-             "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults", "safety", "v_applied",
-             "omega_applied")
+             "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults", "safety", "target_id",
+             "v_applied", "omega_applied")
 
 
 @dataclass(frozen=True)
@@ -400,6 +435,7 @@ class Cycle:
     safety: str = "none"
     command: Any = None
     prev_heading: float | None = None
+    target_id: int = -1
 
     @classmethod
     def of(cls, cmd: Any, prev_heading: float | None = None) -> Cycle:
@@ -410,7 +446,8 @@ class Cycle:
                    cmd.timings["planning"] / 1e3 if plan else math.nan,
                    bool(cmd.estimate is not None and cmd.estimate.seen),
                    plan is not None and plan.skeleton is not None,
-                   "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading)
+                   "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading,
+                   -1 if cmd.estimate is None else getattr(cmd.estimate, "id", -1))
 
 
 class Simulation:
@@ -473,11 +510,12 @@ class Simulation:
         scan = sensors.scan(world, pose)
         heading = sensors.compass(self.theta)
         detections = sensors.detections(world, pose, self.t)
-        # Until Follower.step takes the detections (issue 22), the one adapter; then the follower is
-        # given detections=detections and target / bearing go.
+        # The one adapter: the detection most like the followed person is the target, the others
+        # are everyone else the tracker is given.
         detection, bearing = detector_inputs(detections, self.moved, cfg.dt)
+        others = detected_people(detections, self.moved, cfg.dt)
         self._sensed = {"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
-                        "odometry": self.odometry, "dt": cfg.dt, "detections": detections}
+                        "odometry": self.odometry, "dt": cfg.dt, "detections": detections, "people": others}
         if self.record_inputs:
             self.inputs.append(self._sensed)
         return self._sensed
@@ -504,7 +542,7 @@ class Simulation:
                           goal[0] if goal else -1, goal[1] if goal else -1, cycle.desired_heading,
                           cycle.window_heading, cycle.v, cycle.omega, cycle.planner_ms, clearance,
                           people_gap, cycle.branch, cycle.state, cycle.seen, cycle.thinned,
-                          self.sensors.faults, cycle.safety) + self._apply(cycle))
+                          self.sensors.faults, cycle.safety, cycle.target_id) + self._apply(cycle))
         cmd = cycle.command
         plan = None if cmd is None else cmd.plan
         if plan is not None and (plan.skeleton is not None or (self.snapshot_every and k % self.snapshot_every == 0)):
@@ -573,7 +611,7 @@ def simulate(
     else:
         def step(inp: dict[str, Any]) -> Any:
             return follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
-                                 odometry=inp["odometry"], dt=inp["dt"])
+                                 odometry=inp["odometry"], dt=inp["dt"], detections=inp["people"])
     while not sim.done:
         inp = sim.sense()
         prev_world = follower.prev_heading

@@ -1,0 +1,116 @@
+"""Everyone tracked (issue 30): the tracker's tracks of every person, bodies for the safety layer,
+the followed person's identity, and the follower that only watches."""
+
+import math
+
+import numpy as np
+import pytest
+
+import atstar
+from atstar.follow import Follower, FollowerConfig, People, Person, Scan
+from atstar.sim.runner import Cycle, Simulation
+
+
+def legs_scan(people, n=361, fov=math.pi):
+    """A scan (robot at the origin) of people as two legs of 0.07 m, 0.2 m apart across the ray:
+    ``people`` is a list of (x, y) body centres."""
+    inc = fov / (n - 1)
+    a = -fov / 2 + inc * np.arange(n)
+    ranges = np.full(n, np.inf)
+    for cx, cy in people:
+        d = math.hypot(cx, cy)
+        ux, uy = cx / d, cy / d
+        for side in (-0.1, 0.1):
+            lx, ly = cx - uy * side, cy + ux * side
+            # ray-circle intersection
+            proj = lx * np.cos(a) + ly * np.sin(a)
+            perp2 = lx * lx + ly * ly - proj * proj
+            hit = (perp2 <= 0.07 ** 2) & (proj > 0)
+            t = proj - np.sqrt(np.maximum(0.07 ** 2 - perp2, 0.0))
+            ranges = np.where(hit & (t < ranges), t, ranges)
+    return Scan(ranges, -fov / 2, inc, 0.0, 8.0)
+
+
+def test_a_follower_that_only_watches_tracks_everyone():
+    f = Follower("astar")
+    people = None
+    for k in range(12):  # two walkers crossing ahead, nobody to follow (target None every step)
+        walkers = [(2.0, -1.2 + 0.1 * k), (3.5, 1.2 - 0.1 * k)]
+        cmd = f.step(legs_scan(walkers), 0.0, None, odometry=(0.0, 0.0, 0.0))
+        people = cmd.people
+    assert cmd.state == "no_target" and cmd.v == 0.0
+    assert isinstance(people, People) and len(people) == 2
+    got = sorted(people, key=lambda p: p.xy[0])
+    assert all(isinstance(p, Person) and p.confirmed and not p.followed for p in got)
+    assert got[0].xy == pytest.approx((2.0, -0.1), abs=0.1) and got[0].velocity[1] == pytest.approx(1.0, abs=0.3)
+    assert got[1].xy == pytest.approx((3.5, 0.1), abs=0.1) and got[1].velocity[1] == pytest.approx(-1.0, abs=0.3)
+    assert got[0].covariance[0][0] > 0 and got[0].covariance[0][1] == got[0].covariance[1][0]
+
+
+def test_set_target_follows_another_track_and_the_node_picks_the_nearest_ahead():
+    from atstar.ros.inputs import choose_nearest_ahead
+
+    f = Follower("astar")
+    for k in range(8):
+        cmd = f.step(legs_scan([(3.0, 0.0), (1.5, -1.0 + 0.1 * k)]), 0.0, (3.0, 0.0) if k == 0 else None,
+                     odometry=(0.0, 0.0, 0.0))
+    followed = [p for p in cmd.people if p.followed]
+    others = [p for p in cmd.people if not p.followed]
+    assert len(followed) == 1 and followed[0].xy == pytest.approx((3.0, 0.0), abs=0.06) and len(others) == 1
+    ok, text = choose_nearest_ahead(f, cmd)  # the walker is nearer
+    assert ok and str(others[0].id) in text
+    cmd = f.step(legs_scan([(3.0, 0.0), (1.5, -0.2)]), 0.0, odometry=(0.0, 0.0, 0.0))
+    assert cmd.target == pytest.approx((1.5, -0.2), abs=0.12)
+    assert [p.id for p in cmd.people if p.followed] == [others[0].id]
+    assert not f.set_target(987654)
+    with pytest.raises(TypeError, match="track_id"):
+        f.set_target("3")
+
+
+def test_bad_detections_get_one_clear_error():
+    f = Follower("astar")
+    scan = legs_scan([])
+    with pytest.raises(TypeError, match="detections"):
+        f.step(scan, 0.0, detections=5)
+    with pytest.raises(TypeError, match="detections"):
+        f.step(scan, 0.0, detections=[("a", 1.0)])
+    with pytest.raises(ValueError, match="detections"):
+        f.step(scan, 0.0, detections=[(math.nan, 1.0)])
+    cmd = f.step(scan, 0.0, detections=[(2.0, 0.5, 0.3), (4.0, -1.0)])  # (x, y, similarity) as the node gives
+    assert len(cmd.people) == 2 and not any(p.confirmed for p in cmd.people)
+
+
+def test_a_bystander_who_appears_is_a_body_to_the_safety_layer():
+    # A leg pair that was not there before, 0.55 m to the side of the robot's way: as points the robot
+    # would pass 0.38 m from the legs' centre - inside their body (0.3 m) plus the people margin; as a
+    # body the check turns the command away or slows it.
+    cfg = FollowerConfig()
+    f = Follower("astar", cfg)
+    cmd = f.step(legs_scan([(3.0, 0.0), (0.9, -0.55)]), 0.0, (3.0, 0.0), odometry=(0.0, 0.0, 0.0))
+    people = f.predicted_people()
+    assert len(people) == 2 and people.followed.tolist() == [True, False]
+    assert people.xy[1, 0] == pytest.approx((0.9, -0.55), abs=0.06)
+    assert people.radius[1, 0] == pytest.approx(cfg.person_radius)
+    stop, others = f.safety.times(1.0, 0.0, np.zeros((0, 2)), people)
+    assert others < cfg.people_time  # driving straight on meets the bystander's body
+    watcher = Follower("astar", FollowerConfig(track_people=False))
+    watcher.step(legs_scan([(3.0, 0.0), (0.9, -0.55)]), 0.0, (3.0, 0.0), odometry=(0.0, 0.0, 0.0))
+    assert len(watcher.predicted_people()) == 1  # the first releases' loop: the followed person alone
+    assert cmd.safety is not None
+
+
+def test_the_simulator_passes_everyone_the_detector_saw_to_the_tracker():
+    from atstar.sim.scenarios import crossing_scenario
+
+    spec = {**crossing_scenario(0), "detector": "ideal"}
+    s = Simulation(spec, seed=0)
+    f = Follower("atstar", s.config.follower)
+    tracked = 0
+    while not s.done:
+        inp = s.sense()
+        cmd = f.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"], odometry=inp["odometry"],
+                     dt=inp["dt"], detections=inp["people"])
+        tracked = max(tracked, int(np.sum(cmd.people.confirmed & ~cmd.people.followed)))
+        s.advance(Cycle.of(cmd, None))
+    assert tracked >= 1  # the crossing walkers became confirmed tracks
+    assert atstar.follow.People is People
