@@ -383,8 +383,6 @@ def test_the_link_refuses_what_the_node_would_drop():
         link.step(bad)
 
 
-@pytest.mark.xfail(strict=True, reason="atstar run --bag writes no people topic and atstar replay reads none: the "
-                   "run gives the tracker everyone the detector saw, the replay does not (issue 32, One road)")
 def test_run_bag_replays_as_the_run_through_messages(tmp_path, capsys):
     pytest.importorskip("rosbags", reason="rosbags (the atstar[ros] extra, Python >= 3.10) is not installed")
     spec = sim.scenario("moving")
@@ -398,8 +396,8 @@ def test_run_bag_replays_as_the_run_through_messages(tmp_path, capsys):
     assert run["metrics"]["cycles"] == 40 and (bag / "metadata.yaml").is_file()
     log = np.load(out / "log_moving_atstar.npz")
     assert cli.main(["replay", str(bag), "--scan", "/scan", "--heading", "/imu", "--target", "/person", "--bearing",
-                     "/person_bearing", "--odom", "/odom", "--out", str(tmp_path / "replayed"), "--no-gif",
-                     "--json"]) == 0
+                     "/person_bearing", "--odom", "/odom", "--people", "/people", "--out", str(tmp_path / "replayed"),
+                     "--no-gif", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     import csv
 

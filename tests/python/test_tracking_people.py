@@ -114,3 +114,64 @@ def test_the_simulator_passes_everyone_the_detector_saw_to_the_tracker():
         s.advance(Cycle.of(cmd, None))
     assert tracked >= 1  # the crossing walkers became confirmed tracks
     assert atstar.follow.People is People
+
+
+def test_target_id_chooses_a_track_by_its_id():
+    from atstar.ros.inputs import choose_track
+
+    f = Follower("astar")
+    for k in range(6):
+        cmd = f.step(legs_scan([(3.0, 0.0), (1.5, -1.0 + 0.1 * k)]), 0.0, (3.0, 0.0) if k == 0 else None,
+                     odometry=(0.0, 0.0, 0.0))
+    other = next(p for p in cmd.people if not p.followed)
+    assert choose_track(f, other.id) == (True, f"following track {other.id}")
+    assert choose_track(f, 999)[0] is False and "no track 999" in choose_track(f, 999)[1]
+    assert choose_track(f, True)[0] is False
+    assert choose_track(object(), 1) == (False, "this follower cannot switch (it has no Follower.set_target)")
+
+
+def test_clear_mot_scores_as_the_field_does():
+    from atstar.mot import clear_mot, following_kept, people_frames
+
+    truth = [{"a": (0.0, 0.0), "b": (5.0, 0.0)} for _ in range(10)]
+    perfect = [{1: (0.05, 0.0), 2: (5.0, 0.1)} for _ in range(10)]
+    s = clear_mot(truth, perfect)
+    assert s.mota == pytest.approx(1.0) and s.idf1 == pytest.approx(1.0) and s.switches == 0
+    assert s.motp == pytest.approx((0.05 + 0.1) / 2) and s.objects == 20 and s.frames == 10
+    # the tracks swap identities half-way: one switch each; a track 1 m off is a miss and a false positive
+    swapped = perfect[:5] + [{2: (0.0, 0.0), 1: (5.0, 0.0)} for _ in range(5)]
+    assert clear_mot(truth, swapped).switches == 2
+    off = [{1: (1.0, 0.0), 2: (5.0, 0.0)} for _ in range(10)]
+    s = clear_mot(truth, off)
+    assert s.misses == 10 and s.false_positives == 10 and s.mota == pytest.approx(0.0)
+    assert clear_mot(truth, off, gate=1.5).misses == 0
+    with pytest.raises(ValueError, match="hypotheses: expected 10 frames"):
+        clear_mot(truth, perfect[:3])
+    with pytest.raises(ValueError, match="gate"):
+        clear_mot(truth, perfect, gate=0)
+    with pytest.raises(TypeError, match=r"truth\[0\]\['a'\]"):
+        clear_mot([{"a": "x"}], [{}])
+    with pytest.raises(ValueError, match="not a finite position"):
+        clear_mot([{"a": (math.nan, 0.0)}], [{}])
+    # a following recording: the share of annotated scans whose target is within 0.75 m
+    assert following_kept([(0.0, 0.0), None, (2.0, 0.0), (9.0, 9.0)], [(0.1, 0.0), (1.0, 1.0), None, (0.0, 0.0)]) \
+        == pytest.approx(1 / 3)
+    with pytest.raises(ValueError, match="no annotated scan"):
+        following_kept([None], [None])
+    f = Follower("astar")
+    for k in range(12):
+        cmd = f.step(legs_scan([(2.0, -1.2 + 0.1 * k)]), 0.0, odometry=(0.0, 0.0, 0.0))
+    frames = people_frames([cmd.people])
+    assert len(frames) == 1 and len(frames[0]) == 1
+
+
+def test_a_simulated_run_scores_its_tracks():
+    from atstar.sim.scenarios import crossing_scenario
+
+    run = atstar.sim.simulate(crossing_scenario(0), "atstar", seed=0)
+    assert len(run.truth_frames) == len(run.track_frames) == run.metrics["cycles"]
+    assert all("person" in f for f in run.truth_frames[:5])  # the followed person starts in view
+    scores = run.mot()
+    assert scores.frames == run.metrics["cycles"] and scores.objects >= run.metrics["cycles"] // 2
+    assert 0.5 < scores.mota <= 1.0 and 0.5 < scores.idf1 <= 1.0  # measured 0.88 / 0.94 on this commit
+    assert run.metrics["target_id_switches"] == 0 and run.metrics["target_error_m"] < 0.2

@@ -43,7 +43,7 @@ def _replay(args: argparse.Namespace) -> int:
             bar.advance(done - bar.done)
 
     summary = replay(args.bag, scan=args.scan, heading=args.heading, target=args.target, bearing=args.bearing,
-                     odom=args.odom, laser_pose=pose, planner=args.planner, out=args.out, gif=args.gif,
+                     odom=args.odom, people=args.people, laser_pose=pose, planner=args.planner, out=args.out, gif=args.gif,
                      progress=progress)
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -87,6 +87,9 @@ def register(sub: Any) -> None:
                    help="geometry_msgs/PointStamped or PoseStamped: the person in the robot's base frame (optional)")
     p.add_argument("--bearing", metavar="TOPIC", help="std_msgs/Float64: a camera bearing to the person (radians)")
     p.add_argument("--odom", metavar="TOPIC", help="nav_msgs/Odometry: the robot's motion between scans")
+    p.add_argument("--people", metavar="TOPIC",
+                   help="geometry_msgs/PoseArray: everyone else a detector saw, base frame (optional; the tracker "
+                        "tracks everyone)")
     p.add_argument("--laser-pose", metavar="X,Y,YAW", help="the laser in the base frame (m, m, rad; default 0,0,0)")
     p.add_argument("--planner", choices=PLANNERS, default="atstar")
     p.add_argument("--out", default="atstar-replay", metavar="DIR", help="output folder (default: ./atstar-replay)")

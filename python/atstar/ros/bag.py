@@ -38,6 +38,7 @@ from .._paths import writable_dir
 from ..stats import heading_change_stats
 from .messages import (
     path_to_msg,
+    people_from_msg,
     point_from_msg,
     pose2d_from_msg,
     relative_pose,
@@ -63,6 +64,7 @@ TOPIC_TYPES: dict[str, tuple[str, ...]] = {
     "target": ("geometry_msgs/msg/PointStamped", "geometry_msgs/msg/PoseStamped"),
     "bearing": ("std_msgs/msg/Float64",),
     "odom": ("nav_msgs/msg/Odometry",),
+    "people": ("geometry_msgs/msg/PoseArray",),
 }
 
 #: rosbags base types as numpy dtypes (for arrays in messages written out).
@@ -106,6 +108,7 @@ class ScanInput:
     bearing: float | None
     odometry: tuple[float, float, float]
     dt: float
+    detections: list[tuple[float, float]] | None = None  # everyone else the detector saw (base frame)
 
 
 @dataclass
@@ -136,9 +139,9 @@ def bag_format(path: Path) -> str:
 class BagInputs:
     """The follower's inputs from a bag, one :class:`ScanInput` per scan (a context manager).
 
-    ``topics`` maps "scan", "heading" and optionally "target", "bearing" and
-    "odom" to topic names (or None); the option names (``--scan``, ...) are
-    used in the messages. A target or bearing goes to one scan only (the
+    ``topics`` maps "scan", "heading" and optionally "target", "bearing",
+    "odom" and "people" to topic names (or None); the option names (``--scan``, ...) are
+    used in the messages. A target, bearing or people message goes to one scan only (the
     first received at or after it, if at most :data:`STALE_S` later). Bad bags raise :class:`BagError` (a ValueError)
     naming the topic or the file.
     """
@@ -259,7 +262,8 @@ class BagInputs:
         latest: dict[str, tuple[int, Any]] = {}  # role -> (receive time, decoded value)
         pending: list[tuple[int, Any]] = []  # scans received at the instant being read
         state: dict[str, Any] = {"prev_ns": None, "odom_at_step": None}
-        decode = {"heading": yaw_from_msg, "target": point_from_msg, "bearing": yaw_from_msg, "odom": pose2d_from_msg}
+        decode = {"heading": yaw_from_msg, "target": point_from_msg, "bearing": yaw_from_msg, "odom": pose2d_from_msg,
+                  "people": lambda msg, where: people_from_msg(msg, name=where)}
 
         def flush() -> Iterator[ScanInput]:
             for t_ns, msg in pending:
@@ -312,7 +316,7 @@ class BagInputs:
         state["prev_ns"] = t_ns
         header = getattr(msg, "header", None)
         return ScanInput(t_ns, scan, getattr(header, "stamp", None), latest["heading"][1], fresh("target"),
-                         fresh("bearing"), odometry, dt)
+                         fresh("bearing"), odometry, dt, fresh("people"))
 
 
 def _why(exc: BaseException) -> str:
@@ -486,7 +490,7 @@ def replay_steps(inputs: Iterable[ScanInput], follower: Any, *, on_step: Any = N
     for inp in inputs:
         prev = follower.prev_heading
         cmd = follower.step(inp.scan, inp.heading, inp.target, bearing=inp.bearing, odometry=inp.odometry,
-                            dt=inp.dt)
+                            dt=inp.dt, detections=inp.detections)
         plan = cmd.plan
         step = Step(inp.t_ns, cmd.v, cmd.omega, cmd.state, "none" if plan is None else plan.branch,
                     math.nan if cmd.desired_heading is None else cmd.desired_heading, cmd.target,
@@ -534,7 +538,7 @@ def _summary(bag: str, planner: str, inputs: BagInputs, steps: list[Step], thres
 
 
 def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str | None = None,
-           bearing: str | None = None, odom: str | None = None,
+           bearing: str | None = None, odom: str | None = None, people: str | None = None,
            laser_pose: tuple[float, float, float] = (0.0, 0.0, 0.0), planner: str = "atstar",
            out: str | os.PathLike[str] = "atstar-replay", gif: bool = True,
            progress: Callable[[str, int, int], None] | None = None) -> dict[str, Any]:
@@ -544,7 +548,8 @@ def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str 
     nav_msgs/Odometry or std_msgs/Float64; ``target`` (optional):
     geometry_msgs/PointStamped or PoseStamped, the person in the base frame;
     ``bearing`` (optional): std_msgs/Float64; ``odom`` (optional):
-    nav_msgs/Odometry. Writes ``commands.csv``, ``metrics.json`` (the
+    nav_msgs/Odometry; ``people`` (optional): geometry_msgs/PoseArray, everyone else a
+    detector saw (base frame), for the tracker. Writes ``commands.csv``, ``metrics.json`` (the
     summary), ``headings.png``, ``windows.gif`` (``gif``) and a bag of
     /cmd_vel and /atstar/path in the input's format. ``progress(what, done,
     total)`` is called per scan ("replaying") and per GIF frame ("drawing").
@@ -562,7 +567,8 @@ def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str 
     writable_dir(out)
     try:
         return _replay_into(os.fspath(bag), out, {"scan": scan, "heading": heading, "target": target,
-                                                  "bearing": bearing, "odom": odom}, config, planner, gif, plot,
+                                                  "bearing": bearing, "odom": odom, "people": people}, config,
+                            planner, gif, plot,
                             Follower, progress)
     except BaseException:
         if made and os.path.isdir(out) and not os.listdir(out):
@@ -622,7 +628,7 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
 #: The topics :func:`write_run_bag` writes, with their types (what ``atstar ros2 sim`` publishes).
 RUN_BAG_TOPICS = (("/scan", "sensor_msgs/msg/LaserScan"), ("/imu", "sensor_msgs/msg/Imu"),
                   ("/odom", "nav_msgs/msg/Odometry"), ("/person", "geometry_msgs/msg/PointStamped"),
-                  ("/person_bearing", "std_msgs/msg/Float64"))
+                  ("/person_bearing", "std_msgs/msg/Float64"), ("/people", "geometry_msgs/msg/PoseArray"))
 
 
 def write_run_bag(path: str | os.PathLike[str], inputs: list[dict[str, Any]], dt: float,
@@ -631,11 +637,11 @@ def write_run_bag(path: str | os.PathLike[str], inputs: list[dict[str, Any]], dt
 
     The messages are those ``atstar ros2 sim`` publishes
     (:class:`atstar.ros.simio.SensorMessages`), each received at its cycle's
-    stamp: /scan, /imu, /odom, and /person (base frame) and /person_bearing
-    when the camera saw the person. ``commands`` (v, omega per cycle) fill the
+    stamp: /scan, /imu, /odom, /people (everyone else the detector saw, base frame), and
+    /person (base frame) and /person_bearing when the camera saw the person. ``commands`` (v, omega per cycle) fill the
     odometry's twist. ``storage``: "mcap" (Jazzy's default) or "sqlite3".
     ``path`` must not exist yet. Replay it with ``atstar replay PATH --scan
-    /scan --heading /imu --target /person --bearing /person_bearing --odom /odom``.
+    /scan --heading /imu --target /person --bearing /person_bearing --odom /odom --people /people``.
     """
     require_rosbags()
     from rosbags.rosbag2 import StoragePlugin, Writer

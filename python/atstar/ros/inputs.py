@@ -45,7 +45,8 @@ from .messages import (
     stamp_ns,
 )
 
-__all__ = ["SET_TARGET_RANGE", "STALE_S", "Cycle", "FollowerInputs", "choose_nearest_ahead", "follower_takes", "nearest_ahead"]
+__all__ = ["SET_TARGET_RANGE", "STALE_S", "Cycle", "FollowerInputs", "choose_nearest_ahead", "choose_track",
+           "follower_takes", "nearest_ahead"]
 
 #: A scan stream silent for this long, or a heading this old (seconds), stops the robot.
 STALE_S = 0.5
@@ -78,6 +79,19 @@ def choose_nearest_ahead(follower: Any, command: Any) -> tuple[bool, str]:
         return False, f"no tracked person ahead within {SET_TARGET_RANGE:g} m"
     choose(person.id)
     return True, f"following track {person.id} at ({person.xy[0]:.2f}, {person.xy[1]:.2f}) m"
+
+
+def choose_track(follower: Any, track_id: Any) -> tuple[bool, str]:
+    """``~/target_id`` (std_msgs/Int32): make track ``track_id`` (an id of ``Command.people``) the
+    followed person. Returns (success, message); an unknown id changes nothing."""
+    choose = getattr(follower, CHOOSE_TRACK, None)
+    if choose is None:
+        return False, f"this follower cannot switch (it has no Follower.{CHOOSE_TRACK})"
+    if isinstance(track_id, bool) or not isinstance(track_id, int):
+        return False, f"target_id: expected a track's id (an integer), got {track_id!r}"
+    if not choose(track_id):
+        return False, f"no track {track_id}: the follower goes on as it was"
+    return True, f"following track {track_id}"
 
 
 def follower_takes(follower: Any, name: str) -> bool:

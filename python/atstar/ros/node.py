@@ -44,13 +44,13 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import Imu, LaserScan
-from std_msgs.msg import Float32MultiArray, Float64
+from std_msgs.msg import Float32MultiArray, Float64, Int32
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from ..follow import Follower
 from . import messages as m
-from .inputs import FollowerInputs, choose_nearest_ahead
+from .inputs import FollowerInputs, choose_nearest_ahead, choose_track
 from .params import follower_config, mounts, parameters
 from .rosmsg import to_ros
 
@@ -217,6 +217,7 @@ class FollowerNode(LifecycleNode):
                                      lambda msg: inputs.on_similarities(msg, self._now()), qos),
             self.create_subscription(PoseArray, values["people_topic"], lambda msg: inputs.on_people(msg, self._now()),
                                      qos),
+            self.create_subscription(Int32, "~/target_id", self._on_target_id, 10),
         ]
         for i, topic in enumerate(values["scan_topics"]):  # last: see the module's docstring
             self._subs.append(self.create_subscription(LaserScan, topic, partial(self._on_scan, laser=i), qos))
@@ -364,6 +365,10 @@ class FollowerNode(LifecycleNode):
                 values["last_dropped"] = getattr(inputs, "last_drop", "")
         self._pubs["state"].publish(to_ros(DiagnosticArray, m.state_to_msg(
             values, _stamp(stamp_ns), name=self.get_fully_qualified_name(), level=level, message=message)))
+
+    def _on_target_id(self, msg: Any) -> None:
+        ok, text = choose_track(self.follower, int(msg.data))
+        (self.get_logger().info if ok else self.get_logger().warning)(f"~/target_id: {text}")
 
     def _on_set_target(self, request: Any, response: Any) -> Any:
         ok, text = choose_nearest_ahead(self.follower, self._last)

@@ -164,6 +164,17 @@ class RunResult:
     #: (``scan``, ``heading``, ``target``, ``bearing``, ``odometry``, ``dt``): enough to replay the run;
     #: and the cycle's ``detections``, as the detector gave them.
     inputs: list[dict[str, Any]] = field(default_factory=list)
+    #: Per cycle, world frame: the people some laser could see ({"person" or disc index: (x, y)}) and the
+    #: follower's confirmed tracks ({track id: (x, y)}), for :meth:`mot`.
+    truth_frames: list[dict[Any, tuple[float, float]]] = field(default_factory=list)
+    track_frames: list[dict[int, tuple[float, float]]] = field(default_factory=list)
+
+    def mot(self, gate: float = 0.75) -> Any:
+        """The run's tracking scored as the field scores it (:func:`atstar.mot.clear_mot`: MOTA, MOTP,
+        IDF1, identity switches at a ``gate`` m match), computed now, after the run."""
+        from ..mot import clear_mot
+
+        return clear_mot(self.truth_frames, self.track_frames, gate)
 
     def save_npz(self, path: str) -> None:
         path = path if str(path).endswith(".npz") else f"{path}.npz"  # as numpy names it
@@ -476,6 +487,9 @@ class Simulation:
         self.snapshot_every, self.record_inputs = snapshot_every, record_inputs
         self.k = 0
         self.rows: list[tuple[Any, ...]] = []  # one tuple per cycle in _LOG_KEYS' order
+        #: per cycle, world frame: the people a laser could see (truth) and the follower's tracks
+        self.truth_frames: list[dict[Any, tuple[float, float]]] = []
+        self.track_frames: list[dict[int, tuple[float, float]]] = []
         self.snapshots: list[dict[str, Any]] = []
         self.inputs: list[dict[str, Any]] = []
         footprint = cfg.follower.footprint
@@ -544,6 +558,7 @@ class Simulation:
                           people_gap, cycle.branch, cycle.state, cycle.seen, cycle.thinned,
                           self.sensors.faults, cycle.safety, cycle.target_id) + self._apply(cycle))
         cmd = cycle.command
+        self._note_people(x, y, theta, cmd)
         plan = None if cmd is None else cmd.plan
         if plan is not None and (plan.skeleton is not None or (self.snapshot_every and k % self.snapshot_every == 0)):
             prev = cycle.prev_heading
@@ -567,6 +582,35 @@ class Simulation:
         v, omega = self.pending.popleft()
         return (v, omega)
 
+    def _note_people(self, x: float, y: float, theta: float, cmd: Any) -> None:
+        """This cycle's people for the tracking scores (world frame): truth, everyone present within some
+        laser's range and field of view from where the robot sensed (occlusion not taken out); the
+        follower's confirmed tracks."""
+        world = self.world
+        truth: dict[Any, tuple[float, float]] = {}
+        candidates = [("person", world.person.x, world.person.y)]
+        if world.discs:
+            xy, present = world.disc_states(world.t)
+            people = present & world._table().person
+            candidates += [(int(i), float(xy[i, 0]), float(xy[i, 1])) for i in np.flatnonzero(people)]
+        c, s = math.cos(theta), math.sin(theta)
+        for key, px, py in candidates:
+            for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
+                lx, ly = x + c * mx - s * my, y + s * mx + c * my
+                d = math.hypot(px - lx, py - ly)
+                bearing = abs(float(wrap(math.atan2(py - ly, px - lx) - theta - myaw)))
+                if d <= lz.max_range and bearing <= math.radians(lz.fov_deg) / 2:
+                    truth[key] = (px, py)
+                    break
+        tracks: dict[int, tuple[float, float]] = {}
+        people_now = getattr(cmd, "people", None) if cmd is not None else None
+        if people_now is not None and len(people_now):
+            keep = people_now.confirmed
+            for tid, (rx, ry) in zip(people_now.ids[keep], people_now.xy[keep]):
+                tracks[int(tid)] = (x + c * float(rx) - s * float(ry), y + s * float(rx) + c * float(ry))
+        self.truth_frames.append(truth)
+        self.track_frames.append(tracks)
+
     def result(self, planner: str) -> RunResult:
         """The run so far as a :class:`RunResult` (its metrics over the cycles logged)."""
         columns = list(zip(*self.rows)) if self.rows else [() for _ in _LOG_KEYS]
@@ -575,7 +619,8 @@ class Simulation:
         final, since = self.state_since
         end_reason = "duration" if final in ("following", "close", "") else f"{final} since t = {since:.1f} s"
         return RunResult(self.name, planner, self.seed, arrays, metrics, self.snapshots, self.world, end_reason,
-                         contacts=list(self.contacts.events), inputs=self.inputs)
+                         contacts=list(self.contacts.events), inputs=self.inputs, truth_frames=self.truth_frames,
+                         track_frames=self.track_frames)
 
 
 def simulate(
