@@ -588,7 +588,7 @@ class Simulation:
         follower's confirmed tracks."""
         world = self.world
         truth: dict[Any, tuple[float, float]] = {}
-        candidates = [("person", world.person.x, world.person.y)]
+        candidates: list[tuple[Any, float, float]] = [("person", world.person.x, world.person.y)]
         if world.discs:
             xy, present = world.disc_states(world.t)
             people = present & world._table().person
