@@ -374,6 +374,13 @@ constexpr double kLegsSigma = 0.08;
 constexpr double kLegSigma = 0.12;
 // A tentative track this close (m) to the followed person, or to an older track, is the same person.
 constexpr double kSamePerson = 0.35;
+// Another person's track seen within this (s) can claim a candidate from the followed person.
+constexpr double kRecent = 0.3;
+// The detector's votes for the followed person fade with this time constant (s); a track with at least
+// kMinVotes and kSwitchVotes more than the followed track takes over the followed identity.
+constexpr double kVoteTime = 3.0;
+constexpr double kMinVotes = 2.5;
+constexpr double kSwitchVotes = 1.5;
 // A return this far in bearing (radians) from a cluster's end is its neighbour (several beams of any
 // laser of 0.25-1 degree resolution); farther, the beams between returned nothing.
 constexpr double kAdjacent = 2.0 * kPi / 180.0;
@@ -640,6 +647,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
   Track* f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
   const bool was_seen = f != nullptr && f->age == 0.0;
   const double* target_detection = detection;  // the others' detections of the followed person are theirs
+  const double* rejected = nullptr;  // a detection of the followed person that did not fit their track
   for (Track& t : tracks_) {
     predict(t, dt, o);
     t.age += dt;
@@ -682,6 +690,33 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
   auto distance_to = [&](std::size_t i, double x, double y) {
     return std::hypot(body_[2 * i] - x, body_[2 * i + 1] - y);
   };
+  // A candidate another person's recent confirmed track explains better (a smaller Mahalanobis
+  // distance, within the gate) than the followed person's prediction is theirs: someone crossing in
+  // front of the followed person does not take over their identity.
+  claimed_.assign(n, 0);
+  if (f != nullptr && tracks_.size() > 1) {
+    const double r2 = kLegsSigma * kLegsSigma;
+    auto d2 = [&](const Track& t, double zx, double zy) {
+      const double y0 = zx - t.x[0], y1 = zy - t.x[1];
+      const double s00 = t.p[0][0] + r2, s01 = t.p[0][1], s11 = t.p[1][1] + r2;
+      const double det = s00 * s11 - s01 * s01;
+      return det > 0 ? (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det : kInf;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!person(i)) continue;
+      const double zx = odom_x(body_[2 * i], body_[2 * i + 1]), zy = odom_y(body_[2 * i], body_[2 * i + 1]);
+      const double mine = d2(*f, zx, zy);
+      for (std::size_t k = 0; k < tracks_.size(); ++k) {
+        const Track& t = tracks_[k];
+        if (static_cast<long>(k) == followed_ || !t.confirmed || t.age > kRecent) continue;
+        const double theirs = d2(t, zx, zy);
+        if (theirs <= o.mahalanobis_gate && theirs < mine) {
+          claimed_[i] = 1;
+          break;
+        }
+      }
+    }
+  }
   const double cluster_r[2][2] = {{kClusterSigma * kClusterSigma, 0.0}, {0.0, kClusterSigma * kClusterSigma}};
   long chosen = -1;
   bool seen = false;
@@ -748,10 +783,16 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       fits = det > 0 && (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det <= kTargetGate;
     }
     if (!fits) {
+      rejected = detection;
       detection = nullptr;
       camera = false;
     }
   }
+  // The detector's votes for who the followed person is fade with time; a detection of them that the
+  // followed track took votes for it, one it refused votes for the track it falls on (below).
+  const double fade = std::exp(-dt / kVoteTime);
+  for (Track& t : tracks_) t.votes *= fade;
+  if (detection != nullptr && f != nullptr) f->votes += 1.0;
   if (detection != nullptr) {
     const double detx = detection[0], dety = detection[1];
     double best = kInf;
@@ -788,7 +829,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       long any = -1, any_confirmed = -1;
       for (std::size_t i = 0; i < n; ++i) {
         const double d = distance_to(i, predx, predy);
-        bool ok = person(i) && d <= gate;
+        bool ok = person(i) && d <= gate && (!claimed_[i] || confirmed(i));
         // a walking person is not where something stood a while ago, unless it is them, stopping
         if (walking) ok = ok && (!static_[i] || cl.continues[i]);
         if (age > kStale) {
@@ -888,6 +929,24 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     detector_noise(detx, dety, pose[2], r);
     add(zx, zy, r, false, true, true, false, 0, 0);
   };
+  if (rejected != nullptr) {
+    // The detector says this is the followed person, their track disagrees: a vote for the track it
+    // falls on (the followed track may have locked onto someone else: the detector's appearance score
+    // outvotes it over a few frames), and a detection of someone all the same.
+    const double zx = odom_x(rejected[0], rejected[1]), zy = odom_y(rejected[0], rejected[1]);
+    long best = -1;
+    double best_d = o.detector_gate;
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+      if (static_cast<long>(k) == followed_) continue;
+      const double d = std::hypot(tracks_[k].x[0] - zx, tracks_[k].x[1] - zy);
+      if (d <= best_d) {
+        best_d = d;
+        best = static_cast<long>(k);
+      }
+    }
+    if (best >= 0) tracks_[static_cast<std::size_t>(best)].votes += 1.0;
+    detected(rejected[0], rejected[1]);
+  }
   for (std::size_t k = 0; k < other_count; ++k) {
     const double dx = others[2 * k], dy = others[2 * k + 1];
     if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
@@ -961,6 +1020,28 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     t.last = static_cast<std::int64_t>(q[10]);
     tracks_.push_back(t);
     f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
+  }
+  // Re-identification: a confirmed track that the detector has called the followed person clearly more
+  // often, lately, than the followed track becomes the followed person.
+  if (f != nullptr) {
+    long best = -1;
+    double most = f->votes + kSwitchVotes;
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+      const Track& t = tracks_[k];
+      if (static_cast<long>(k) == followed_ || !t.confirmed || !t.seen) continue;
+      if (t.votes >= kMinVotes && t.votes > most) {
+        most = t.votes;
+        best = static_cast<long>(k);
+      }
+    }
+    if (best >= 0) {
+      followed_ = best;
+      f = &tracks_[static_cast<std::size_t>(best)];
+      previous_.clear();
+      chosen = -1;
+      seen = true;
+      ever_seen_ = true;
+    }
   }
   // Deaths: the followed person after lost_timeout, the others after people_timeout (tentative ones
   // after tentative_timeout); a track on the followed person or on an older track is a duplicate.

@@ -146,6 +146,8 @@ struct Track {
   int moving = 0;
   /// Laser measurements a detection agreed with.
   int detected = 0;
+  /// The detector's recent calls of this track as the followed person (fading, see Tracker::update).
+  double votes = 0.0;
   double birth[2] = {0, 0};
   bool confirmed = false;
   /// A laser cluster was among its measurements (not a detector's alone).
@@ -227,7 +229,7 @@ class Tracker {
   // scratch of the others' association
   std::vector<double> cand_, cost_, body_;
   std::vector<long> partner_;
-  std::vector<std::uint8_t> fg_, static_;
+  std::vector<std::uint8_t> fg_, static_, claimed_;
   std::vector<std::uint8_t> taken_;
   std::vector<long> assign_;
 };

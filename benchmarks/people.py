@@ -1,0 +1,168 @@
+"""People as people (issue 30), measured: contacts, driving into people, success, following, heading,
+the followed track's error and identity switches, on the generated families (indices 0..N-1, the
+sweep's scenes and seeds) and the ETH/UCY files (every track of 10 s or more), for
+
+    tracked        the loop as it is: everyone tracked, every track a body to the safety layer (default)
+    followed_only  the same loop with FollowerConfig(track_people=False): the followed person's track alone
+                   reaches the safety layer, everyone else is laser points (the loop before issue 30's
+                   bodies, on this commit)
+    ideal_disc     the first release's sensors: the oracle camera, people as body discs for the laser
+
+Rows go to a CSV as they come (``--resume`` continues one); the tables are printed at the end
+(``--report`` prints them from the CSV). "drove into" is a counted contact with a person that the
+robot's own motion closed (the contact's "at fault" label: over the last cycle the robot came
+nearer to the body held where it is, by more than 0.1 m/s).
+
+    python benchmarks/people.py --families crossing,walking,static,lcorridor --scenes 200
+    python benchmarks/people.py --pedestrians biwi_eth,biwi_hotel,crowds_zara02
+    python benchmarks/people.py --report --out people.csv
+
+Scene indices 200-399 of every family and crowds_zara03 are held out for the evaluation: refused here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import multiprocessing
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "python"))
+from shared_data import PEDESTRIANS  # noqa: E402  ($ATSTAR_PEDESTRIANS, or ../shared/pedestrians)
+
+from atstar.follow import FollowerConfig  # noqa: E402
+from atstar.sim import SimConfig, simulate  # noqa: E402
+from atstar.sweep import SweepSpec, iter_tasks, scene_spec  # noqa: E402
+
+VARIANTS = ("tracked", "followed_only", "ideal_disc")
+COLUMNS = ["family", "scenario", "seed", "planner", "variant", "collisions", "people_contacts", "drove_into",
+           "struck", "appeared", "success", "following_zone_ratio", "max_dgamma", "p95_dgamma", "target_error_m",
+           "target_id_switches", "mota", "idf1", "wall_s"]
+DURATION = 25.0
+
+
+def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tuple[str, ...]) -> list[dict]:
+    out = []
+    for fam in families:
+        if scenes > 200:
+            raise SystemExit("--scenes: indices 200-399 are held out for the evaluation (at most 200 here)")
+        out += list(iter_tasks(SweepSpec(family=fam, scenarios=scenes, planners=planners)))
+    for name in pedestrians:
+        if name == "crowds_zara03":
+            raise SystemExit("--pedestrians: crowds_zara03 is held out for the evaluation")
+        path = PEDESTRIANS / f"{name}.txt"
+        if not path.is_file():
+            raise SystemExit(f"--pedestrians: {path} is missing (set ATSTAR_PEDESTRIANS)")
+        out += list(iter_tasks(SweepSpec(family="pedestrians", pedestrians=str(path), planners=planners)))
+    return out
+
+
+def run(job: tuple[dict, str, bool]) -> dict:
+    task, variant, mot = job
+    spec = scene_spec(task, DURATION)
+    config = None
+    if variant == "ideal_disc":
+        spec = {**spec, "detector": "ideal", "people": {"model": "disc"}}
+    elif variant == "followed_only":  # the scenario's own sections go on top of this, as always
+        config = SimConfig(follower=FollowerConfig(track_people=False))
+    t0 = time.perf_counter()
+    r = simulate(spec, task["planner"], seed=task["seed"], config=config)
+    wall = time.perf_counter() - t0
+    m = r.metrics
+    counted = [c for c in r.contacts if not c.appeared]
+    scores = r.mot() if mot else None
+    return {"family": task["family"], "scenario": task["scenario"], "seed": task["seed"], "planner": task["planner"],
+            "variant": variant, "collisions": m["collisions"], "people_contacts": m["collisions_people"],
+            "drove_into": sum(c.person and c.at_fault for c in counted),
+            "struck": sum(c.person and not c.at_fault for c in counted), "appeared": m["collisions_appeared"],
+            "success": bool(m["success"]), "following_zone_ratio": m["following_zone_ratio"],
+            "max_dgamma": m["max_heading_change_deg"], "p95_dgamma": m["p95_heading_change_deg"],
+            "target_error_m": m["target_error_m"], "target_id_switches": m["target_id_switches"],
+            "mota": None if scores is None else round(scores.mota, 4),
+            "idf1": None if scores is None else round(scores.idf1, 4), "wall_s": round(wall, 3)}
+
+
+def _num(rows: list[dict], key: str) -> np.ndarray:
+    vals = [r[key] for r in rows]
+    return np.array([float(v) for v in vals if v not in (None, "", "None") and math.isfinite(float(v))])
+
+
+def report(rows: list[dict]) -> None:
+    groups: dict[tuple[str, str, str], list[dict]] = {}
+    for r in rows:
+        fam = r["family"] if r["family"] != "pedestrians" else str(r["scenario"]).split(":")[0]
+        groups.setdefault((fam, r["variant"], r["planner"]), []).append(r)
+    print("| scenes | variant | planner | runs | with a contact | drove into a person | success | "
+          "following zone | max / p95 |Δγ| ° | target error m | id switches / run | MOTA | IDF1 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for (fam, variant, planner), g in sorted(groups.items()):
+        n = len(g)
+        contact = sum(int(r["collisions"]) > 0 for r in g)
+        drove = sum(int(r["drove_into"]) > 0 for r in g)
+        success = sum(str(r["success"]) == "True" for r in g)
+        mota, idf1 = _num(g, "mota"), _num(g, "idf1")
+
+        def mean(key: str) -> str:
+            v = _num(g, key)
+            return f"{v.mean():.3f}" if len(v) else "-"
+
+        print(f"| {fam} | {variant} | {planner} | {n} | {contact} ({100 * contact / n:.1f} %) | {drove} | "
+              f"{success} ({100 * success / n:.1f} %) | {mean('following_zone_ratio')} | "
+              f"{mean('max_dgamma')} / {mean('p95_dgamma')} | {mean('target_error_m')} | "
+              f"{mean('target_id_switches')} | {f'{mota.mean():.3f}' if len(mota) else '-'} | "
+              f"{f'{idf1.mean():.3f}' if len(idf1) else '-'} |")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--families", default="", help="comma-separated: walking, static, lcorridor, crossing")
+    ap.add_argument("--scenes", type=int, default=200)
+    ap.add_argument("--pedestrians", default="", help="comma-separated: biwi_eth, biwi_hotel, crowds_zara02")
+    ap.add_argument("--planners", default="atstar,astar")
+    ap.add_argument("--variants", default="tracked", help=f"comma-separated, of {', '.join(VARIANTS)}")
+    ap.add_argument("--mot", action="store_true", help="score every run's tracks (MOTA, IDF1; slower)")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default="people.csv")
+    ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--report", action="store_true", help="only print the tables of --out")
+    args = ap.parse_args()
+    if args.report:
+        with open(args.out) as fh:
+            report(list(csv.DictReader(fh)))
+        return
+    variants = [v for v in args.variants.split(",") if v]
+    for v in variants:
+        if v not in VARIANTS:
+            raise SystemExit(f"--variants: {v!r} is not one of {', '.join(VARIANTS)}")
+    ts = tasks([f for f in args.families.split(",") if f], args.scenes,
+               [p for p in args.pedestrians.split(",") if p], tuple(args.planners.split(",")))
+    jobs = [(t, v, args.mot) for t in ts for v in variants]
+    done = set()
+    if args.resume and os.path.exists(args.out):
+        with open(args.out) as fh:
+            done = {(r["scenario"], r["seed"], r["planner"], r["variant"]) for r in csv.DictReader(fh)}
+    jobs = [j for j in jobs if (str(j[0]["scenario"]), str(j[0]["seed"]), j[0]["planner"], j[1]) not in done]
+    new = not (args.resume and os.path.exists(args.out))
+    t0 = time.time()
+    with open(args.out, "w" if new else "a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        if new:
+            w.writeheader()
+        with multiprocessing.Pool(args.workers) as pool:
+            for i, row in enumerate(pool.imap(run, jobs, chunksize=4), 1):
+                w.writerow(row)
+                if i % 50 == 0 or i == len(jobs):
+                    fh.flush()
+                    el = time.time() - t0
+                    print(f"{i}/{len(jobs)} runs, {el:.0f} s, ETA {el / i * (len(jobs) - i):.0f} s", file=sys.stderr)
+    with open(args.out) as fh:
+        report(list(csv.DictReader(fh)))
+
+
+if __name__ == "__main__":
+    main()
