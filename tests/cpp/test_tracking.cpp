@@ -323,6 +323,29 @@ TEST(tracker_ignores_a_false_detection_that_does_not_fit_the_prediction) {
   CHECK(e && std::fabs(e->y) < 0.05);
 }
 
+TEST(tracker_mends_a_wrong_lock_by_the_detectors_votes) {
+  // The first detection of "the person" was someone else (A, at 2 m to the right); the real person B
+  // stands 3 m ahead-left. Later detections fall on B, farther from the followed track than its gate:
+  // each is a vote for B's track, and after a few B becomes the followed person.
+  Tracker t;
+  const double pose[3] = {0.0, 0.0, 0.0};
+  const double wrong[2] = {2.0, -1.0}, right[2] = {3.0, 1.0};
+  std::optional<TrackEstimate> e;
+  std::int64_t first_id = -1;
+  for (int k = 0; k < 30; ++k) {
+    std::vector<double> pts = legs(2.0, -1.0);
+    const std::vector<double> b = legs(3.0, 1.0);
+    pts.insert(pts.end(), b.begin(), b.end());
+    const double* det = k == 0 ? wrong : (k % 2 == 0 ? right : nullptr);
+    e = t.update(pts.data(), pts.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, det, nullptr, 0, k > 0 ? right : nullptr,
+                 k > 0 ? 1 : 0);
+    if (k == 0) first_id = e->id;
+  }
+  CHECK(e && e->id != first_id);
+  CHECK_NEAR(e->x, 3.0, 0.1);
+  CHECK_NEAR(e->y, 1.0, 0.1);
+}
+
 TEST(clusters_of_two_lasers_never_chain_and_use_their_own_origin) {
   // the front laser's last point and the rear laser's first point lie 5 cm apart
   const std::vector<double> xy = {1.0, 0.50, 1.0, 0.55, 1.0, 0.60,   // front laser: one cluster
