@@ -82,7 +82,8 @@ def run(job: tuple[dict, str, bool]) -> dict:
             "struck": sum(c.person and not c.at_fault for c in counted), "appeared": m["collisions_appeared"],
             "success": bool(m["success"]), "following_zone_ratio": m["following_zone_ratio"],
             "max_dgamma": m["max_heading_change_deg"], "p95_dgamma": m["p95_heading_change_deg"],
-            "target_error_m": m["target_error_m"], "target_id_switches": m["target_id_switches"],
+            # (.get: the script also measures older commits, which have neither)
+            "target_error_m": m.get("target_error_m"), "target_id_switches": m.get("target_id_switches"),
             "mota": None if scores is None else round(scores.mota, 4),
             "idf1": None if scores is None else round(scores.idf1, 4), "wall_s": round(wall, 3)}
 

@@ -376,6 +376,9 @@ constexpr double kLegSigma = 0.12;
 constexpr double kSamePerson = 0.35;
 // Another person's track seen within this (s) can claim a candidate from the followed person.
 constexpr double kRecent = 0.3;
+// The middle of a body (m either side of its centre) where a laser must see past a detection for it to
+// be a false positive.
+constexpr double kThrough = 0.2;
 // The detector's votes for the followed person fade with this time constant (s); a track with at least
 // kMinVotes and kSwitchVotes more than the followed track takes over the followed identity.
 constexpr double kVoteTime = 3.0;
@@ -788,6 +791,36 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       camera = false;
     }
   }
+  // A detection the laser sees past: some laser's returns across the middle of a body there (within
+  // kThrough m either side of it, where a person's legs would be) all lie beyond it by more than
+  // person_radius, at least three of them. Nobody stands there: a detector's false positive.
+  auto seen_past = [&](double px, double py) {
+    for (std::size_t g = 0; g < seg_count; ++g) {
+      const double ox = segs[g].origin_x, oy = segs[g].origin_y;
+      const double b = std::atan2(py - oy, px - ox), r = std::hypot(px - ox, py - oy);
+      if (r <= kThrough) continue;
+      const double half = std::asin(std::min(1.0, kThrough / r));
+      const std::size_t lo = segs[g].begin, hi = g + 1 < seg_count ? segs[g + 1].begin : count;
+      int beyond = 0;
+      bool blocked = false;
+      for (std::size_t k = lo; k < hi && !blocked; ++k) {
+        const double qx = xy[2 * k] - ox, qy = xy[2 * k + 1] - oy;
+        if (std::fabs(std::remainder(std::atan2(qy, qx) - b, 2.0 * kPi)) > half) continue;
+        if (std::hypot(qx, qy) > r + o.person_radius) {
+          ++beyond;
+        } else {
+          blocked = true;
+        }
+      }
+      if (!blocked && beyond >= 3) return true;
+    }
+    return false;
+  };
+  if (detection != nullptr && seen_past(detection[0], detection[1])) {
+    detection = nullptr;
+    camera = false;
+  }
+  if (rejected != nullptr && seen_past(rejected[0], rejected[1])) rejected = nullptr;
   // The detector's votes for who the followed person is fade with time; a detection of them that the
   // followed track took votes for it, one it refused votes for the track it falls on (below).
   const double fade = std::exp(-dt / kVoteTime);
@@ -925,6 +958,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       cand_[kW * static_cast<std::size_t>(near) + 7] = 1.0;
       return;
     }
+    if (seen_past(detx, dety)) return;  // a false positive: nobody there
     double r[2][2];
     detector_noise(detx, dety, pose[2], r);
     add(zx, zy, r, false, true, true, false, 0, 0);
@@ -1021,14 +1055,16 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     tracks_.push_back(t);
     f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
   }
-  // Re-identification: a confirmed track that the detector has called the followed person clearly more
-  // often, lately, than the followed track becomes the followed person.
-  if (f != nullptr) {
+  // Re-identification: a track seen this step (twice at least: a detector's alone too, for a person
+  // beyond the laser's range) that the detector has called the followed person clearly more often,
+  // lately, than the followed track becomes the followed person: a first detection that was a false
+  // positive, or a lock on someone else, is mended within a few frames.
+  {
     long best = -1;
-    double most = f->votes + kSwitchVotes;
+    double most = f != nullptr ? f->votes + kSwitchVotes : 0.0;
     for (std::size_t k = 0; k < tracks_.size(); ++k) {
       const Track& t = tracks_[k];
-      if (static_cast<long>(k) == followed_ || !t.confirmed || !t.seen) continue;
+      if (static_cast<long>(k) == followed_ || t.hits < 2 || !t.seen) continue;
       if (t.votes >= kMinVotes && t.votes > most) {
         most = t.votes;
         best = static_cast<long>(k);

@@ -346,6 +346,32 @@ TEST(tracker_mends_a_wrong_lock_by_the_detectors_votes) {
   CHECK_NEAR(e->y, 1.0, 0.1);
 }
 
+TEST(tracker_takes_no_detection_the_laser_sees_past) {
+  // A wall 6 m ahead; a "person" detected at 3 m straight ahead where the laser's beams pass to the
+  // wall: a detector's false positive. It starts no track, and does not move the followed person's.
+  Tracker t;
+  const double pose[3] = {0.0, 0.0, 0.0};
+  std::vector<double> wall;
+  add_line(wall, 6.0, -1.0, 6.0, 1.0, 60);
+  const double ghost[2] = {3.0, 0.0};
+  t.update(wall.data(), wall.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, nullptr, wall.data(), wall.size() / 2,
+           ghost, 1);
+  CHECK(t.people().empty());
+  auto e = t.update(wall.data(), wall.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, ghost, wall.data(),
+                    wall.size() / 2);
+  CHECK(!e);
+  // with a person there (legs before the wall), the same detection is theirs
+  std::vector<double> pts = legs(3.0, 0.0);
+  std::vector<double> left, right;
+  add_line(right, 6.0, -1.0, 6.0, -0.3, 20);
+  add_line(left, 6.0, 0.3, 6.0, 1.0, 20);
+  std::vector<double> scan = right;
+  scan.insert(scan.end(), pts.begin(), pts.end());
+  scan.insert(scan.end(), left.begin(), left.end());
+  e = t.update(scan.data(), scan.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, ghost, nullptr, 0);
+  CHECK(e && e->seen && std::fabs(e->x - 3.0) < 0.1);
+}
+
 TEST(clusters_of_two_lasers_never_chain_and_use_their_own_origin) {
   // the front laser's last point and the rear laser's first point lie 5 cm apart
   const std::vector<double> xy = {1.0, 0.50, 1.0, 0.55, 1.0, 0.60,   // front laser: one cluster
