@@ -15,6 +15,7 @@ nearer to the body held where it is, by more than 0.1 m/s).
 
     python benchmarks/people.py --families crossing,walking,static,lcorridor --scenes 200
     python benchmarks/people.py --pedestrians biwi_eth,biwi_hotel,crowds_zara02
+    python benchmarks/people.py --circle 200 --humans 5      # CrowdNav's circle crossing, invisible
     python benchmarks/people.py --report --out people.csv
 
 Scene indices 200-399 of every family and crowds_zara03 are held out for the evaluation: refused here.
@@ -46,8 +47,15 @@ COLUMNS = ["family", "scenario", "seed", "planner", "variant", "collisions", "pe
 DURATION = 25.0
 
 
-def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tuple[str, ...]) -> list[dict]:
+def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tuple[str, ...],
+          circle: int = 0, humans: int = 5) -> list[dict]:
     out = []
+    if circle > 200:
+        raise SystemExit("--circle: scenes 200-399 are held out for the evaluation (at most 200 here)")
+    for n in range(circle):
+        for planner in planners:
+            out.append({"family": f"circle{humans}", "scenario": f"circle{humans}-{n}", "seed": n * 1009,
+                        "planner": planner, "humans": humans, "index": n})
     for fam in families:
         if scenes > 200:
             raise SystemExit("--scenes: indices 200-399 are held out for the evaluation (at most 200 here)")
@@ -64,7 +72,12 @@ def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tu
 
 def run(job: tuple[dict, str, bool]) -> dict:
     task, variant, mot = job
-    spec = scene_spec(task, DURATION)
+    if str(task["family"]).startswith("circle"):
+        from atstar.sim.crowds import circle_crossing_scenario
+
+        spec = circle_crossing_scenario(task["index"], humans=task["humans"])
+    else:
+        spec = scene_spec(task, DURATION)
     config = None
     if variant == "ideal_disc":
         spec = {**spec, "detector": "ideal", "people": {"model": "disc"}}
@@ -124,6 +137,8 @@ def main() -> None:
     ap.add_argument("--families", default="", help="comma-separated: walking, static, lcorridor, crossing")
     ap.add_argument("--scenes", type=int, default=200)
     ap.add_argument("--pedestrians", default="", help="comma-separated: biwi_eth, biwi_hotel, crowds_zara02")
+    ap.add_argument("--circle", type=int, default=0, help="circle crossing scenes 0..N-1 (atstar.sim.crowds)")
+    ap.add_argument("--humans", type=int, default=5, help="humans of the circle crossing")
     ap.add_argument("--planners", default="atstar,astar")
     ap.add_argument("--variants", default="tracked", help=f"comma-separated, of {', '.join(VARIANTS)}")
     ap.add_argument("--mot", action="store_true", help="score every run's tracks (MOTA, IDF1; slower)")
@@ -141,7 +156,7 @@ def main() -> None:
         if v not in VARIANTS:
             raise SystemExit(f"--variants: {v!r} is not one of {', '.join(VARIANTS)}")
     ts = tasks([f for f in args.families.split(",") if f], args.scenes,
-               [p for p in args.pedestrians.split(",") if p], tuple(args.planners.split(",")))
+               [p for p in args.pedestrians.split(",") if p], tuple(args.planners.split(",")), args.circle, args.humans)
     jobs = [(t, v, args.mot) for t in ts for v in variants]
     done = set()
     if args.resume and os.path.exists(args.out):

@@ -175,3 +175,31 @@ def test_a_simulated_run_scores_its_tracks():
     assert scores.frames == run.metrics["cycles"] and scores.objects >= run.metrics["cycles"] // 2
     assert 0.5 < scores.mota <= 1.0 and 0.5 < scores.idf1 <= 1.0  # measured 0.88 / 0.94 on this commit
     assert run.metrics["target_id_switches"] == 0 and run.metrics["target_error_m"] < 0.2
+
+
+def test_circle_crossing_scenes_are_possible_and_seeded():
+    from atstar.sim.crowds import CIRCLE_RADIUS, HUMAN_RADIUS, circle_crossing_scenario
+    from atstar.sim.scenarios import check_scenario
+
+    a, b = circle_crossing_scenario(3), circle_crossing_scenario(3)
+    assert a == b and a != circle_crossing_scenario(4)
+    for i in range(5):
+        spec = circle_crossing_scenario(i, humans=10)
+        check_scenario(spec)
+        tracks = [np.array(spec["person"]["track"])] + [np.array(o["track"]) for o in spec["obstacles"]]
+        assert len(tracks) == 10
+        starts = np.array([t[0, 1:] for t in tracks])
+        assert (np.abs(np.hypot(*starts.T) - CIRCLE_RADIUS) <= 0.75).all()  # on the circle, with its noise
+        # ORCA keeps the humans apart (a graze of ORCA's own step at most), each ends near the opposite point
+        xy = np.stack([t[:, 1:] for t in tracks])
+        gaps = np.hypot(xy[:, None, :, 0] - xy[None, :, :, 0], xy[:, None, :, 1] - xy[None, :, :, 1])
+        gaps[np.arange(10), np.arange(10)] = np.inf
+        assert gaps.min() >= 2 * HUMAN_RADIUS - 0.02
+        assert np.hypot(*(xy[:, -1] + starts).T).max() < 1.0  # (a crowd of 10 may still be finishing)
+        # the robot starts behind human 0, clear of everyone
+        r = spec["robot"]
+        assert np.hypot(starts[:, 0] - r["x"], starts[:, 1] - r["y"]).min() >= 0.25 + HUMAN_RADIUS
+    with pytest.raises(ValueError, match="humans"):
+        circle_crossing_scenario(0, humans=0)
+    with pytest.raises(ValueError, match="index"):
+        circle_crossing_scenario(-1)
