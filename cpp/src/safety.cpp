@@ -208,7 +208,8 @@ void rollout_people(const Footprint& fp, const SafetyOptions& o, const Motion& m
   const std::size_t pieces = static_cast<std::size_t>(std::ceil(o.horizon / p.step - 1e-9));
   const double body = fp.reach();
   double th = 0;
-  std::vector<double> robot(2 * (pieces + 1));
+  thread_local std::vector<double> robot;  // scratch: one allocation per thread, not per candidate
+  robot.resize(2 * (pieces + 1));
   for (std::size_t k = 0; k <= pieces; ++k) {
     motion_pose(m, std::min(static_cast<double>(k) * p.step, o.horizon), robot[2 * k], robot[2 * k + 1], th);
   }

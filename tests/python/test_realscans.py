@@ -118,3 +118,21 @@ def test_what_the_footprint_drops_is_the_chair_and_nothing_else(positive):
     assert inside.all()
     kept = with_fp.points
     assert not ((kept[:, 0] > -0.25) & (kept[:, 0] < 0.912) & (np.abs(kept[:, 1]) < 0.325)).any()
+
+
+def test_people_walking_past_a_stationary_laser_become_tracks_and_the_background_none(demo):
+    # leg_tracker's stationary recording: people walk past a laser that stands still. With no one to
+    # follow (target None) the follower tracks everyone: people walking past become confirmed tracks;
+    # the static background (walls, furniture) makes none that stays put.
+    follower = Follower("atstar", FollowerConfig())
+    paths: dict[int, list[tuple[float, float]]] = {}
+    for msg in demo:
+        for p in follower.step(msg, 0.0, None, dt=0.1).people:
+            if p.confirmed:
+                paths.setdefault(p.id, []).append(p.xy)
+    travel = {i: float(np.hypot(*np.diff(np.array(v), axis=0).T).sum()) if len(v) > 1 else 0.0
+              for i, v in paths.items()}
+    walkers = sum(t >= 1.0 for t in travel.values())
+    still = sum(t < 1.0 for t in travel.values())
+    assert walkers >= 30  # measured on this commit: 38 confirmed tracks, every one walked 1 m or more
+    assert still <= 2
