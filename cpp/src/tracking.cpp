@@ -495,6 +495,15 @@ void detector_noise(double detx, double dety, double yaw, double r[2][2]) {
   r[1][1] = uy * uy * sr + vy * vy * sb;
 }
 
+// The Mahalanobis distance squared of (zx, zy) from track t's predicted position, the measurement's
+// covariance (r00, r01; r01, r11) added; +infinity when the innovation covariance is singular.
+double mahalanobis2(const Track& t, double zx, double zy, double r00, double r01, double r11) {
+  const double y0 = zx - t.x[0], y1 = zy - t.x[1];
+  const double s00 = t.p[0][0] + r00, s01 = t.p[0][1] + r01, s11 = t.p[1][1] + r11;
+  const double det = s00 * s11 - s01 * s01;
+  return det > 0 ? (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det : kInf;
+}
+
 // Where the points of one step stand as people: which laser each cluster is of, raw centroids, and
 // the body centre of a cluster or of two clusters taken together (a leg pair).
 struct PersonGeometry {
@@ -637,40 +646,45 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
                                              std::optional<double> bearing, const double* detection,
                                              const double* old, std::size_t old_count, const double* others,
                                              std::size_t other_count) {
-  const TrackerOptions& o = options_;
-  const double c = std::cos(pose[2]), s = std::sin(pose[2]);
-  // Robot frame -> odometry frame and back.
-  auto odom_x = [&](double x, double y) { return pose[0] + (c * x - s * y); };
-  auto odom_y = [&](double x, double y) { return pose[1] + (s * x + c * y); };
+  static const ScanSegment whole;
+  step_ = Step{xy, count, segment_count == 0 ? &whole : segments, segment_count == 0 ? 1 : segment_count, pose,
+               std::cos(pose[2]), std::sin(pose[2]), dt};
   for (Track& t : tracks_) {
     t.seen = false;
     t.still = false;
     t.first = t.last = 0;
   }
-  Track* f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
-  const bool was_seen = f != nullptr && f->age == 0.0;
-  const double* target_detection = detection;  // the others' detections of the followed person are theirs
-  const double* rejected = nullptr;  // a detection of the followed person that did not fit their track
+  const Track* before = followed_track();
+  const bool was_seen = before != nullptr && before->age == 0.0;
   for (Track& t : tracks_) {
-    predict(t, dt, o);
+    predict(t, dt, options_);
     t.age += dt;
   }
   previous_here_.clear();
   for (std::size_t k = 0; k + 1 < previous_.size(); k += 2) {  // last step's person points, seen from here
     const double dx = previous_[k] - pose[0], dy = previous_[k + 1] - pose[1];
-    previous_here_.push_back(dx * c + dy * s);
-    previous_here_.push_back(-dx * s + dy * c);
+    previous_here_.push_back(dx * step_.c + dy * step_.s);
+    previous_here_.push_back(-dx * step_.s + dy * step_.c);
   }
-  fill_clusters(xy, count, o.cluster_gap, o.person_radius, segments, segment_count, old, old_count,
+  fill_clusters(xy, count, options_.cluster_gap, options_.person_radius, segments, segment_count, old, old_count,
                 previous_here_.data(), previous_here_.size() / 2, clusters_);
-  const ScanSegment whole;
-  const ScanSegment* segs = segment_count == 0 ? &whole : segments;
-  const std::size_t seg_count = segment_count == 0 ? 1 : segment_count;
+  describe_clusters();
+  const Followed mine = associate_followed(bearing, detection, was_seen);
+  gather_candidates(mine.rejected, detection, others, other_count);
+  associate_others();
+  const bool seen = reidentify() || mine.seen;
+  prune();
+  return report(seen);
+}
+
+Track* Tracker::followed_track() { return followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr; }
+
+void Tracker::describe_clusters() {
+  const TrackerOptions& o = options_;
   const Clusters& cl = clusters_;
-  const PersonGeometry geo{xy, count, cl, segs, seg_count, o};
+  const PersonGeometry geo{step_.xy, step_.count, cl, step_.segs, step_.seg_count, o};
   const std::size_t n = cl.size();
   taken_.assign(n, 0);
-  auto person = [&](std::size_t i) { return cl.width[i] <= o.person_max_width; };
   // Per cluster, as one person's body: its leg partner, the body's centre, in the foreground and static
   // with the partner (a leg seen beside the other is no fragment past an edge).
   partner_.assign(n, -1);
@@ -690,82 +704,124 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       static_[i] = cl.is_static[i] && cl.is_static[u] ? 1 : 0;
     }
   }
-  auto distance_to = [&](std::size_t i, double x, double y) {
-    return std::hypot(body_[2 * i] - x, body_[2 * i + 1] - y);
-  };
   // A candidate another person's recent confirmed track explains better (a smaller Mahalanobis
   // distance, within the gate) than the followed person's prediction is theirs: someone crossing in
   // front of the followed person does not take over their identity.
   claimed_.assign(n, 0);
-  if (f != nullptr && tracks_.size() > 1) {
-    const double r2 = kLegsSigma * kLegsSigma;
-    auto d2 = [&](const Track& t, double zx, double zy) {
-      const double y0 = zx - t.x[0], y1 = zy - t.x[1];
-      const double s00 = t.p[0][0] + r2, s01 = t.p[0][1], s11 = t.p[1][1] + r2;
-      const double det = s00 * s11 - s01 * s01;
-      return det > 0 ? (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det : kInf;
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!person(i)) continue;
-      const double zx = odom_x(body_[2 * i], body_[2 * i + 1]), zy = odom_y(body_[2 * i], body_[2 * i + 1]);
-      const double mine = d2(*f, zx, zy);
-      for (std::size_t k = 0; k < tracks_.size(); ++k) {
-        const Track& t = tracks_[k];
-        if (static_cast<long>(k) == followed_ || !t.confirmed || t.age > kRecent) continue;
-        const double theirs = d2(t, zx, zy);
-        if (theirs <= o.mahalanobis_gate && theirs < mine) {
-          claimed_[i] = 1;
-          break;
-        }
+  const Track* f = followed_track();
+  if (f == nullptr || tracks_.size() <= 1) return;
+  const double r2 = kLegsSigma * kLegsSigma;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(cl.width[i] <= o.person_max_width)) continue;
+    const double zx = step_.odom_x(body_[2 * i], body_[2 * i + 1]), zy = step_.odom_y(body_[2 * i], body_[2 * i + 1]);
+    const double mine = mahalanobis2(*f, zx, zy, r2, 0.0, r2);
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+      const Track& t = tracks_[k];
+      if (static_cast<long>(k) == followed_ || !t.confirmed || t.age > kRecent) continue;
+      const double theirs = mahalanobis2(t, zx, zy, r2, 0.0, r2);
+      if (theirs <= o.mahalanobis_gate && theirs < mine) {
+        claimed_[i] = 1;
+        break;
       }
     }
   }
-  const double cluster_r[2][2] = {{kClusterSigma * kClusterSigma, 0.0}, {0.0, kClusterSigma * kClusterSigma}};
-  long chosen = -1;
-  bool seen = false;
-  bool camera = bearing.has_value();  // the camera's bearing counts (not the bearing of a false sighting)
+}
+
+long Tracker::nearest_track(double zx, double zy, bool others_only) const {
+  long near = -1;
+  double best = options_.detector_gate;
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    if (others_only && static_cast<long>(k) == followed_) continue;
+    const double d = std::hypot(tracks_[k].x[0] - zx, tracks_[k].x[1] - zy);
+    if (d <= best) {
+      best = d;
+      near = static_cast<long>(k);
+    }
+  }
+  return near;
+}
+
+void Tracker::acquire(double zx, double zy, const double r[2][2]) {
   // A new followed track at an odometry-frame point: an existing track of someone there is taken over
   // (their identity and motion kept), else a new one starts.
-  auto acquire = [&](double zx, double zy, const double r[2][2]) {
-    long near = -1;
-    double best = o.detector_gate;
-    for (std::size_t i = 0; i < tracks_.size(); ++i) {
-      const double d = std::hypot(tracks_[i].x[0] - zx, tracks_[i].x[1] - zy);
-      if (d <= best) {
-        best = d;
-        near = static_cast<long>(i);
+  const long near = nearest_track(zx, zy, false);
+  Track* f;
+  if (near >= 0) {
+    followed_ = near;
+    f = followed_track();
+    position_update(*f, zx, zy, r);
+  } else {
+    tracks_.emplace_back();
+    followed_ = static_cast<long>(tracks_.size()) - 1;
+    f = &tracks_.back();
+    f->id = next_id_++;
+    start(*f, zx, zy, r);
+  }
+  f->confirmed = true;
+}
+
+void Tracker::measure_followed(std::size_t i) {
+  // The followed person's measurement from cluster i: with the leg beside it when it is one of a pair.
+  const double cluster_r[2][2] = {{kClusterSigma * kClusterSigma, 0.0}, {0.0, kClusterSigma * kClusterSigma}};
+  const long j = partner_[i];
+  const double px = body_[2 * i], py = body_[2 * i + 1];
+  taken_[i] = 1;
+  if (j >= 0) taken_[static_cast<std::size_t>(j)] = 1;
+  const double zx = step_.odom_x(px, py), zy = step_.odom_y(px, py);
+  Track* f = followed_track();
+  if (f == nullptr) {
+    acquire(zx, zy, cluster_r);
+    f = followed_track();
+  } else {
+    position_update(*f, zx, zy, cluster_r);
+  }
+  const std::size_t lo = j >= 0 ? std::min<std::size_t>(i, static_cast<std::size_t>(j)) : i;
+  const std::size_t hi = j >= 0 ? std::max<std::size_t>(i, static_cast<std::size_t>(j)) : i;
+  f->first = clusters_.start[lo];
+  f->last = clusters_.stop[hi];
+}
+
+bool Tracker::seen_past(double px, double py) const {
+  // A detection the laser sees past: some laser's returns across the middle of a body there (within
+  // kThrough m either side of it, where a person's legs would be) all lie beyond it by more than
+  // person_radius, at least three of them. Nobody stands there: a detector's false positive.
+  const Step& st = step_;
+  for (std::size_t g = 0; g < st.seg_count; ++g) {
+    const double ox = st.segs[g].origin_x, oy = st.segs[g].origin_y;
+    const double b = std::atan2(py - oy, px - ox), r = std::hypot(px - ox, py - oy);
+    if (r <= kThrough) continue;
+    const double half = std::asin(std::min(1.0, kThrough / r));
+    const std::size_t lo = st.segs[g].begin, hi = g + 1 < st.seg_count ? st.segs[g + 1].begin : st.count;
+    int beyond = 0;
+    bool blocked = false;
+    for (std::size_t k = lo; k < hi && !blocked; ++k) {
+      const double qx = st.xy[2 * k] - ox, qy = st.xy[2 * k + 1] - oy;
+      if (std::fabs(std::remainder(std::atan2(qy, qx) - b, 2.0 * kPi)) > half) continue;
+      if (std::hypot(qx, qy) > r + options_.person_radius) {
+        ++beyond;
+      } else {
+        blocked = true;
       }
     }
-    if (near >= 0) {
-      followed_ = near;
-      f = &tracks_[static_cast<std::size_t>(near)];
-      position_update(*f, zx, zy, r);
-    } else {
-      tracks_.emplace_back();
-      followed_ = static_cast<long>(tracks_.size()) - 1;
-      f = &tracks_.back();
-      f->id = next_id_++;
-      start(*f, zx, zy, r);
-    }
-    f->confirmed = true;
+    if (!blocked && beyond >= 3) return true;
+  }
+  return false;
+}
+
+Tracker::Followed Tracker::associate_followed(std::optional<double> bearing, const double* detection,
+                                              bool was_seen) {
+  const TrackerOptions& o = options_;
+  const Step& st = step_;
+  const double* pose = st.pose;
+  const Clusters& cl = clusters_;
+  const std::size_t n = cl.size();
+  auto person = [&](std::size_t i) { return cl.width[i] <= o.person_max_width; };
+  auto distance_to = [&](std::size_t i, double x, double y) {
+    return std::hypot(body_[2 * i] - x, body_[2 * i + 1] - y);
   };
-  // The followed person's measurement from cluster i: with the leg beside it when it is one of a pair.
-  auto measure_followed = [&](std::size_t i) {
-    const long j = partner_[i];
-    const double px = body_[2 * i], py = body_[2 * i + 1];
-    taken_[i] = 1;
-    if (j >= 0) taken_[static_cast<std::size_t>(j)] = 1;
-    const double zx = odom_x(px, py), zy = odom_y(px, py);
-    if (f == nullptr) {
-      acquire(zx, zy, cluster_r);
-    } else {
-      position_update(*f, zx, zy, cluster_r);
-    }
-    const std::size_t lo = j >= 0 ? std::min<std::size_t>(i, static_cast<std::size_t>(j)) : i;
-    const std::size_t hi = j >= 0 ? std::max<std::size_t>(i, static_cast<std::size_t>(j)) : i;
-    f->first = cl.start[lo];
-    f->last = cl.stop[hi];
-  };
+  Followed out;
+  Track* f = followed_track();
+  bool camera = bearing.has_value();  // the camera's bearing counts (not the bearing of a false sighting)
   if (detection != nullptr && f != nullptr) {
     // A detector errs (false positives that pass its appearance score): a detection farther than
     // gate_max from the person's prediction is not them. The track coasts on; should the person
@@ -774,58 +830,33 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     // Nearer than gate_max, it must also fit the prediction's uncertainty (the Mahalanobis gate, with
     // the detector's range and bearing errors), unless it is within gate_min of the prediction.
     const double dx = f->x[0] - pose[0], dy = f->x[1] - pose[1];
-    const double predx = c * dx + s * dy, predy = -s * dx + c * dy;
+    const double predx = st.c * dx + st.s * dy, predy = -st.s * dx + st.c * dy;
     const double miss = std::hypot(detection[0] - predx, detection[1] - predy);
     bool fits = miss <= o.gate_min;
     if (!fits && miss <= o.gate_max) {
       double r[2][2];
       detector_noise(detection[0], detection[1], pose[2], r);
-      const double y0 = odom_x(detection[0], detection[1]) - f->x[0], y1 = odom_y(detection[0], detection[1]) - f->x[1];
-      const double s00 = f->p[0][0] + r[0][0], s01 = f->p[0][1] + r[0][1], s11 = f->p[1][1] + r[1][1];
-      const double det = s00 * s11 - s01 * s01;
-      fits = det > 0 && (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det <= kTargetGate;
+      fits = mahalanobis2(*f, st.odom_x(detection[0], detection[1]), st.odom_y(detection[0], detection[1]), r[0][0],
+                          r[0][1], r[1][1]) <= kTargetGate;
     }
     if (!fits) {
-      rejected = detection;
+      out.rejected = detection;
       detection = nullptr;
       camera = false;
     }
   }
-  // A detection the laser sees past: some laser's returns across the middle of a body there (within
-  // kThrough m either side of it, where a person's legs would be) all lie beyond it by more than
-  // person_radius, at least three of them. Nobody stands there: a detector's false positive.
-  auto seen_past = [&](double px, double py) {
-    for (std::size_t g = 0; g < seg_count; ++g) {
-      const double ox = segs[g].origin_x, oy = segs[g].origin_y;
-      const double b = std::atan2(py - oy, px - ox), r = std::hypot(px - ox, py - oy);
-      if (r <= kThrough) continue;
-      const double half = std::asin(std::min(1.0, kThrough / r));
-      const std::size_t lo = segs[g].begin, hi = g + 1 < seg_count ? segs[g + 1].begin : count;
-      int beyond = 0;
-      bool blocked = false;
-      for (std::size_t k = lo; k < hi && !blocked; ++k) {
-        const double qx = xy[2 * k] - ox, qy = xy[2 * k + 1] - oy;
-        if (std::fabs(std::remainder(std::atan2(qy, qx) - b, 2.0 * kPi)) > half) continue;
-        if (std::hypot(qx, qy) > r + o.person_radius) {
-          ++beyond;
-        } else {
-          blocked = true;
-        }
-      }
-      if (!blocked && beyond >= 3) return true;
-    }
-    return false;
-  };
   if (detection != nullptr && seen_past(detection[0], detection[1])) {
     detection = nullptr;
     camera = false;
   }
-  if (rejected != nullptr && seen_past(rejected[0], rejected[1])) rejected = nullptr;
+  if (out.rejected != nullptr && seen_past(out.rejected[0], out.rejected[1])) out.rejected = nullptr;
   // The detector's votes for who the followed person is fade with time; a detection of them that the
-  // followed track took votes for it, one it refused votes for the track it falls on (below).
-  const double fade = std::exp(-dt / kVoteTime);
+  // followed track took votes for it, one it refused votes for the track it falls on (gather_candidates).
+  const double fade = std::exp(-st.dt / kVoteTime);
   for (Track& t : tracks_) t.votes *= fade;
   if (detection != nullptr && f != nullptr) f->votes += 1.0;
+  long chosen = -1;
+  bool seen = false;
   if (detection != nullptr) {
     const double detx = detection[0], dety = detection[1];
     double best = kInf;
@@ -842,9 +873,9 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       double r[2][2];
       detector_noise(detx, dety, pose[2], r);
       if (f == nullptr) {
-        acquire(odom_x(detx, dety), odom_y(detx, dety), r);
+        acquire(st.odom_x(detx, dety), st.odom_y(detx, dety), r);
       } else {
-        position_update(*f, odom_x(detx, dety), odom_y(detx, dety), r);
+        position_update(*f, st.odom_x(detx, dety), st.odom_y(detx, dety), r);
       }
     }
     seen = true;
@@ -854,7 +885,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     };
     if (f != nullptr) {
       const double dx = f->x[0] - pose[0], dy = f->x[1] - pose[1];
-      const double predx = c * dx + s * dy, predy = -s * dx + c * dy;
+      const double predx = st.c * dx + st.s * dy, predy = -st.s * dx + st.c * dy;
       const double age = f->age;
       const double gate = std::min(o.gate_min + o.gate_growth * age, o.gate_max);
       const bool walking = std::hypot(f->x[2], f->x[3]) > kWalking;
@@ -905,216 +936,222 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
       seen = true;
     }
   }
+  f = followed_track();  // acquire may have made one
   if (f != nullptr) {
     if (seen) {
       f->age = 0.0;
       f->seen = true;
       ++f->hits;
-      f->laser = f->laser || chosen >= 0;
       ever_seen_ = true;
     } else if (was_seen) {
       forget_unsure_velocity(*f);
     }
   }
+  out.seen = seen;
+  return out;
+}
 
+void Tracker::add_detection(double detx, double dety, std::size_t laser_candidates) {
+  // A detection of someone: it marks the laser candidate within detector_gate of it as detected, or
+  // is a candidate of its own (its range and bearing errors), unless the laser sees past it.
+  const double zx = step_.odom_x(detx, dety), zy = step_.odom_y(detx, dety);
+  long near = -1;
+  double best = options_.detector_gate;
+  for (std::size_t k = 0; k < laser_candidates; ++k) {
+    const double d = std::hypot(cand_[k].x - zx, cand_[k].y - zy);
+    if (d <= best) {
+      best = d;
+      near = static_cast<long>(k);
+    }
+  }
+  if (near >= 0) {
+    cand_[static_cast<std::size_t>(near)].detected = true;
+    return;
+  }
+  if (seen_past(detx, dety)) return;  // a false positive: nobody there
+  double r[2][2];
+  detector_noise(detx, dety, step_.pose[2], r);
+  PersonCandidate q;
+  q.x = zx;
+  q.y = zy;
+  q.r00 = r[0][0];
+  q.r01 = r[0][1];
+  q.r11 = r[1][1];
+  q.foreground = q.detected = true;
+  cand_.push_back(q);
+}
+
+void Tracker::gather_candidates(const double* rejected, const double* target, const double* others,
+                                std::size_t other_count) {
   // Everyone else: candidates from the clusters the followed person left and from the detections.
-  // cand_ rows: x, y (odometry frame), r00, r01, r11, static, foreground, detected, laser, first, last, legs
-  constexpr std::size_t kW = 12;
+  const TrackerOptions& o = options_;
+  const Clusters& cl = clusters_;
+  const PersonGeometry geo{step_.xy, step_.count, cl, step_.segs, step_.seg_count, o};
+  const std::size_t n = cl.size();
   cand_.clear();
-  auto add = [&](double x, double y, const double r[2][2], bool is_static, bool fg, bool det, bool laser,
-                 std::int64_t first, std::int64_t last) {
-    const double row[kW] = {x, y, r[0][0], r[0][1], r[1][1], is_static ? 1.0 : 0.0, fg ? 1.0 : 0.0,
-                            det ? 1.0 : 0.0, laser ? 1.0 : 0.0, static_cast<double>(first),
-                            static_cast<double>(last), 0.0};
-    cand_.insert(cand_.end(), row, row + kW);
-  };
   for (std::size_t i = 0; i < n; ++i) {
-    if (taken_[i] || !person(i)) continue;
+    if (taken_[i] || !(cl.width[i] <= o.person_max_width)) continue;
     const long j = (i + 1 < n && geo.partner(i, &taken_) == static_cast<long>(i + 1)) ? static_cast<long>(i + 1) : -1;
     double px, py;
     geo.centre(i, j, px, py);
     const std::size_t hi = j >= 0 ? i + 1 : i;
     const double sigma = cl.width[i] > o.legs_width ? kClusterSigma : (j >= 0 || cl.width[i] > o.leg_width) ? kLegsSigma
                                                                                                            : kLegSigma;
-    const double r[2][2] = {{sigma * sigma, 0.0}, {0.0, sigma * sigma}};
-    const bool is_static = cl.is_static[i] && cl.is_static[hi];
-    add(odom_x(px, py), odom_y(px, py), r, is_static, geo.foreground(i, hi), false, true, cl.start[i], cl.stop[hi]);
+    PersonCandidate q;
+    q.x = step_.odom_x(px, py);
+    q.y = step_.odom_y(px, py);
+    q.r00 = q.r11 = sigma * sigma;
+    q.is_static = cl.is_static[i] && cl.is_static[hi];
+    q.foreground = geo.foreground(i, hi);
+    q.laser = true;
+    q.first = cl.start[i];
+    q.last = cl.stop[hi];
+    cand_.push_back(q);
     taken_[i] = 1;
     if (j >= 0) taken_[hi] = 1;
   }
-  const std::size_t laser_cands = cand_.size() / kW;
-  auto detected = [&](double detx, double dety) {
-    const double zx = odom_x(detx, dety), zy = odom_y(detx, dety);
-    long near = -1;
-    double best = o.detector_gate;
-    for (std::size_t k = 0; k < laser_cands; ++k) {
-      const double d = std::hypot(cand_[kW * k] - zx, cand_[kW * k + 1] - zy);
-      if (d <= best) {
-        best = d;
-        near = static_cast<long>(k);
-      }
-    }
-    if (near >= 0) {
-      cand_[kW * static_cast<std::size_t>(near) + 7] = 1.0;
-      return;
-    }
-    if (seen_past(detx, dety)) return;  // a false positive: nobody there
-    double r[2][2];
-    detector_noise(detx, dety, pose[2], r);
-    add(zx, zy, r, false, true, true, false, 0, 0);
-  };
+  const std::size_t laser_candidates = cand_.size();
   if (rejected != nullptr) {
     // The detector says this is the followed person, their track disagrees: a vote for the track it
     // falls on (the followed track may have locked onto someone else: the detector's appearance score
     // outvotes it over a few frames), and a detection of someone all the same.
-    const double zx = odom_x(rejected[0], rejected[1]), zy = odom_y(rejected[0], rejected[1]);
-    long best = -1;
-    double best_d = o.detector_gate;
-    for (std::size_t k = 0; k < tracks_.size(); ++k) {
-      if (static_cast<long>(k) == followed_) continue;
-      const double d = std::hypot(tracks_[k].x[0] - zx, tracks_[k].x[1] - zy);
-      if (d <= best_d) {
-        best_d = d;
-        best = static_cast<long>(k);
-      }
-    }
-    if (best >= 0) tracks_[static_cast<std::size_t>(best)].votes += 1.0;
-    detected(rejected[0], rejected[1]);
+    const long near = nearest_track(step_.odom_x(rejected[0], rejected[1]), step_.odom_y(rejected[0], rejected[1]),
+                                    true);
+    if (near >= 0) tracks_[static_cast<std::size_t>(near)].votes += 1.0;
+    add_detection(rejected[0], rejected[1], laser_candidates);
   }
   for (std::size_t k = 0; k < other_count; ++k) {
     const double dx = others[2 * k], dy = others[2 * k + 1];
     if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
-    if (target_detection != nullptr &&
-        std::hypot(dx - target_detection[0], dy - target_detection[1]) <= o.detector_gate) {
+    if (target != nullptr && std::hypot(dx - target[0], dy - target[1]) <= o.detector_gate) {
       continue;  // the followed person's own detection, given twice
     }
-    detected(dx, dy);
+    add_detection(dx, dy, laser_candidates);
   }
-  const std::size_t m = cand_.size() / kW;
+}
+
+void Tracker::associate_others() {
   // One global assignment of the others' tracks to the candidates: Mahalanobis distance, gated.
-  std::vector<std::size_t> rows;
+  const TrackerOptions& o = options_;
+  const std::size_t m = cand_.size();
+  rows_.clear();
   for (std::size_t i = 0; i < tracks_.size(); ++i)
-    if (static_cast<long>(i) != followed_) rows.push_back(i);
-  cost_.assign(rows.size() * m, kInf);
-  for (std::size_t a = 0; a < rows.size(); ++a) {
-    const Track& t = tracks_[rows[a]];
+    if (static_cast<long>(i) != followed_) rows_.push_back(i);
+  cost_.assign(rows_.size() * m, kInf);
+  for (std::size_t a = 0; a < rows_.size(); ++a) {
+    const Track& t = tracks_[rows_[a]];
     for (std::size_t k = 0; k < m; ++k) {
-      const double* q = &cand_[kW * k];
-      const double y0 = q[0] - t.x[0], y1 = q[1] - t.x[1];
-      if (std::hypot(y0, y1) > o.gate_max) continue;
-      const double s00 = t.p[0][0] + q[2], s01 = t.p[0][1] + q[3], s11 = t.p[1][1] + q[4];
-      const double det = s00 * s11 - s01 * s01;
-      if (!(det > 0)) continue;
-      const double d2 = (s11 * y0 * y0 - 2.0 * s01 * y0 * y1 + s00 * y1 * y1) / det;
+      const PersonCandidate& q = cand_[k];
+      if (std::hypot(q.x - t.x[0], q.y - t.x[1]) > o.gate_max) continue;
+      const double d2 = mahalanobis2(t, q.x, q.y, q.r00, q.r01, q.r11);
       if (d2 <= o.mahalanobis_gate) cost_[a * m + k] = d2;
     }
   }
-  assign_least_cost(cost_.data(), rows.size(), m, assign_);
-  std::vector<std::uint8_t> used(m, 0);
-  for (std::size_t a = 0; a < rows.size(); ++a) {
-    Track& t = tracks_[rows[a]];
+  assign_least_cost(cost_.data(), rows_.size(), m, assign_);
+  used_.assign(m, 0);
+  for (std::size_t a = 0; a < rows_.size(); ++a) {
+    Track& t = tracks_[rows_[a]];
     const long k = assign_[a];
     if (k < 0) {
-      if (t.age <= dt + 1e-12) forget_unsure_velocity(t);  // just lost
+      if (t.age <= step_.dt + 1e-12) forget_unsure_velocity(t);  // just lost
       continue;
     }
-    const double* q = &cand_[kW * static_cast<std::size_t>(k)];
-    used[static_cast<std::size_t>(k)] = 1;
-    const double r[2][2] = {{q[2], q[3]}, {q[3], q[4]}};
-    position_update(t, q[0], q[1], r);
+    const PersonCandidate& q = cand_[static_cast<std::size_t>(k)];
+    used_[static_cast<std::size_t>(k)] = 1;
+    const double r[2][2] = {{q.r00, q.r01}, {q.r01, q.r11}};
+    position_update(t, q.x, q.y, r);
     t.age = 0.0;
     t.seen = true;
     ++t.hits;
-    t.laser = t.laser || q[8] > 0;
-    t.first = static_cast<std::int64_t>(q[9]);
-    t.last = static_cast<std::int64_t>(q[10]);
-    t.still = q[8] > 0 && q[5] > 0;
-    if (q[7] > 0 && q[8] > 0 && ++t.detected >= 2) t.confirmed = true;  // the detector and the laser agree, twice
-    if (q[8] > 0 && q[5] == 0) ++t.moving;  // where nothing stood static_after s ago
-    if (t.moving >= o.confirm_hits && q[5] == 0 &&
+    t.first = q.first;
+    t.last = q.last;
+    t.still = q.laser && q.is_static;
+    if (q.detected && q.laser && ++t.detected >= 2) t.confirmed = true;  // the detector and the laser agree, twice
+    if (q.laser && !q.is_static) ++t.moving;  // where nothing stood static_after s ago
+    if (t.moving >= o.confirm_hits && !q.is_static &&
         std::hypot(t.x[0] - t.birth[0], t.x[1] - t.birth[1]) >= o.confirm_travel) {
       t.confirmed = true;  // it moved through the open: a person
     }
   }
-  for (std::size_t k = 0; k < m; ++k) {
-    const double* q = &cand_[kW * k];
-    const bool birth = q[7] > 0 || (q[8] > 0 && q[5] == 0 && q[6] > 0);  // detected, or moving in the open
-    if (used[k] || !birth) continue;
+  for (std::size_t k = 0; k < m; ++k) {  // births: detected, or a laser candidate moving in the open
+    const PersonCandidate& q = cand_[k];
+    if (used_[k] || !(q.detected || (q.laser && !q.is_static && q.foreground))) continue;
     Track t;
     t.id = next_id_++;
-    const double r[2][2] = {{q[2], q[3]}, {q[3], q[4]}};
-    start(t, q[0], q[1], r);
+    const double r[2][2] = {{q.r00, q.r01}, {q.r01, q.r11}};
+    start(t, q.x, q.y, r);
     t.hits = 1;
-    t.moving = q[8] > 0 && q[5] == 0 ? 1 : 0;
-    t.detected = q[7] > 0 && q[8] > 0 ? 1 : 0;
-    t.still = q[8] > 0 && q[5] > 0;
+    t.moving = q.laser && !q.is_static ? 1 : 0;
+    t.detected = q.detected && q.laser ? 1 : 0;
+    t.still = q.laser && q.is_static;
     t.seen = true;
-    t.laser = q[8] > 0;
-    t.first = static_cast<std::int64_t>(q[9]);
-    t.last = static_cast<std::int64_t>(q[10]);
+    t.first = q.first;
+    t.last = q.last;
     tracks_.push_back(t);
-    f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
   }
-  // Re-identification: a track seen this step (twice at least: a detector's alone too, for a person
-  // beyond the laser's range) that the detector has called the followed person clearly more often,
-  // lately, than the followed track becomes the followed person: a first detection that was a false
-  // positive, or a lock on someone else, is mended within a few frames.
-  {
-    long best = -1;
-    double most = f != nullptr ? f->votes + kSwitchVotes : 0.0;
-    for (std::size_t k = 0; k < tracks_.size(); ++k) {
-      const Track& t = tracks_[k];
-      if (static_cast<long>(k) == followed_ || t.hits < 2 || !t.seen) continue;
-      if (t.votes >= kMinVotes && t.votes > most) {
-        most = t.votes;
-        best = static_cast<long>(k);
-      }
-    }
-    if (best >= 0) {
-      followed_ = best;
-      f = &tracks_[static_cast<std::size_t>(best)];
-      previous_.clear();
-      chosen = -1;
-      seen = true;
-      ever_seen_ = true;
+}
+
+bool Tracker::reidentify() {
+  // A track seen this step (twice at least: a detector's alone too, for a person beyond the laser's
+  // range) that the detector has called the followed person clearly more often, lately, than the
+  // followed track becomes the followed person: a first detection that was a false positive, or a
+  // lock on someone else, is mended within a few frames.
+  const Track* f = followed_track();
+  long best = -1;
+  double most = f != nullptr ? f->votes + kSwitchVotes : 0.0;
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    const Track& t = tracks_[k];
+    if (static_cast<long>(k) == followed_ || t.hits < 2 || !t.seen) continue;
+    if (t.votes >= kMinVotes && t.votes > most) {
+      most = t.votes;
+      best = static_cast<long>(k);
     }
   }
+  if (best < 0) return false;
+  followed_ = best;
+  previous_.clear();
+  ever_seen_ = true;
+  return true;
+}
+
+void Tracker::prune() {
   // Deaths: the followed person after lost_timeout, the others after people_timeout (tentative ones
-  // after tentative_timeout); a track on the followed person or on an older track is a duplicate.
+  // after tentative_timeout). Duplicates: any track within kSamePerson of the followed person, and a
+  // tentative track within it of an older track (confirmed first, then more measurements, then the
+  // lower id), are the same person.
+  const TrackerOptions& o = options_;
   std::size_t keep = 0;
-  long new_followed = -1;
+  long kept_followed = -1;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
     const bool is_followed = static_cast<long>(i) == followed_;
     bool dead = is_followed ? t.age > o.lost_timeout
                             : t.age > (t.confirmed ? o.people_timeout : o.tentative_timeout);
-    if (!dead && !is_followed) {
-      for (std::size_t j = 0; j < tracks_.size() && !dead; ++j) {
-        if (j == i) continue;
-        const Track& u = tracks_[j];
-        const bool u_followed = static_cast<long>(j) == followed_;
-        const bool older = u_followed || (u.confirmed && !t.confirmed) ||
-                           (u.confirmed == t.confirmed && (u.hits > t.hits || (u.hits == t.hits && u.id < t.id)));
-        if (older && !(t.confirmed && !u_followed) && std::hypot(t.x[0] - u.x[0], t.x[1] - u.x[1]) < kSamePerson) {
-          dead = true;
-        }
-      }
+    for (std::size_t j = 0; j < tracks_.size() && !dead && !is_followed; ++j) {
+      if (j == i) continue;
+      const Track& u = tracks_[j];
+      const bool u_followed = static_cast<long>(j) == followed_;
+      const bool older = u.confirmed != t.confirmed ? u.confirmed : (u.hits > t.hits || (u.hits == t.hits && u.id < t.id));
+      dead = (u_followed || (!t.confirmed && older)) && std::hypot(t.x[0] - u.x[0], t.x[1] - u.x[1]) < kSamePerson;
     }
     if (dead) continue;
-    if (is_followed) new_followed = static_cast<long>(keep);
+    if (is_followed) kept_followed = static_cast<long>(keep);
     if (keep != i) tracks_[keep] = tracks_[i];
     ++keep;
   }
   tracks_.resize(keep);
-  followed_ = new_followed;
-  f = followed_ >= 0 ? &tracks_[static_cast<std::size_t>(followed_)] : nullptr;
+  followed_ = kept_followed;
+}
 
+std::optional<TrackEstimate> Tracker::report(bool seen) {
   // Everyone in the robot frame, the followed person first.
+  const Step& st = step_;
+  const double c = st.c, s = st.s;
   people_.clear();
-  auto report = [&](const Track& t, bool is_followed) {
+  auto add = [&](const Track& t, bool is_followed) {
     PersonEstimate e;
     e.id = t.id;
-    const double dx = t.x[0] - pose[0], dy = t.x[1] - pose[1];
+    const double dx = t.x[0] - st.pose[0], dy = t.x[1] - st.pose[1];
     e.x = c * dx + s * dy;
     e.y = -s * dx + c * dy;
     e.vx = c * t.x[2] + s * t.x[3];
@@ -1133,9 +1170,10 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     e.last = t.last;
     people_.push_back(e);
   };
-  if (f != nullptr) report(*f, true);
+  const Track* f = followed_track();
+  if (f != nullptr) add(*f, true);
   for (std::size_t i = 0; i < tracks_.size(); ++i)
-    if (static_cast<long>(i) != followed_) report(tracks_[i], false);
+    if (static_cast<long>(i) != followed_) add(tracks_[i], false);
 
   previous_.clear();
   if (f == nullptr) return std::nullopt;
@@ -1152,8 +1190,8 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
     e.first = f->first;
     e.last = f->last;
     for (auto k = static_cast<std::size_t>(e.first); k < static_cast<std::size_t>(e.last); ++k) {
-      previous_.push_back(odom_x(xy[2 * k], xy[2 * k + 1]));
-      previous_.push_back(odom_y(xy[2 * k], xy[2 * k + 1]));
+      previous_.push_back(st.odom_x(st.xy[2 * k], st.xy[2 * k + 1]));
+      previous_.push_back(st.odom_y(st.xy[2 * k], st.xy[2 * k + 1]));
     }
   }
   return e;

@@ -150,13 +150,24 @@ struct Track {
   double votes = 0.0;
   double birth[2] = {0, 0};
   bool confirmed = false;
-  /// A laser cluster was among its measurements (not a detector's alone).
-  bool laser = false;
   /// Measured this step.
   bool seen = false;
   /// Measured this step by a laser cluster where something already stood static_after s before.
   bool still = false;
   /// The scan points of its measurement this step: [first, last) (empty when none).
+  std::int64_t first = 0, last = 0;
+};
+
+/// One step's person candidate for the tracks of everyone but the followed person (odometry frame): a
+/// person-sized cluster or leg pair the followed person left, or a detection no such cluster explains.
+struct PersonCandidate {
+  double x = 0.0, y = 0.0;
+  /// The measurement's covariance (xx, xy, yy), m^2.
+  double r00 = 0.0, r01 = 0.0, r11 = 0.0;
+  /// Where something already stood static_after s before; in the foreground; seen by the detector;
+  /// a laser cluster (not a detection alone).
+  bool is_static = false, foreground = false, detected = false, laser = false;
+  /// Its scan points [first, last) (laser candidates).
   std::int64_t first = 0, last = 0;
 };
 
@@ -217,7 +228,43 @@ class Tracker {
   const std::vector<PersonEstimate>& people() const { return people_; }
 
  private:
+  /// The step being taken: its points and lasers, the robot's pose (with its cosine and sine) and dt.
+  struct Step {
+    const double* xy = nullptr;
+    std::size_t count = 0;
+    const ScanSegment* segs = nullptr;
+    std::size_t seg_count = 0;
+    const double* pose = nullptr;
+    double c = 1.0, s = 0.0, dt = 0.1;
+    /// A robot-frame point in the odometry frame.
+    double odom_x(double x, double y) const { return pose[0] + (c * x - s * y); }
+    double odom_y(double x, double y) const { return pose[1] + (s * x + c * y); }
+  };
+  /// What the followed person's association did: measured them; a detection of them it refused.
+  struct Followed {
+    bool seen = false;
+    const double* rejected = nullptr;
+  };
+
+  // The stages of update, in order.
+  void describe_clusters();
+  Followed associate_followed(std::optional<double> bearing, const double* detection, bool was_seen);
+  void gather_candidates(const double* rejected, const double* target, const double* others,
+                         std::size_t other_count);
+  void associate_others();
+  bool reidentify();
+  void prune();
+  std::optional<TrackEstimate> report(bool seen);
+  // Their helpers.
+  Track* followed_track();
+  long nearest_track(double zx, double zy, bool others_only) const;
+  void acquire(double zx, double zy, const double r[2][2]);
+  void measure_followed(std::size_t cluster);
+  bool seen_past(double x, double y) const;
+  void add_detection(double x, double y, std::size_t laser_candidates);
+
   TrackerOptions options_;
+  Step step_;
   std::vector<Track> tracks_;
   long followed_ = -1;
   std::int64_t next_id_ = 0;
@@ -226,12 +273,17 @@ class Tracker {
   std::vector<double> previous_here_;
   Clusters clusters_;
   std::vector<PersonEstimate> people_;
-  // scratch of the others' association
-  std::vector<double> cand_, cost_, body_;
+  // per cluster, as a person's body (describe_clusters): leg partner, centre (robot frame), in the
+  // foreground, static, claimed by another track, taken by a measurement
   std::vector<long> partner_;
-  std::vector<std::uint8_t> fg_, static_, claimed_;
-  std::vector<std::uint8_t> taken_;
+  std::vector<double> body_;
+  std::vector<std::uint8_t> fg_, static_, claimed_, taken_;
+  // the others' association: candidates, the tracks' rows, costs, the assignment, candidates used
+  std::vector<PersonCandidate> cand_;
+  std::vector<std::size_t> rows_;
+  std::vector<double> cost_;
   std::vector<long> assign_;
+  std::vector<std::uint8_t> used_;
 };
 
 /// The Hungarian method on an `rows` x `cols` cost matrix (row-major): the assignment of rows to

@@ -23,7 +23,7 @@ import numpy.typing as npt
 from .. import _core
 from .config import FollowerConfig
 
-__all__ = ["Clusters", "Estimate", "Person", "Tracker", "cluster_points"]
+__all__ = ["Clusters", "Estimate", "People", "Person", "Tracker", "cluster_points"]
 
 Array = npt.NDArray[np.float64]
 
@@ -196,7 +196,7 @@ class Tracker:
 
     Everyone else (``cpp/src/tracking.cpp``): two leg-like clusters side by side
     (each at most 0.25 m wide, centroids within 0.55 m) are one person's legs
-    and a cluster at most 0.40 m wide one person's legs seen together (the
+    and a cluster at most 0.40 m wide in the foreground one person's legs seen together (the
     body's centre is the legs' centre); a wider person-sized cluster is a body.
     These candidates, and the detections that no laser candidate within
     ``detector_gate`` explains, are shared among the tracks by one global

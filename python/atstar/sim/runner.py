@@ -366,13 +366,13 @@ def _carried(d: Detection, motion: Sequence[tuple[float, float, float]],
 
 
 def detected_people(detections: list[Detection], motion: Sequence[tuple[float, float, float]], dt: float,
-                    threshold: float = REID_THRESHOLD) -> list[tuple[float, float]]:
-    """Everyone else the detector saw (those with a range, but the one :func:`detector_inputs` takes
-    for the followed person), robot frame now: ``Follower.step(..., detections=...)``."""
-    best = _most_like(detections, threshold)
+                    followed: Detection | None = None) -> list[tuple[float, float]]:
+    """Everyone else the detector saw (those with a range, but ``followed``: the one
+    :func:`detector_inputs` takes for the followed person), robot frame now:
+    ``Follower.step(..., detections=...)``."""
     out = []
     for d in detections:
-        if d is best or d.range is None:
+        if d is followed or d.range is None:
             continue
         xy, _ = _carried(d, motion, dt)
         if xy is not None:
@@ -526,8 +526,9 @@ class Simulation:
         detections = sensors.detections(world, pose, self.t)
         # The one adapter: the detection most like the followed person is the target, the others
         # are everyone else the tracker is given.
-        detection, bearing = detector_inputs(detections, self.moved, cfg.dt)
-        others = detected_people(detections, self.moved, cfg.dt)
+        followed = _most_like(detections, REID_THRESHOLD)
+        detection, bearing = (None, None) if followed is None else _carried(followed, self.moved, cfg.dt)
+        others = detected_people(detections, self.moved, cfg.dt, followed)
         self._sensed = {"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
                         "odometry": self.odometry, "dt": cfg.dt, "detections": detections, "people": others}
         if self.record_inputs:
@@ -587,27 +588,28 @@ class Simulation:
         laser's range and field of view from where the robot sensed (occlusion not taken out); the
         follower's confirmed tracks."""
         world = self.world
-        truth: dict[Any, tuple[float, float]] = {}
-        candidates: list[tuple[Any, float, float]] = [("person", world.person.x, world.person.y)]
+        keys: list[Any] = ["person"]
+        pts = np.array([[world.person.x, world.person.y]])
         if world.discs:
             xy, present = world.disc_states(world.t)
-            people = present & world._table().person
-            candidates += [(int(i), float(xy[i, 0]), float(xy[i, 1])) for i in np.flatnonzero(people)]
+            idx = np.flatnonzero(present & world._table().person)
+            keys += idx.tolist()
+            pts = np.vstack([pts, xy[idx]])
         c, s = math.cos(theta), math.sin(theta)
-        for key, px, py in candidates:
-            for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
-                lx, ly = x + c * mx - s * my, y + s * mx + c * my
-                d = math.hypot(px - lx, py - ly)
-                bearing = abs(float(wrap(math.atan2(py - ly, px - lx) - theta - myaw)))
-                if d <= lz.max_range and bearing <= math.radians(lz.fov_deg) / 2:
-                    truth[key] = (px, py)
-                    break
+        visible = np.zeros(len(pts), dtype=bool)
+        for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
+            lx, ly = x + c * mx - s * my, y + s * mx + c * my
+            d = np.hypot(pts[:, 0] - lx, pts[:, 1] - ly)
+            bearing = np.abs(wrap(np.arctan2(pts[:, 1] - ly, pts[:, 0] - lx) - theta - myaw))
+            visible |= (d <= lz.max_range) & (bearing <= math.radians(lz.fov_deg) / 2)
+        truth = {keys[k]: (float(pts[k, 0]), float(pts[k, 1])) for k in np.flatnonzero(visible)}
         tracks: dict[int, tuple[float, float]] = {}
         people_now = getattr(cmd, "people", None) if cmd is not None else None
         if people_now is not None and len(people_now):
             keep = people_now.confirmed
-            for tid, (rx, ry) in zip(people_now.ids[keep], people_now.xy[keep]):
-                tracks[int(tid)] = (x + c * float(rx) - s * float(ry), y + s * float(rx) + c * float(ry))
+            rel = people_now.xy[keep]
+            wx, wy = x + c * rel[:, 0] - s * rel[:, 1], y + s * rel[:, 0] + c * rel[:, 1]
+            tracks = {int(t): (float(a), float(b)) for t, a, b in zip(people_now.ids[keep], wx, wy)}
         self.truth_frames.append(truth)
         self.track_frames.append(tracks)
 
