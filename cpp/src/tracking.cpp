@@ -845,10 +845,6 @@ Tracker::Followed Tracker::associate_followed(std::optional<double> bearing, con
       camera = false;
     }
   }
-  if (detection != nullptr && seen_past(detection[0], detection[1])) {
-    detection = nullptr;
-    camera = false;
-  }
   if (out.rejected != nullptr && seen_past(out.rejected[0], out.rejected[1])) out.rejected = nullptr;
   // The detector's votes for who the followed person is fade with time; a detection of them that the
   // followed track took votes for it, one it refused votes for the track it falls on (gather_candidates).

@@ -348,7 +348,7 @@ TEST(tracker_mends_a_wrong_lock_by_the_detectors_votes) {
 
 TEST(tracker_takes_no_detection_the_laser_sees_past) {
   // A wall 6 m ahead; a "person" detected at 3 m straight ahead where the laser's beams pass to the
-  // wall: a detector's false positive. It starts no track, and does not move the followed person's.
+  // wall: a detector's false positive. As someone else's detection it starts no track.
   Tracker t;
   const double pose[3] = {0.0, 0.0, 0.0};
   std::vector<double> wall;
@@ -357,9 +357,12 @@ TEST(tracker_takes_no_detection_the_laser_sees_past) {
   t.update(wall.data(), wall.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, nullptr, wall.data(), wall.size() / 2,
            ghost, 1);
   CHECK(t.people().empty());
+  // given as the followed person's detection it is taken all the same: the caller names the person
+  // (their later detections must fit the track's prediction)
   auto e = t.update(wall.data(), wall.size() / 2, nullptr, 0, pose, 0.1, std::nullopt, ghost, wall.data(),
                     wall.size() / 2);
-  CHECK(!e);
+  CHECK(e && std::fabs(e->x - 3.0) < 1e-9);
+  t.reset();
   // with a person there (legs before the wall), the same detection is theirs
   std::vector<double> pts = legs(3.0, 0.0);
   std::vector<double> left, right;
