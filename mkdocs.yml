@@ -38,6 +38,8 @@ plugins:
             members_order: source
             filters: ["!^_"]
             merge_init_into_class: true
+            relative_crossrefs: true
+            scoped_crossrefs: true
 validation:
   nav:
     omitted_files: warn

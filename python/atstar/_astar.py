@@ -18,7 +18,7 @@ Path = npt.NDArray[np.int32]
 class PreparedGrid:
     """A static map copied and indexed once, for many fast exact A* queries.
 
-    Pass it to :func:`astar` or :meth:`AStar.search` in place of ``free``. For
+    Pass it to [`astar()`][astar] or [`AStar.search()`][AStar.search] in place of ``free``. For
     the default search (8-connected, octile costs, no corner cutting) the
     index makes each query much faster and the result stays exactly optimal
     (the same cost as on the plain grid; where several optimal paths exist
@@ -37,14 +37,14 @@ class PreparedGrid:
 
     Other searches (4-connected, corner cutting, a cost grid) run as usual on
     the prepared copy. The object is immutable: it may be shared by any number
-    of :class:`AStar` objects and threads. A changed map needs a new
+    of [`AStar`][AStar] objects and threads. A changed map needs a new
     PreparedGrid; for a map that changes every cycle (the rolling window)
     pass the array itself.
 
     Building costs one Dijkstra search of the largest component per landmark,
     plus one (about 0.2 s for a 512 x 512 map with 8 landmarks; 20 ms with
     none; not interruptible). Memory: ``21 + 8 * landmarks`` bytes per cell
-    (85 with the default 8); see :attr:`nbytes`. It pickles as the map and
+    (85 with the default 8); see [`nbytes`][nbytes]. It pickles as the map and
     its options (a process that unpickles it builds the index again).
 
     Parameters
@@ -129,7 +129,7 @@ def astar(
     ----------
     free : array_like, shape (rows, cols), or PreparedGrid
         Walkable flags: nonzero / True is walkable. C-contiguous bool and uint8
-        arrays are used in place (no copy). A :class:`PreparedGrid` (a static
+        arrays are used in place (no copy). A [`PreparedGrid`][PreparedGrid] (a static
         map indexed once) makes repeated queries much faster.
     start, goal : (row, col)
         Integer cell indices.
@@ -204,7 +204,7 @@ class AStar:
     Parameters
     ----------
     diagonal, corner_cutting
-        As for :func:`astar`.
+        As for [`astar()`][astar].
     jump_points : bool
         Use Jump Point Search where it applies (8-connected, no corner
         cutting, no cost grid). The cost is the same; False gives plain A*
@@ -231,7 +231,7 @@ class AStar:
         )
 
     def search(self, free: Any, start: Any, goal: Any, *, cost: Any = None) -> Path | None:
-        """Shortest path from ``start`` to ``goal`` over an array or a :class:`PreparedGrid`; see :func:`astar`."""
+        """Shortest path from ``start`` to ``goal`` over an array or a [`PreparedGrid`][PreparedGrid]; see [`astar()`][astar]."""
         sr, sc = as_cell(start, "start")
         gr, gc = as_cell(goal, "goal")
         if isinstance(free, PreparedGrid):

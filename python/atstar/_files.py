@@ -2,9 +2,9 @@
 
 Every writer (pictures, GIFs, logs, metrics, maps, sweep summaries) writes to a
 temporary name in the target's folder and renames it onto the target when it
-is complete (:func:`replacing`), so that Ctrl-C or an error part-way leaves the
+is complete ([`replacing()`][replacing]), so that Ctrl-C or an error part-way leaves the
 previous file, or none, never a truncated one. File names made from scene ids
-(``biwi_hotel:5``) go through :func:`safe_file_name`, so that they are valid on
+(``biwi_hotel:5``) go through [`safe_file_name()`][safe_file_name], so that they are valid on
 Windows and survive scp.
 """
 
@@ -60,6 +60,6 @@ def replacing(path: PathLike) -> Iterator[str]:
 
 @contextlib.contextmanager
 def open_replacing(path: PathLike, mode: str = "w", **kwargs: Any) -> Iterator[IO[Any]]:
-    """``open(path, mode, **kwargs)`` through :func:`replacing`: the file appears when it is closed, whole."""
+    """``open(path, mode, **kwargs)`` through [`replacing()`][replacing]: the file appears when it is closed, whole."""
     with replacing(path) as part, open(part, mode, **kwargs) as fh:
         yield fh

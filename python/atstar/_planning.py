@@ -35,7 +35,7 @@ __all__ = [
     "string_pull",
 ]
 
-#: Branch names of a :class:`Plan`, by the core's branch codes; VFH adds "vfh".
+#: Branch names of a [`Plan`][Plan], by the core's branch codes; VFH adds "vfh".
 BRANCHES = ("astar", "connection", "fallback", "no_path")
 
 #: How a cell path becomes the curve the heading is taken on, by the core's codes:
@@ -92,7 +92,7 @@ def select_goal(free: Any, robot: Any, target: Any, prev_heading: float | None =
     counter-clockwise. ``None`` when there is no walkable cell.
 
     With ``reachable``, a goal the robot cannot reach by A*'s moves
-    (``diagonal``, ``corner_cutting`` as for :func:`astar`) is replaced by the
+    (``diagonal``, ``corner_cutting`` as for [`astar()`][astar]) is replaced by the
     reachable cell nearest the target (one flood fill); ``None`` also when the
     robot's own cell is blocked.
     """
@@ -143,7 +143,7 @@ def string_pull(path: Any, free: Any, clearance: float = 1.0) -> npt.NDArray[np.
 
 
 def smooth_vertices(vertices: Any, free: Any = None, clearance: float = 1.0) -> npt.NDArray[np.float64]:
-    """Eq. 2 over given control vertices (e.g. :func:`string_pull`'s), clamped ends.
+    """Eq. 2 over given control vertices (e.g. [`string_pull()`][string_pull]'s), clamped ends.
 
     With ``free``, a segment keeps its control polyline unless the curve keeps
     the clearance of the two legs it rounds (capped at ``clearance`` cells).
@@ -160,8 +160,8 @@ def shape_path(path: Any, free: Any, path_mode: str = "pulled",
                clearance: float = 1.0) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """``(vertices, smoothed)`` of a cell path, exactly as the planners make them for ``path_mode``.
 
-    "pulled": :func:`string_pull` then :func:`smooth_vertices`; "grid": the
-    path's inflection points and :func:`smooth` (``free`` may then be None).
+    "pulled": [`string_pull()`][string_pull] then [`smooth_vertices()`][smooth_vertices]; "grid": the
+    path's inflection points and [`smooth()`][smooth] (``free`` may then be None).
     """
     mode = _path_mode(path_mode)
     cells = as_cells(path, "path")
@@ -189,7 +189,7 @@ def los_point(points: Any, origin: Any, lookahead: float) -> tuple[float, float]
 
 
 def los_heading(points: Any, origin: Any, lookahead: float) -> float:
-    """The desired heading gamma (eq. 7): from ``origin`` toward :func:`los_point`."""
+    """The desired heading gamma (eq. 7): from ``origin`` toward [`los_point()`][los_point]."""
     row, col = los_point(points, origin, lookahead)
     orow, ocol = _point(origin, "origin")
     return math.atan2(row - orow, col - ocol)
@@ -333,7 +333,7 @@ class AStarPlanner(_Replanning):
     """Plain A* re-planning, the paper's baseline: every cycle takes the A* path.
 
     ``path_mode="pulled"`` (default) takes the heading on the string-pulled
-    path (``clearance`` cells from obstacle cells, see :func:`string_pull`);
+    path (``clearance`` cells from obstacle cells, see [`string_pull()`][string_pull]);
     ``"grid"`` on the paper's B-spline over the grid path's inflection points.
     """
 
@@ -353,7 +353,7 @@ class ATStarPlanner(_Replanning):
     is thinned with start and goal kept and the path goes through the
     reachable connection candidate closest to ``prev_heading`` (closer than
     the A* path's heading). No such candidate: the A* path ("fallback").
-    ``path_mode`` and ``clearance`` as for :class:`AStarPlanner`; a connection
+    ``path_mode`` and ``clearance`` as for [`AStarPlanner`][AStarPlanner]; a connection
     path is pulled in two legs that meet at the connection point.
 
     ``candidate_radii`` (cells): take candidates on these circles, all ranked

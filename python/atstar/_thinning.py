@@ -57,7 +57,7 @@ def thin(free: Any, keep: Any = None, *, border: str = "obstacle", method: str =
     keep : sequence of (row, col), optional
         Cells to keep on the skeleton (the paper's improved thinning, eqs.
         15-18): each is modified as a corner, edge or inner cell (see
-        :func:`keep_modification`) and the protected cells are never deleted.
+        [`keep_modification()`][keep_modification]) and the protected cells are never deleted.
     border : {"obstacle", "fixed"}
         "obstacle" (default): cells outside the grid are obstacles, which is
         ``cv2.ximgproc.thinning`` on the grid padded with one obstacle cell,
@@ -119,7 +119,7 @@ class Thinning:
         self._method: int | None = None
 
     def thin(self, free: Any, keep: Any = None, *, border: str = "obstacle", method: str = "auto") -> BoolGrid:
-        """See :func:`thin`."""
+        """See [`thin()`][thin]."""
         self._method = None
         fixed, how = _options(border, method)
         skeleton: BoolGrid = self._impl.thin(as_free_grid(free), _keep(keep), fixed, how)
@@ -143,7 +143,7 @@ class Thinning:
     def method_used(self) -> str | None:
         """The method(s) the last call ran: "bitwise", "contour", "full-scan",
         or "bitwise+contour" when ``method="auto"`` handed the grid over to
-        the contour queue (thick open areas) after :attr:`hand_over`
+        the contour queue (thick open areas) after [`hand_over`][hand_over]
         sub-iterations; None before the first successful call."""
         if self._method is None:
             return None

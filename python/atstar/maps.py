@@ -245,7 +245,7 @@ class GridMap:
         return np.array([[cs, -sn, ox], [sn, cs, oy], [0.0, 0.0, 1.0]])
 
     def cell_to_map(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """(row, col) cell-unit points (..., 2) -> map-frame metres (mx, my) (see :meth:`map_to_world`);
+        """(row, col) cell-unit points (..., 2) -> map-frame metres (mx, my) (see [`map_to_world()`][map_to_world]);
         an integer cell gives its centre, ``(r - 0.5, c - 0.5)`` its upper-left corner."""
         c = np.asarray(cells, dtype=float)
         mx = (c[..., 1] + 0.5) * self.resolution  # along the map's x axis from its origin
@@ -304,7 +304,7 @@ class GridMap:
         Without ``strict`` a point off the map gives a cell outside the grid
         (negative or too large: do not index ``free`` with it, numpy would wrap
         it around); with ``strict=True`` such a point raises ``IndexError``
-        naming the point and the map's extent. See also :meth:`contains`.
+        naming the point and the map's extent. See also [`contains()`][contains].
         """
         cells = self._raw_cells(xy)
         if strict:
@@ -483,7 +483,7 @@ def read_image(path: PathLike) -> npt.NDArray[np.uint16]:
     """An 8-bit grey image (H, W): the mean of R, G and B, rounded (alpha is ignored).
 
     PGM or any image file Pillow reads; 16-bit images are reduced to 8 bits
-    first (see :func:`read_pixels`).
+    first (see [`read_pixels()`][read_pixels]).
     """
     colour, _ = read_pixels(path)
     return np.floor(_colour_sum(colour) / 3.0 + 0.5).astype(np.uint16)
@@ -538,7 +538,7 @@ def ros_occupancy(colour: npt.NDArray[np.uint8], alpha: npt.NDArray[np.uint8] | 
     """OccupancyGrid values (0..100, -1 unknown) from 8-bit pixels, by Nav2 map_server's rules.
 
     ``colour`` is ``(H, W, 1)`` grey or ``(H, W, 3)`` RGB, ``alpha`` ``(H, W)``
-    or None (see :func:`read_pixels`). Let ``m`` be the mean of R, G and B
+    or None (see [`read_pixels()`][read_pixels]). Let ``m`` be the mean of R, G and B
     (unrounded) and ``shade = m / 255``; ``occ = 1 - shade`` (``shade`` with
     ``negate``).
 
@@ -587,10 +587,10 @@ def load_ros_map(path: PathLike, *, unknown: str = "obstacle") -> GridMap:
     the lower-left corner), ``negate``, ``occupied_thresh`` and
     ``free_thresh`` are required, as map_server requires them; ``mode`` is
     "trinary" (the default), "scale" or "raw". Pixels become occupancy values
-    as Nav2's map server computes them (:func:`ros_occupancy`); 16-bit images
-    are reduced to 8 bits first (:func:`read_pixels`). ``unknown`` decides
+    as Nav2's map server computes them ([`ros_occupancy()`][ros_occupancy]); 16-bit images
+    are reduced to 8 bits first ([`read_pixels()`][read_pixels]). ``unknown`` decides
     whether unknown cells (-1) are walkable; a cell is walkable when its value
-    is below 50 (:func:`occupancy_to_free`).
+    is below 50 ([`occupancy_to_free()`][occupancy_to_free]).
     """
     from . import _yaml
 
@@ -640,7 +640,7 @@ def load_map(path: PathLike, *, unknown: str = "obstacle", threshold: int = 128)
 
     .yaml/.yml: ROS map_server; .map: MovingAI; .npy: an array (nonzero =
     walkable; NaN or infinite cells are an error naming the file and the
-    cell, as :func:`atstar.astar` has them); .png/.pgm/other images: grey
+    cell, as [`atstar.astar()`][atstar.astar] has them); .png/.pgm/other images: grey
     values >= ``threshold`` walkable (white = free). Only map_server maps have
     a resolution; the others come with ``has_resolution=False``.
     """

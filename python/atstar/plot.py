@@ -1,6 +1,6 @@
 """Pictures of maps, paths, runs and sweeps (matplotlib, imported on first use).
 
-Maps (:func:`save_map`) are drawn in world metres by default (x right, y up,
+Maps ([`save_map()`][save_map]) are drawn in world metres by default (x right, y up,
 from the map's resolution and origin) or in cells (``units="cells"``: column
 right, row 0 at the top, as numpy prints the array). Walkable cells are white,
 obstacles dark, unknown cells a blue-grey, and the band that inflation added
@@ -50,7 +50,7 @@ def _pyplot() -> Any:
 
 def _finish(fig: Any, filename: str, dpi: float | None = None) -> str:
     """Write and close a figure (tight bounding box: no label is clipped), whole or not at all
-    (:func:`atstar._files.replacing`); returns the file name."""
+    ([`atstar._files.replacing()`][atstar._files.replacing]); returns the file name."""
     plt = _pyplot()
     try:
         with replacing(filename) as part:
@@ -68,7 +68,7 @@ def _finish(fig: Any, filename: str, dpi: float | None = None) -> str:
 def map_image(grid: Any, free: Any = None) -> tuple[Any, dict[str, bool]]:
     """The RGB picture ``(H, W, 3)`` of a map and which of its cell kinds occur.
 
-    ``grid`` is a :class:`~atstar.maps.GridMap`; ``free`` the grid that was
+    ``grid`` is a [`GridMap`][atstar.maps.GridMap]; ``free`` the grid that was
     planned on (inflated), default ``grid.free``. Kinds: "free", "obstacle",
     "unknown" (occupancy -1, whichever way ``--unknown`` counted it),
     "inflated" (walkable in the map, blocked in ``free``).
@@ -104,7 +104,7 @@ def _crop_box(shape: tuple[int, int], points: list[Any], max_cells: int) -> tupl
 
 class _MapAxes:
     """Cell-unit points (row, col) to plot coordinates: world metres (the map's own conversion,
-    :meth:`atstar.maps.GridMap.cell_to_world`, so a rotated origin is drawn rotated) or cells."""
+    [`atstar.maps.GridMap.cell_to_world()`][atstar.maps.GridMap.cell_to_world], so a rotated origin is drawn rotated) or cells."""
 
     def __init__(self, grid: Any, units: str) -> None:
         if units not in ("m", "cells"):
@@ -169,7 +169,7 @@ def save_map(
     line with a marker on every cell, so that a smoothed path drawn after it
     stays visible on top of it. Axes are in metres (``units="m"``, from the
     map's resolution and origin) or cells. A map too large to show its cells
-    (fewer than :data:`MIN_CELL_PIXELS` screen pixels each) is cropped around
+    (fewer than `MIN_CELL_PIXELS` screen pixels each) is cropped around
     the path, start and goal; without those it is drawn whole.
     """
     plt = _pyplot()
@@ -272,7 +272,7 @@ def save_paths_figure(
     title: str | None = None,
     skeleton: Any = None,
 ) -> None:
-    """A plain grid with labelled paths, drawn in cells (:func:`save_map` for maps with metres)."""
+    """A plain grid with labelled paths, drawn in cells ([`save_map()`][save_map] for maps with metres)."""
     from .maps import GridMap
 
     save_map(filename, GridMap(free=np.asarray(free, dtype=bool)), paths=paths, start=start, goal=goal,
@@ -312,7 +312,7 @@ def _twins(runs: Sequence[Any]) -> list[str | None]:
 
 
 def _draw_map_walls(ax: Any, world_map: Any, view: tuple[float, float, float, float]) -> bool:
-    """A scene's grid map (:class:`atstar.sim.world.MapWorld`): its occupied cells within ``view``, in the
+    """A scene's grid map ([`atstar.sim.world.MapWorld`][atstar.sim.world.MapWorld]): its occupied cells within ``view``, in the
     obstacle colour, drawn in world coordinates. Returns whether any cell was drawn."""
     from .maps import GridMap
 
@@ -487,7 +487,7 @@ def heading_curve_deg(headings: npt.ArrayLike) -> npt.NDArray[np.float64]:
 
 def _threshold_lines(runs: Sequence[Any], config: Any) -> dict[float, list[str]]:
     """The heading threshold (degrees) of each AT* planner among the runs -> the planners with it:
-    what each planner was built with (:func:`atstar.follow.make_planner`), not a fixed number."""
+    what each planner was built with ([`atstar.follow.make_planner()`][atstar.follow.make_planner]), not a fixed number."""
     from ._planning import ATStarPlanner
     from .follow import PLANNERS, FollowerConfig, make_planner
 
@@ -614,7 +614,7 @@ def _animation_snapshots(run: Any, every: int) -> list[dict[str, Any]]:
 
 
 def animation_frames(run: Any, *, every: int = 2) -> int:
-    """How many frames :func:`save_animation` writes for ``run`` (for a progress bar)."""
+    """How many frames [`save_animation()`][save_animation] writes for ``run`` (for a progress bar)."""
     return len(_animation_snapshots(run, every))
 
 
@@ -624,7 +624,7 @@ def draw_run_world(ax: Any, run: Any, snapshot: dict[str, Any],
     where they are then (tracks faded), the robot's and the person's paths so far, the robot's pose.
 
     ``view`` (x0, x1, y0, y1) is the same for every frame: default, what the
-    whole run covers (as :func:`save_trajectories` shows it), so nothing the
+    whole run covers (as [`save_trajectories()`][save_trajectories] shows it), so nothing the
     run reaches is cut off; the axes are labelled in metres.
     """
     from matplotlib.patches import Circle
@@ -652,7 +652,7 @@ def draw_run_world(ax: Any, run: Any, snapshot: dict[str, Any],
 
 def save_animation(filename: str, run: Any, *, every: int = 2, fps: int = 10,
                    progress: Callable[[int, int], None] | None = None) -> None:
-    """An animated GIF of a run: the world with robot, person and other people (:func:`draw_run_world`,
+    """An animated GIF of a run: the world with robot, person and other people ([`draw_run_world()`][draw_run_world],
     one view for the whole run), and the rolling window.
 
     ``progress(frame, frames)`` is called as each frame is encoded.

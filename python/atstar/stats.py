@@ -28,7 +28,7 @@ def heading_changes_deg(desired: npt.ArrayLike) -> npt.NDArray[np.float64]:
 
 def heading_change_stats(desired: npt.ArrayLike, threshold_deg: float) -> dict[str, Any]:
     """The simulator's heading-change metrics of a commanded-heading series: max, mean and 95th
-    percentile of :func:`heading_changes_deg` (degrees, rounded to 1e-4) and the count above
+    percentile of [`heading_changes_deg()`][heading_changes_deg] (degrees, rounded to 1e-4) and the count above
     ``threshold_deg``; None where the series has fewer than two headings."""
     dg = heading_changes_deg(desired)
 

@@ -132,7 +132,7 @@ def iter_tasks(spec: SweepSpec) -> Iterator[dict[str, Any]]:
 
 
 def task_count(spec: SweepSpec) -> int:
-    """How many tasks :func:`iter_tasks` yields."""
+    """How many tasks [`iter_tasks()`][iter_tasks] yields."""
     return spec.scene_count() * len(spec.combos()) * len(spec.planners)
 
 
@@ -153,7 +153,7 @@ def scene_spec(task: dict[str, Any], duration: float) -> dict[str, Any]:
 
 
 def tasks(spec: SweepSpec) -> list[dict[str, Any]]:
-    """All tasks of a sweep as a list (:func:`iter_tasks` for large sweeps)."""
+    """All tasks of a sweep as a list ([`iter_tasks()`][iter_tasks] for large sweeps)."""
     return list(iter_tasks(spec))
 
 

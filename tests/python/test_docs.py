@@ -66,3 +66,41 @@ def test_the_cli_reference_is_every_parser_help():
     for nested in ("atstar scenario show", "atstar scenario check", "atstar ros2 follow", "atstar ros2 sim"):
         assert f"\n## {nested}\n" in rendered and f"usage: {nested}" in rendered, nested
     assert rendered == hook.on_page_markdown(page, None, None, None)  # the same every build
+
+
+SPHINX_ROLE = re.compile(r":(?:class|attr|func|meth|data|mod|exc|obj|py:\w+):`")
+
+
+def test_no_sphinx_role_in_the_docstrings():
+    """mkdocstrings does not resolve reStructuredText roles; a cross-reference is written
+    [`name`][target] (mkdocs.yml: scoped and relative cross-references), which
+    mkdocs build --strict checks."""
+    found = [
+        f"{path.relative_to(REPO)}:{n}: {line.strip()}"
+        for path in sorted((REPO / "python").rglob("*.py*"))
+        for n, line in enumerate(path.read_text().splitlines(), 1)
+        if SPHINX_ROLE.search(line)
+    ]
+    assert found == []
+
+
+def test_the_built_api_pages_show_no_raw_role(tmp_path):
+    """The site as a browser shows it: no ':class:' or ':meth:' left in the API pages."""
+    if importlib.util.find_spec("mkdocs") is None:
+        import pytest
+
+        pytest.skip("mkdocs is not installed (pip install -e '.[docs]')")
+    import subprocess
+    import sys
+
+    site = tmp_path / "site"
+    done = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--quiet", "--site-dir", str(site)],
+        cwd=REPO, capture_output=True, text=True, env={**__import__("os").environ, "NO_MKDOCS_2_WARNING": "1"},
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    pages = sorted((site / "api").rglob("*.html"))
+    assert pages
+    raw = re.compile(r":(?:class|attr|func|meth|data|mod|exc|obj):(?:</code>|<code>|`|\s)")
+    found = [str(p.relative_to(site)) for p in pages if raw.search(p.read_text())]
+    assert found == []

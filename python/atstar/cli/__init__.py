@@ -18,8 +18,8 @@
     atstar --version
 
 A command module exposes ``register(subparsers)``, which adds its commands
-with ``set_defaults(func=handler)``; :func:`main` runs the handler through
-:func:`~atstar.cli._common.run_command`, so that every command answers bad
+with ``set_defaults(func=handler)``; [`main()`][main] runs the handler through
+[`run_command()`][atstar.cli._common.run_command], so that every command answers bad
 input with one line on stderr and exit code 2, and Ctrl-C with one line and
 exit code 130. ``atstar plan`` exits with 1 when there is no path (a result,
 not an error: the picture is written), so that a script can tell.

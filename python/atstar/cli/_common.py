@@ -40,7 +40,7 @@ def run_command(prog: str, func: Handler, args: argparse.Namespace) -> int:
 
     Bad input is what the library raises for it: ``ValueError``, ``TypeError``,
     ``IndexError`` and ``OSError`` (a missing or unwritable file); a missing
-    optional dependency is :class:`MissingExtra` (exit 2 too). A command
+    optional dependency is [`MissingExtra`][MissingExtra] (exit 2 too). A command
     that wants to say more on Ctrl-C raises ``KeyboardInterrupt(message)``.
     """
     try:
@@ -191,7 +191,7 @@ def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], align: str,
 
 
 def metrics_table(rows: list[tuple[str, str, dict[str, Any]]]) -> str:
-    """Rows of (scenario, planner, metrics) as an aligned text table (:func:`text_table`)."""
+    """Rows of (scenario, planner, metrics) as an aligned text table ([`text_table()`][text_table])."""
     cells = [[scen, planner, *("-" if m[k] is None else fmt.format(m[k]) for _, k, fmt in TABLE)]
              for scen, planner, m in rows]
     return text_table(["scenario", "planner", *(h for h, _, _ in TABLE)], cells, "ll" + "r" * len(TABLE))

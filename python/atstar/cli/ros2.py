@@ -1,5 +1,5 @@
 """``atstar ros2 follow`` and ``atstar ros2 sim``: the follower node and the simulator
-node (:mod:`atstar.ros.node`, :mod:`atstar.ros.simnode`). Arguments after
+node ([`atstar.ros.node`][atstar.ros.node], [`atstar.ros.simnode`][atstar.ros.simnode]). Arguments after
 ``--ros-args`` go to ROS (parameters, remapping, a params file)."""
 
 from __future__ import annotations

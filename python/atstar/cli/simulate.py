@@ -168,7 +168,7 @@ def _new_bag_folder(path: str) -> None:
 
 def write_run_outputs(out: str, run: Any, cfg: Any, *, gif: bool = False, quiet: bool = False) -> dict[str, Any]:
     """What ``atstar run`` writes for a run into ``out``: logs, trajectory and headings plots, the GIF
-    (``gif``), and ``metrics_SCENARIO_PLANNER.json`` (file names through :func:`run_file`); returns
+    (``gif``), and ``metrics_SCENARIO_PLANNER.json`` (file names through [`run_file()`][run_file]); returns
     what that file holds. ``cfg``: the run's SimConfig with its scenario applied (the thresholds the
     run's planner had are drawn)."""
     from .. import plot

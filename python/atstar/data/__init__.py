@@ -27,7 +27,7 @@ _HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def path(name: str) -> str:
-    """The path of the example file ``name`` (one of :data:`FILES`)."""
+    """The path of the example file ``name`` (one of `FILES`)."""
     if name not in FILES:
         raise ValueError(f"name: expected one of {', '.join(FILES)}, got {name!r}")
     where = os.path.join(_HERE, name)

@@ -1,5 +1,5 @@
 """The following stack as a library (ALGORITHM.md §11): one object per stage
-of the loop, composed once in :class:`Follower`.
+of the loop, composed once in [`Follower`][Follower].
 
     scan -> Perception (window) -> Tracker (person) -> goal -> planner -> Controller (v, omega)
          -> Safety (limits, check, collision monitor) -> (v, omega) sent

@@ -44,7 +44,7 @@ def _mount(value: Any, name: str) -> tuple[float, float, float]:
 
 @dataclass(frozen=True)
 class FollowerConfig:
-    """Parameters of :class:`atstar.Follower` (defaults: ALGORITHM.md).
+    """Parameters of [`atstar.Follower`][atstar.Follower] (defaults: ALGORITHM.md).
 
     Window (§1): ``window_cells`` x ``window_cells`` cells of ``cell`` m in
     front of the robot, which stands at the centre of cell
@@ -76,16 +76,16 @@ class FollowerConfig:
     threshold the metrics count heading changes above.
 
     Footprint: ``footprint``, the robot's body in the base frame (a radius in m, a list of
-    polygon vertices [[x, y], ...], or a :class:`~atstar.follow.Footprint`; None: none). Laser
+    polygon vertices [[x, y], ...], or a [`Footprint`][atstar.follow.Footprint]; None: none). Laser
     returns inside it are the robot itself: they are dropped and counted
-    (:attr:`atstar.follow.Command.self_returns`); the simulator counts the contacts of this shape
+    (`atstar.follow.Command.self_returns`); the simulator counts the contacts of this shape
     instead of the ``robot_radius`` disc. Planning keeps inflating by ``robot_radius``.
 
     Lasers: ``laser_pose`` (x, y, yaw) of the scanner in the robot frame (m, m,
     rad); for several scanners (front and rear, or any set) ``lasers``, one
-    mount (x, y, yaw) each, in the order :meth:`atstar.Follower.step` takes
+    mount (x, y, yaw) each, in the order [`atstar.Follower.step()`][atstar.Follower.step] takes
     their scans (``laser_pose`` is then the first, or left at its default);
-    :attr:`mounts` is the tuple in use either way. ``memory`` seconds of obstacles remembered beside and behind the
+    [`mounts`][mounts] is the tuple in use either way. ``memory`` seconds of obstacles remembered beside and behind the
     robot, carried by the compass and the robot's motion; ``shadows_blocked``
     treats cells the laser has not seen as obstacles.
 
@@ -109,7 +109,7 @@ class FollowerConfig:
 
     Vehicle limits and safety (docs/algorithm.md §11): ``alpha_max`` (rad/s²)
     bounds the change of the turn rate. ``safety_check`` (one of
-    :data:`SAFETY_CHECKS`) checks the command over ``check_horizon`` s against
+    `SAFETY_CHECKS`) checks the command over ``check_horizon`` s against
     the obstacle points (every laser and the memory) and the predicted people
     (``check_step`` s apart; the prediction's radius grows by
     ``people_spread`` m per s): the robot must be able to stop (after
@@ -250,7 +250,7 @@ class FollowerConfig:
 
     @property
     def mounts(self) -> tuple[tuple[float, float, float], ...]:
-        """The laser mounts (x, y, yaw) in use, one per scan that :meth:`atstar.Follower.step` takes."""
+        """The laser mounts (x, y, yaw) in use, one per scan that [`atstar.Follower.step()`][atstar.Follower.step] takes."""
         return self.lasers or (self.laser_pose,)
 
     @property

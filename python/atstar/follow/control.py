@@ -1,8 +1,8 @@
 """The controller (ALGORITHM.md §10, §11; docs/algorithm.md §11): a plan's
 heading and the tracked person to a desired (v, omega), with the lost-target
 rules and the recovery from a blocked path, as one named state per cycle. The
-vehicle limits and the safety layer (:mod:`atstar.follow.safety`) come after
-it; :meth:`Controller.sent` tells it what was sent."""
+vehicle limits and the safety layer ([`atstar.follow.safety`][atstar.follow.safety]) come after
+it; [`Controller.sent()`][Controller.sent] tells it what was sent."""
 
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ class Controller:
 
     ``heading`` is the plan's desired heading in the robot frame (radians;
     None without a plan). The vehicle limits and the safety checks apply
-    afterwards; :meth:`sent` records the command that went to the wheels and
+    afterwards; [`sent()`][sent] records the command that went to the wheels and
     whether the safety layer held the robot back (blocked). ``may_reverse``
     (set by the follower each cycle) says whether space behind the robot is
     known to be free.

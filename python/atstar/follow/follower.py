@@ -1,5 +1,5 @@
 """The following stack composed once (ALGORITHM.md §11): scan -> perception ->
-tracker -> goal -> planner -> controller, in :meth:`Follower.step`, the only
+tracker -> goal -> planner -> controller, in [`Follower.step()`][Follower.step], the only
 place where the stages meet."""
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ PLANNERS = ("atstar", "astar", "atstar_paper", "astar_paper", "heading_penalty",
 
 
 def make_planner(name: str, config: FollowerConfig | None = None) -> Planner:
-    """A planner by name (one of :data:`PLANNERS`), with the config's planner parameters."""
+    """A planner by name (one of `PLANNERS`), with the config's planner parameters."""
     cfg = config or FollowerConfig()
     la, cl, mode = cfg.lookahead, cfg.clearance, cfg.path_mode
     if name == "atstar":
@@ -75,15 +75,15 @@ class Command:
     """One step's output.
 
     ``v`` (m/s) and ``omega`` (rad/s) to send to the base; ``state`` (one of
-    :data:`atstar.follow.STATES`); ``plan`` (the planner's :class:`Plan`, or
+    `atstar.follow.STATES`); ``plan`` (the planner's [`Plan`][Plan], or
     None); ``goal`` (window cell or None); ``target`` (the tracked person,
     robot frame (x, y) m, or None); ``desired_heading`` (the plan's heading
     in the compass frame, radians, or None); ``window`` (the walkable grid
     planned in); ``safety`` (what the check and the monitor did, a
-    :class:`~atstar.follow.SafetyResult`); ``timings`` (µs per stage); ``self_returns`` (laser
+    [`SafetyResult`][atstar.follow.SafetyResult]); ``timings`` (µs per stage); ``self_returns`` (laser
     returns inside ``FollowerConfig.footprint``, the robot itself, dropped this step);
-    ``people`` (every track, the followed person first: :class:`~atstar.follow.People`, whose items
-    are :class:`~atstar.follow.Person` objects with ``id``, ``xy``, ``velocity``, ``covariance``,
+    ``people`` (every track, the followed person first: [`People`][atstar.follow.People], whose items
+    are [`Person`][atstar.follow.Person] objects with ``id``, ``xy``, ``velocity``, ``covariance``,
     ``confirmed`` and ``followed``, robot frame).
     """
 
@@ -149,11 +149,11 @@ def _angle(value: Any, name: str) -> float:
 
 
 class Follower:
-    """Follows a person: one :meth:`step` per laser scan.
+    """Follows a person: one [`step()`][step] per laser scan.
 
-    ``planner`` is a name from :data:`PLANNERS` (built with ``config``'s
+    ``planner`` is a name from `PLANNERS` (built with ``config``'s
     planner parameters) or a planner object with ``plan(free, start, goal,
-    prev_heading=None)``. ``config`` is a :class:`FollowerConfig`.
+    prev_heading=None)``. ``config`` is a [`FollowerConfig`][FollowerConfig].
     """
 
     def __init__(self, planner: str | Any = "atstar", config: FollowerConfig | None = None) -> None:
@@ -223,21 +223,21 @@ class Follower:
         return (dx, dy, dyaw)
 
     def set_target(self, track_id: int) -> bool:
-        """Follow the tracked person ``track_id`` (an ``id`` of :attr:`Command.people`) from the next
+        """Follow the tracked person ``track_id`` (an ``id`` of `Command.people`) from the next
         step on; False (and nothing changes) when there is no such track."""
         return self.tracker.follow(track_id)
 
     def predicted_people(self, people: People | None = None) -> PredictedPeople:
         """Every track of the last step (or ``people``) as the safety layer takes them: bodies of
         ``person_radius`` (the uncertainty growing by ``people_spread`` m/s) predicted over
-        ``check_horizon`` every ``check_step`` s, robot frame (see :meth:`_safety_people`)."""
+        ``check_horizon`` every ``check_step`` s, robot frame (see `_safety_people()`)."""
         return self._safety_people(self._estimate, self.tracker.people if people is None else people)
 
     def step(self, scan: Any, heading: float, target: Any = None, *, bearing: float | None = None,
              odometry: Any = None, dt: float = 0.1, detections: Any = None) -> Command:
         """One cycle: the scan, the compass heading, and the person if a detector saw them.
 
-        ``scan``: sensor_msgs/LaserScan-like (see :func:`atstar.follow.as_scan`),
+        ``scan``: sensor_msgs/LaserScan-like (see [`atstar.follow.as_scan()`][atstar.follow.as_scan]),
         or with several lasers (``config.lasers``) a list of them, one per
         mount in that order. REP-117: ``+inf`` is "nothing within range",
         ``-inf`` an obstacle closer than ``range_min``, NaN, ``0.0`` and values

@@ -3,8 +3,8 @@ y left, metres), one object for every part of the stack that needs it.
 
 The follower drops the laser returns inside it (the robot's own body: a
 wheelchair's frame, a neighbouring sensor, a bumper seen by a scanner mounted
-behind it) and counts them in :attr:`atstar.follow.Command.self_returns`; the
-simulator counts the contacts of this shape (:mod:`atstar.sim.contacts`).
+behind it) and counts them in [`atstar.follow.Command.self_returns`][atstar.follow.Command.self_returns]; the
+simulator counts the contacts of this shape ([`atstar.sim.contacts`][atstar.sim.contacts]).
 Distances are computed in C++ (``cpp/include/atstar/footprint.hpp``).
 """
 
@@ -28,7 +28,7 @@ class Footprint:
     ((k, 2) x, y in the base frame, m, in order round the boundary, either direction).
 
     ``Footprint(0.25)``, ``Footprint([[-0.25, -0.33], [0.9, -0.33], [0.9, 0.33], [-0.25, 0.33]])``,
-    or :meth:`of` for what a configuration file holds (a number or a list of points).
+    or [`of()`][of] for what a configuration file holds (a number or a list of points).
     A bad shape is one ValueError saying what is wrong (a radius <= 0, fewer than 3 vertices, a
     zero area, crossing edges, the base origin not strictly inside).
     """

@@ -39,7 +39,7 @@ class Perception:
     ``build(scans, points, person)`` rasterises this step's points (every
     laser's) and the remembered points that no laser sees now (outside every
     scan's field of view from its mount, seen within ``memory`` seconds) with
-    the inflation rules of :func:`rasterize`, after removing the person's
+    the inflation rules of [`rasterize()`][rasterize], after removing the person's
     returns, and remembers these points. ``scans`` is one scan or the list of
     them in the order of ``config.mounts``.
     ``old_points(age)`` gives where obstacles were ``age`` seconds ago (for

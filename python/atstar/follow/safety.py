@@ -6,7 +6,7 @@ wheels.
     desired (v, omega) -> limits (accel, decel, alpha) -> check -> monitor -> sent (v, omega)
 
 Both run in C++ (``atstar._core.SafetyCore``, ``cpp/include/atstar/safety.hpp``).
-The people come as arrays (:class:`PredictedPeople`: positions over time, an
+The people come as arrays ([`PredictedPeople`][PredictedPeople]: positions over time, an
 uncertainty radius per time, a flag for the followed person), the obstacles as
 points in the robot frame (every laser's and the perception's memory), so the
 source of the predictions can change without touching the checks.
@@ -82,7 +82,7 @@ class SafetyResult:
     ``v``, ``omega``: the command sent (m/s, rad/s); ``passed``: the desired
     command (within the limits) passed the check unchanged; ``feasible``: some
     command of the dynamic window met every requirement; ``evaluated``: the
-    candidates checked; ``action``: the monitor's (one of :data:`ACTIONS`);
+    candidates checked; ``action``: the monitor's (one of `ACTIONS`);
     ``time_to_collision``: of the command the monitor was given (s; inf: none
     within the horizon).
     """
@@ -97,7 +97,7 @@ class SafetyResult:
 
 
 def footprint_of(config: FollowerConfig) -> tuple[float, Array | None]:
-    """The robot's footprint for the checks: ``config.footprint`` (an :class:`atstar.follow.Footprint`,
+    """The robot's footprint for the checks: ``config.footprint`` (an [`atstar.follow.Footprint`][atstar.follow.Footprint],
     a disc or a polygon in the base frame) when the config has one, else the disc of ``robot_radius``.
     Returns (radius that reaches every point of it, polygon (k, 2) or None)."""
     fp = config.footprint
@@ -115,8 +115,8 @@ class Safety:
     ``step(desired, current, points, people, dt, v_min=0.0)``: ``desired``
     (v, omega) from the controller, ``current`` (v, omega) the command sent
     last, ``points`` (k, 2) obstacle points (robot frame, m), ``people`` a
-    :class:`PredictedPeople`, ``v_min`` (<= 0) how fast the robot may reverse
-    now. Returns a :class:`SafetyResult`.
+    [`PredictedPeople`][PredictedPeople], ``v_min`` (<= 0) how fast the robot may reverse
+    now. Returns a [`SafetyResult`][SafetyResult].
     """
 
     def __init__(self, config: FollowerConfig | None = None) -> None:

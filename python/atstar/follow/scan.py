@@ -75,7 +75,7 @@ class Scan:
 
 
 def as_scan(scan: Any) -> Scan:
-    """A :class:`Scan` from anything with LaserScan's fields: a ROS message, a
+    """A [`Scan`][Scan] from anything with LaserScan's fields: a ROS message, a
     rosbags message, a dict, a namespace (duck typing)."""
     if isinstance(scan, Scan):
         return scan
@@ -92,8 +92,8 @@ def as_scan(scan: Any) -> Scan:
 
 
 def as_scans(scan: Any, count: int) -> list[Scan]:
-    """One :class:`Scan` per laser mount: ``scan`` is one scan (``count`` 1) or a list / tuple of
-    ``count`` of them, in the mounts' order (see :func:`as_scan` for what a scan may be)."""
+    """One [`Scan`][Scan] per laser mount: ``scan`` is one scan (``count`` 1) or a list / tuple of
+    ``count`` of them, in the mounts' order (see [`as_scan()`][as_scan] for what a scan may be)."""
     if isinstance(scan, (list, tuple)):
         if len(scan) != count:
             raise ValueError(f"scan: expected one scan per laser mount ({count}, FollowerConfig.mounts), "
@@ -107,11 +107,11 @@ def as_scans(scan: Any, count: int) -> list[Scan]:
 
 @dataclass(frozen=True)
 class ScanReading:
-    """One cycle's scans read into points (:func:`read_scans`).
+    """One cycle's scans read into points ([`read_scans()`][read_scans]).
 
     ``points``: every laser's points (robot frame, m), one laser after the other, the robot's
     own returns dropped; ``segments``: where each laser's points begin and where the laser stands
-    ((k, 3) of begin, x, y), as :func:`atstar.follow.cluster_points` and the tracker take them;
+    ((k, 3) of begin, x, y), as [`atstar.follow.cluster_points()`][atstar.follow.cluster_points] and the tracker take them;
     ``self_returns``: returns inside the footprint, dropped; ``blind``: the indices of the scans
     with no reading that tells of the world (REP-117: every reading NaN, an error code, out of
     limits, or the robot itself; an all-``+inf`` scan is valid, "nothing within range").
@@ -125,8 +125,8 @@ class ScanReading:
 
 def read_scans(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...],
                footprint: Footprint | None = None) -> ScanReading:
-    """Every scan's points in the robot frame (see :func:`scan_points`), without the returns inside
-    ``footprint``, and what the readings were (:class:`ScanReading`)."""
+    """Every scan's points in the robot frame (see [`scan_points()`][scan_points]), without the returns inside
+    ``footprint``, and what the readings were ([`ScanReading`][ScanReading])."""
     fp = None if footprint is None else footprint.core
     parts, own, blind = [], 0, []
     for i, (sc, m) in enumerate(zip(scans, mounts)):
@@ -150,8 +150,8 @@ def scans_points(scans: list[Scan], mounts: tuple[tuple[float, float, float], ..
                  footprint: Footprint | None = None) -> tuple[Array, Array]:
     """Every scan's points (robot frame, m), one laser after the other, and the segments
     that say where each laser's points begin: a (k, 3) array of (begin, x, y) with the
-    laser's position (m, robot frame), as :func:`atstar.follow.cluster_points` and the
-    tracker take them. Returns inside ``footprint`` are dropped (:func:`read_scans` also
+    laser's position (m, robot frame), as [`atstar.follow.cluster_points()`][atstar.follow.cluster_points] and the
+    tracker take them. Returns inside ``footprint`` are dropped ([`read_scans()`][read_scans] also
     counts them)."""
     reading = read_scans(scans, mounts, footprint)
     return reading.points, reading.segments

@@ -141,7 +141,7 @@ class People:
     [first, last) scan points of each track's measurement this step,
     ``still`` (k,) measured this step by a cluster where something already
     stood ``static_after`` s before. The followed person, when there is one,
-    comes first. Iterating gives :class:`Person` objects."""
+    comes first. Iterating gives [`Person`][Person] objects."""
 
     ids: npt.NDArray[np.int64]
     xy: Array
@@ -183,16 +183,16 @@ class Tracker:
     segments=None)`` each step, with the scans' points (robot frame, each
     laser's in beam order, one laser after the other; ``segments`` says where
     each laser's points begin and where it stands, as
-    :func:`atstar.follow.scans_points` gives it; None: one laser at the
+    [`atstar.follow.scans_points()`][atstar.follow.scans_points] gives it; None: one laser at the
     robot's centre), the robot's
     dead-reckoned pose (x, y, yaw) in the odometry frame, the step's time,
     a camera bearing (radians, robot frame) and/or a detector's position
     (robot frame), and the obstacle points of ``static_after`` seconds ago
-    (robot frame). Returns an :class:`Estimate`, or None when there is no
+    (robot frame). Returns an [`Estimate`][Estimate], or None when there is no
     track (never seen, or lost for longer than ``lost_timeout``).
     ``detections``: the detector's (x, y) of the other people it saw (robot
     frame; a detection of the followed person among them is recognised and
-    left out). After each update :attr:`people` holds every track.
+    left out). After each update `people` holds every track.
 
     Everyone else (``cpp/src/tracking.cpp``): two leg-like clusters side by side
     (each at most 0.25 m wide, centroids within 0.55 m) are one person's legs

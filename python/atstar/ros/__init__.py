@@ -1,14 +1,14 @@
 """atstar on ROS: the messages, bags, and the nodes.
 
-- :mod:`atstar.ros.messages`: ROS messages in and out by their fields (duck
+- `atstar.ros.messages`: ROS messages in and out by their fields (duck
   typed), without a ROS installation; its functions are here too
   (``atstar.ros.scan_from_msg``, ...).
-- :mod:`atstar.ros.inputs`: what a follower node does with its messages
+- [`atstar.ros.inputs`][atstar.ros.inputs]: what a follower node does with its messages
   (stamps, odometry, the person, staleness), without ROS.
-- :mod:`atstar.ros.bag`: replaying a recorded bag (what ``atstar replay``
+- [`atstar.ros.bag`][atstar.ros.bag]: replaying a recorded bag (what ``atstar replay``
   does) and writing a simulator run as a bag (needs ``rosbags``).
-- :mod:`atstar.ros.node`: the follower as a ROS 2 lifecycle node (needs rclpy).
-- :mod:`atstar.ros.simnode`: the simulator as a ROS 2 node (needs rclpy).
+- [`atstar.ros.node`][atstar.ros.node]: the follower as a ROS 2 lifecycle node (needs rclpy).
+- [`atstar.ros.simnode`][atstar.ros.simnode]: the simulator as a ROS 2 node (needs rclpy).
 """
 
 from . import messages

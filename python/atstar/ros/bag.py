@@ -1,6 +1,6 @@
 """Bags: the follower replayed on a recorded bag (what ``atstar replay`` does,
-callable from Python: :func:`replay`), and a simulator run written as a bag
-(:func:`write_run_bag`, ``atstar run --bag``). Read and written with the
+callable from Python: [`replay()`][replay]), and a simulator run written as a bag
+([`write_run_bag()`][write_run_bag], ``atstar run --bag``). Read and written with the
 pure-Python ``rosbags`` package (the ``atstar[ros]`` extra): ROS 1 ``.bag``,
 ROS 2 sqlite3 and mcap.
 
@@ -8,7 +8,7 @@ Every topic is matched by the bag's receive time (log time): for each scan,
 the latest heading and odometry received at or before it, and the target and
 bearing received at or before it and not yet used (messages received at the
 same instant as the scan count). A target or bearing is used once, at the
-scan it belongs to, and only if it is at most :data:`STALE_S` old there; on
+scan it belongs to, and only if it is at most `STALE_S` old there; on
 later scans it is not seen (the follower's tracker carries the person between
 detections). The robot's motion between two scans is what its odometry says
 (``odom``), never what atstar commands; without odometry no translation is
@@ -80,7 +80,7 @@ def _ros_name(msgtype: str) -> str:
 
 def require_rosbags() -> None:
     """Check that the rosbags package is there, or say in one line which extra installs it
-    (:class:`MissingExtra`, an ImportError)."""
+    ([`MissingExtra`][MissingExtra], an ImportError)."""
     try:
         import rosbags.highlevel  # noqa: F401
         import rosbags.rosbag1  # noqa: F401
@@ -98,7 +98,7 @@ class BagError(ValueError):
 
 @dataclass
 class ScanInput:
-    """What :meth:`atstar.Follower.step` is given for one scan."""
+    """What [`atstar.Follower.step()`][atstar.Follower.step] is given for one scan."""
 
     t_ns: int  # receive time
     scan: Any  # the atstar.Scan of the message
@@ -137,12 +137,12 @@ def bag_format(path: Path) -> str:
 
 
 class BagInputs:
-    """The follower's inputs from a bag, one :class:`ScanInput` per scan (a context manager).
+    """The follower's inputs from a bag, one [`ScanInput`][ScanInput] per scan (a context manager).
 
     ``topics`` maps "scan", "heading" and optionally "target", "bearing",
     "odom" and "people" to topic names (or None); the option names (``--scan``, ...) are
     used in the messages. A target, bearing or people message goes to one scan only (the
-    first received at or after it, if at most :data:`STALE_S` later). Bad bags raise :class:`BagError` (a ValueError)
+    first received at or after it, if at most `STALE_S` later). Bad bags raise [`BagError`][BagError] (a ValueError)
     naming the topic or the file.
     """
 
@@ -553,8 +553,8 @@ def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str 
     summary), ``headings.png``, ``windows.gif`` (``gif``) and a bag of
     /cmd_vel and /atstar/path in the input's format. ``progress(what, done,
     total)`` is called per scan ("replaying") and per GIF frame ("drawing").
-    A bag that cannot be replayed raises :class:`BagError` (a ValueError),
-    a missing rosbags :class:`~atstar._extras.MissingExtra`; then nothing is
+    A bag that cannot be replayed raises [`BagError`][BagError] (a ValueError),
+    a missing rosbags [`MissingExtra`][atstar._extras.MissingExtra]; then nothing is
     left in ``out`` (nor ``out`` itself, when the replay made it).
     """
     from .. import plot
@@ -625,7 +625,7 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
 # A simulator run as a bag
 # ---------------------------------------------------------------------------
 
-#: The topics :func:`write_run_bag` writes, with their types (what ``atstar ros2 sim`` publishes).
+#: The topics [`write_run_bag()`][write_run_bag] writes, with their types (what ``atstar ros2 sim`` publishes).
 RUN_BAG_TOPICS = (("/scan", "sensor_msgs/msg/LaserScan"), ("/imu", "sensor_msgs/msg/Imu"),
                   ("/odom", "nav_msgs/msg/Odometry"), ("/person", "geometry_msgs/msg/PointStamped"),
                   ("/person_bearing", "std_msgs/msg/Float64"), ("/people", "geometry_msgs/msg/PoseArray"))
@@ -636,7 +636,7 @@ def write_run_bag(path: str | os.PathLike[str], inputs: list[dict[str, Any]], dt
     """Write a simulator run (``simulate(..., record_inputs=True).inputs``) as a ROS 2 bag folder.
 
     The messages are those ``atstar ros2 sim`` publishes
-    (:class:`atstar.ros.simio.SensorMessages`), each received at its cycle's
+    ([`atstar.ros.simio.SensorMessages`][atstar.ros.simio.SensorMessages]), each received at its cycle's
     stamp: /scan, /imu, /odom, /people (everyone else the detector saw, base frame), and
     /person (base frame) and /person_bearing when the camera saw the person. ``commands`` (v, omega per cycle) fill the
     odometry's twist. ``storage``: "mcap" (Jazzy's default) or "sqlite3".

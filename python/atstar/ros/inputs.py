@@ -1,17 +1,17 @@
 """What the follower node does with its messages, without ROS: stamps, odometry,
-the person, staleness, then one :meth:`atstar.Follower.step` per cycle.
+the person, staleness, then one [`atstar.Follower.step()`][atstar.Follower.step] per cycle.
 
-:class:`FollowerInputs` is fed messages (anything shaped like them: rclpy
+[`FollowerInputs`][FollowerInputs] is fed messages (anything shaped like them: rclpy
 messages in the node, dicts in ``atstar run --as-messages``) with the time
-they were received on the node's clock, and returns a :class:`Cycle` for each
+they were received on the node's clock, and returns a [`Cycle`][Cycle] for each
 scan of the first laser (the one that drives the cycle):
 
 - every message is checked first; a bad one (a NaN or out-of-range header,
   scan metadata, orientation, pose, twist, person point) is dropped and
-  counted in :attr:`FollowerInputs.dropped` by topic role and reason, never
+  counted in `FollowerInputs.dropped` by topic role and reason, never
   raised. NaN, +-inf and 0.0 in ``ranges`` are readings and go to the follower.
 - the odometry is matched to each scan by stamp (interpolated, see
-  :class:`~atstar.ros.messages.OdometryBuffer`); the motion between two
+  [`OdometryBuffer`][atstar.ros.messages.OdometryBuffer]); the motion between two
   scans is the relative pose of the odometry at their stamps.
 - a person (PointStamped / PoseStamped) in the base frame is carried by the
   odometry from its stamp to the scan's; one in the odometry frame is put into
@@ -66,7 +66,7 @@ def nearest_ahead(people: Any, max_range: float = SET_TARGET_RANGE) -> Any:
 
 
 def choose_nearest_ahead(follower: Any, command: Any) -> tuple[bool, str]:
-    """``~/set_target``: make the nearest track ahead within :data:`SET_TARGET_RANGE` of the last
+    """``~/set_target``: make the nearest track ahead within `SET_TARGET_RANGE` of the last
     command's ``people`` the followed person. Returns (success, message)."""
     choose = getattr(follower, CHOOSE_TRACK, None)
     if follower is None:
@@ -115,9 +115,9 @@ class Cycle:
 
 
 class FollowerInputs:
-    """Messages in, :meth:`atstar.Follower.step` calls out (see the module's docstring).
+    """Messages in, [`atstar.Follower.step()`][atstar.Follower.step] calls out (see the module's docstring).
 
-    ``follower``: an :class:`atstar.Follower`; ``lasers``: how many scan
+    ``follower``: an [`atstar.Follower`][atstar.Follower]; ``lasers``: how many scan
     topics (scans of laser 0 drive the cycle; with several, the latest scan of
     each goes in as a list, in order); ``heading``: "imu" (sensor_msgs/Imu) or
     "odom" (the odometry's yaw); ``base_frame`` / ``odom_frame``: the frames a

@@ -7,27 +7,27 @@ plain dicts with the fields of the ROS message, nested as in the message
 (``{"linear": {"x": ...}, ...}``), which a ROS node copies into its message
 type and ``atstar replay`` writes into bags.
 
-- :func:`scan_from_msg`: sensor_msgs/LaserScan -> :class:`atstar.Scan` (REP-117).
-- :func:`grid_from_msg` / :func:`grid_to_msg`: nav_msgs/OccupancyGrid <->
-  :class:`atstar.maps.GridMap`. The message's ``data`` is row-major with row 0
+- [`scan_from_msg()`][scan_from_msg]: sensor_msgs/LaserScan -> [`atstar.Scan`][atstar.Scan] (REP-117).
+- [`grid_from_msg()`][grid_from_msg] / [`grid_to_msg()`][grid_to_msg]: nav_msgs/OccupancyGrid <->
+  [`atstar.maps.GridMap`][atstar.maps.GridMap]. The message's ``data`` is row-major with row 0
   at the origin (the bottom of the map); a GridMap's row 0 is the image's top
   row, so the rows are flipped both ways.
-- :func:`path_to_msg`: a plan or cells -> nav_msgs/Path; :func:`twist_to_msg`:
+- [`path_to_msg()`][path_to_msg]: a plan or cells -> nav_msgs/Path; [`twist_to_msg()`][twist_to_msg]:
   a command -> geometry_msgs/Twist.
-- :func:`yaw_from_msg`, :func:`point_from_msg`, :func:`pose2d_from_msg`,
-  :func:`relative_pose`: the headings, positions and odometry that
-  :meth:`atstar.Follower.step` takes, from sensor_msgs/Imu, nav_msgs/Odometry,
+- [`yaw_from_msg()`][yaw_from_msg], [`point_from_msg()`][point_from_msg], [`pose2d_from_msg()`][pose2d_from_msg],
+  [`relative_pose()`][relative_pose]: the headings, positions and odometry that
+  [`atstar.Follower.step()`][atstar.Follower.step] takes, from sensor_msgs/Imu, nav_msgs/Odometry,
   std_msgs/Float64, geometry_msgs/PointStamped and PoseStamped.
-- :func:`people_from_msg`: everyone a detector sees (geometry_msgs/PoseArray,
+- [`people_from_msg()`][people_from_msg]: everyone a detector sees (geometry_msgs/PoseArray,
   similarities from std_msgs/Float32MultiArray) as detections.
 - Checks that drop a bad message rather than raise into a node:
-  :func:`stamp_ns`, :func:`check_scan`, :func:`check_imu`, :func:`check_odometry`.
-- Messages out for a node and a bag: :func:`scan_to_msg`, :func:`imu_to_msg`,
-  :func:`odometry_to_msg`, :func:`point_to_msg`, :func:`twist_stamped_to_msg`,
-  :func:`window_to_msg`, :func:`markers_to_msg`, :func:`state_to_msg` (and
-  :func:`state_values` back), :func:`clock_to_msg`.
-- :func:`laser_poses_from_tf`: mount poses from a tf2_msgs/TFMessage (``/tf_static``);
-  :class:`OdometryBuffer`: odometry poses interpolated to a stamp.
+  [`stamp_ns()`][stamp_ns], [`check_scan()`][check_scan], [`check_imu()`][check_imu], [`check_odometry()`][check_odometry].
+- Messages out for a node and a bag: [`scan_to_msg()`][scan_to_msg], [`imu_to_msg()`][imu_to_msg],
+  [`odometry_to_msg()`][odometry_to_msg], [`point_to_msg()`][point_to_msg], [`twist_stamped_to_msg()`][twist_stamped_to_msg],
+  [`window_to_msg()`][window_to_msg], [`markers_to_msg()`][markers_to_msg], [`state_to_msg()`][state_to_msg] (and
+  [`state_values()`][state_values] back), [`clock_to_msg()`][clock_to_msg].
+- [`laser_poses_from_tf()`][laser_poses_from_tf]: mount poses from a tf2_msgs/TFMessage (``/tf_static``);
+  [`OdometryBuffer`][OdometryBuffer]: odometry poses interpolated to a stamp.
 """
 
 from __future__ import annotations
@@ -185,7 +185,7 @@ def pose2d_from_msg(msg: Any, name: str = "odometry") -> tuple[float, float, flo
 def relative_pose(previous: tuple[float, float, float], current: tuple[float, float, float]
                   ) -> tuple[float, float, float]:
     """``current`` in the frame of ``previous``: ``(dx, dy, dyaw)``, the motion
-    between two odometry poses as :meth:`atstar.Follower.step` takes it
+    between two odometry poses as [`atstar.Follower.step()`][atstar.Follower.step] takes it
     (``odometry=``, in the previous robot frame)."""
     px, py, pyaw = (float(v) for v in previous)
     cx, cy, cyaw = (float(v) for v in current)
@@ -226,13 +226,13 @@ def _header(frame_id: str, stamp: Any) -> dict[str, Any]:
 
 
 def scan_from_msg(msg: Any) -> Scan:
-    """A :class:`atstar.Scan` from a sensor_msgs/LaserScan (REP-117).
+    """A [`atstar.Scan`][atstar.Scan] from a sensor_msgs/LaserScan (REP-117).
 
     ``angle_min``, ``angle_increment``, ``range_min``, ``range_max`` and
     ``ranges`` are taken as they are (float32 ranges become float64 exactly):
     ``+inf`` no return, ``-inf`` too close, NaN and values outside
     ``[range_min, range_max]`` invalid. ``range_max`` 0 (a driver that does
-    not set it) counts as no upper limit. :meth:`atstar.Follower.step` takes
+    not set it) counts as no upper limit. [`atstar.Follower.step()`][atstar.Follower.step] takes
     the message itself as well.
     """
     return as_scan(msg)
@@ -247,14 +247,14 @@ _GRID_FIELDS = ("info.width", "info.height", "info.resolution", "info.origin.pos
 
 
 def grid_from_msg(msg: Any, *, unknown: str = "obstacle", threshold: int = 50) -> GridMap:
-    """A :class:`~atstar.maps.GridMap` from a nav_msgs/OccupancyGrid.
+    """A [`GridMap`][atstar.maps.GridMap] from a nav_msgs/OccupancyGrid.
 
     ``data`` (``info.width`` x ``info.height`` values 0..100, -1 unknown,
     row-major from the origin up) becomes ``occupancy`` with row 0 at the top;
     ``origin`` is ``info.origin``'s (x, y, yaw), the pose of the corner of
     cell (0, 0), as in a map_server YAML file. A cell is walkable when its
     value is below ``threshold``; unknown cells follow ``unknown``
-    ("obstacle" or "free"), as :func:`atstar.maps.occupancy_to_free` says.
+    ("obstacle" or "free"), as [`atstar.maps.occupancy_to_free()`][atstar.maps.occupancy_to_free] says.
     """
     if unknown not in UNKNOWN_POLICIES:
         raise ValueError(f"unknown: expected one of {UNKNOWN_POLICIES}, got {unknown!r}")
@@ -290,11 +290,11 @@ def grid_from_msg(msg: Any, *, unknown: str = "obstacle", threshold: int = 50) -
 
 
 def grid_to_msg(grid: GridMap, *, frame_id: str = "map", stamp: Any = 0.0) -> dict[str, Any]:
-    """A nav_msgs/OccupancyGrid (dict) of a :class:`~atstar.maps.GridMap`.
+    """A nav_msgs/OccupancyGrid (dict) of a [`GridMap`][atstar.maps.GridMap].
 
     ``data`` is a flat list of ints, row-major from the origin up (the
     GridMap's rows flipped); a GridMap without ``occupancy`` is written as 0
-    (walkable) and 100 (blocked) from its ``free`` mask. :func:`grid_from_msg`
+    (walkable) and 100 (blocked) from its ``free`` mask. [`grid_from_msg()`][grid_from_msg]
     gives the grid back: free mask, occupancy (-1 kept), resolution and
     origin position exactly, the origin's yaw through its quaternion (to
     rounding, ~1e-16 rad).
@@ -353,14 +353,14 @@ def _path_points(path: Any) -> npt.NDArray[np.float64]:
 def path_to_msg(path: Any, frame: GridMap | Window, frame_id: str = "base_link", stamp: Any = 0.0) -> dict[str, Any]:
     """A nav_msgs/Path (dict) of a plan or of cells.
 
-    ``path``: a :class:`atstar.Plan` (its smoothed path, the one the robot
+    ``path``: a [`atstar.Plan`][atstar.Plan] (its smoothed path, the one the robot
     follows, else its grid path; none: no poses) or ``(k, 2)`` (row, col)
     cells (fractions allowed). ``frame`` places the cells: a
-    :class:`~atstar.maps.GridMap` (world metres of the map's frame) or a
-    rolling :class:`atstar.frames.Window` (metres in the robot frame, x
+    [`GridMap`][atstar.maps.GridMap] (world metres of the map's frame) or a
+    rolling [`atstar.frames.Window`][atstar.frames.Window] (metres in the robot frame, x
     forward, y left). Each pose faces the next point (the last one the
     direction it arrived from). ``stamp``: seconds or a ROS time (see
-    :func:`stamp_to_msg`).
+    [`stamp_to_msg()`][stamp_to_msg]).
     """
     points = _path_points(path)
     if isinstance(frame, GridMap):
@@ -385,7 +385,7 @@ def path_to_msg(path: Any, frame: GridMap | Window, frame_id: str = "base_link",
 
 
 def twist_to_msg(command: Any) -> dict[str, dict[str, float]]:
-    """A geometry_msgs/Twist (dict) of a command: an :class:`atstar.Command`
+    """A geometry_msgs/Twist (dict) of a command: an [`atstar.Command`][atstar.Command]
     (anything with ``v`` and ``omega``) or a ``(v, omega)`` pair; ``linear.x``
     = v (m/s), ``angular.z`` = omega (rad/s), the rest 0."""
     if hasattr(command, "v") and hasattr(command, "omega"):
@@ -426,7 +426,7 @@ def frame_of(msg: Any) -> str:
 
 
 def check_scan(msg: Any, name: str = "scan") -> Scan:
-    """A sensor_msgs/LaserScan's :class:`Scan`, after checking its header and metadata.
+    """A sensor_msgs/LaserScan's [`Scan`][Scan], after checking its header and metadata.
 
     NaN, +-inf and 0.0 in ``ranges`` are readings (REP-117) and pass; a NaN
     or out-of-range stamp, angle, increment or range limit is a ValueError.
@@ -662,7 +662,7 @@ def float32(value: float) -> float:
 
 
 def scan_to_msg(scan: Any, frame_id: str, stamp: Any, scan_time: float = 0.1) -> dict[str, Any]:
-    """A sensor_msgs/LaserScan (dict) of a :class:`atstar.Scan`: float32 ranges and limits, as the
+    """A sensor_msgs/LaserScan (dict) of a [`atstar.Scan`][atstar.Scan]: float32 ranges and limits, as the
     message holds them (``ranges`` a float32 array; ``range_max`` inf kept)."""
     sc = as_scan(scan)
     n = len(sc.ranges)
@@ -717,7 +717,7 @@ def clock_to_msg(stamp: Any) -> dict[str, Any]:
 
 
 def twist_stamped_to_msg(command: Any, frame_id: str, stamp: Any) -> dict[str, Any]:
-    """A geometry_msgs/TwistStamped (dict) of a command (see :func:`twist_to_msg`)."""
+    """A geometry_msgs/TwistStamped (dict) of a command (see [`twist_to_msg()`][twist_to_msg])."""
     return {"header": _header(frame_id, stamp), "twist": twist_to_msg(command)}
 
 
@@ -806,7 +806,7 @@ def state_to_msg(values: dict[str, Any], stamp: Any, *, name: str = "atstar_foll
     """A diagnostic_msgs/DiagnosticArray (dict) with one status whose key/values are ``values``.
 
     Floats are written with ``repr`` (they read back exactly, see
-    :func:`state_values`), None as "", everything else with ``str``.
+    [`state_values()`][state_values]), None as "", everything else with ``str``.
     """
     def text(v: Any) -> str:
         if v is None:

@@ -3,9 +3,9 @@
 Started by ``atstar ros2 follow [--ros-args ...]`` or ``python -m
 atstar.ros.node``, which configure and activate it unless ``--no-autostart``
 (as Nav2's lifecycle manager's ``autostart``). What it does with each message
-is :class:`atstar.ros.inputs.FollowerInputs` (the same code that
+is [`atstar.ros.inputs.FollowerInputs`][atstar.ros.inputs.FollowerInputs] (the same code that
 ``atstar run --as-messages`` runs in process); this module is the ROS side:
-parameters (:mod:`atstar.ros.params`), QoS, subscriptions, publishers, the
+parameters ([`atstar.ros.params`][atstar.ros.params]), QoS, subscriptions, publishers, the
 lifecycle, the clock and the watchdog.
 
 - Subscriptions (created on activate, so a publisher that sees them matched

@@ -1,9 +1,9 @@
 """The follower node's parameters, declared once (without ROS): names, defaults,
-descriptions and ranges. :mod:`atstar.ros.node` declares them on the node; the
+descriptions and ranges. [`atstar.ros.node`][atstar.ros.node] declares them on the node; the
 docs' table and the sample params file are made from them
 (``python -m atstar.ros.params --table`` / ``--yaml``).
 
-Every :class:`atstar.FollowerConfig` field is a parameter of the same name
+Every [`atstar.FollowerConfig`][atstar.FollowerConfig] field is a parameter of the same name
 (``laser_pose`` is the first mount of ``laser_poses``), plus ``planner``, the
 topics, the frames, the QoS and the node's own limits.
 """
@@ -223,7 +223,7 @@ def follower_config(values: dict[str, Any]) -> FollowerConfig:
 
 def footprint(text: Any) -> Any:
     """The ``footprint`` parameter: "" (None: no footprint), a radius "0.3" or a polygon "[[x, y], ...]"
-    (Nav2's form), as :class:`atstar.follow.Footprint` takes it; a ValueError naming ``footprint`` else."""
+    (Nav2's form), as [`atstar.follow.Footprint`][atstar.follow.Footprint] takes it; a ValueError naming ``footprint`` else."""
     import yaml
 
     if not isinstance(text, str):

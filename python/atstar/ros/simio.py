@@ -1,13 +1,13 @@
 """The simulator's sensors as the ROS 2 messages ``atstar ros2 sim`` publishes,
 and their in-process twin (``atstar run --as-messages``), without ROS.
 
-:class:`SensorMessages` turns one cycle's readings (what
-:meth:`atstar.sim.Simulation.sense` gives) into message dicts: the scan
+[`SensorMessages`][SensorMessages] turns one cycle's readings (what
+[`atstar.sim.Simulation.sense()`][atstar.sim.Simulation.sense] gives) into message dicts: the scan
 (float32 ranges and limits), the compass as sensor_msgs/Imu (a quaternion),
 the wheel odometry integrated into nav_msgs/Odometry poses, the camera's
 detection as geometry_msgs/PointStamped in the base frame and its bearing as
-std_msgs/Float64. :class:`MessageLink` hands those dicts to the same
-:class:`~atstar.ros.inputs.FollowerInputs` that the follower node runs, so
+std_msgs/Float64. [`MessageLink`][MessageLink] hands those dicts to the same
+[`FollowerInputs`][atstar.ros.inputs.FollowerInputs] that the follower node runs, so
 a run through it equals a run over ROS 2 bit for bit.
 """
 
@@ -65,7 +65,7 @@ class SensorMessages:
     """One cycle's sensor readings as message dicts, by topic role: ``scan``, ``imu``, ``odom``,
     ``person`` (None when the camera did not see the person), ``person_bearing`` (None too) and
     ``people`` (everyone else the detector saw, a PoseArray in the base frame); with
-    several lasers, ``scan_1``, ``scan_2``, ... for the other mounts (see :func:`scan_topics`)."""
+    several lasers, ``scan_1``, ``scan_2``, ... for the other mounts (see [`scan_topics()`][scan_topics])."""
 
     def __init__(self, frames: Frames = Frames(), dt: float = 0.1) -> None:
         self.frames, self.dt = frames, dt
@@ -91,7 +91,7 @@ class SensorMessages:
 
 class MessageLink:
     """The follower behind messages, in process: each cycle's readings become the messages
-    ``atstar ros2 sim`` publishes and go through :class:`FollowerInputs` as in ``atstar ros2 follow``
+    ``atstar ros2 sim`` publishes and go through [`FollowerInputs`][FollowerInputs] as in ``atstar ros2 follow``
     (received in the node's order: odometry, IMU, person, bearing, people, then the scan)."""
 
     def __init__(self, follower: Any, config: Any, frames: Frames = Frames()) -> None:
@@ -126,7 +126,7 @@ class MessageLink:
 
 
 def cycle_from_state(values: dict[str, str], v: float, omega: float) -> Any:
-    """A :class:`atstar.sim.Cycle` from the command (``v``, ``omega``) and the key/values of the follower
+    """A [`atstar.sim.Cycle`][atstar.sim.Cycle] from the command (``v``, ``omega``) and the key/values of the follower
     node's ``~/state`` for that scan (empty: the cycle is logged with state "unknown")."""
     from ..sim import Cycle
 

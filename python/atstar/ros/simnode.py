@@ -4,7 +4,7 @@ Each cycle it publishes ``/clock`` (rosgraph_msgs/Clock, for ``use_sim_time``),
 the odometry, the IMU, the person and the bearing when the camera sees them,
 the other lasers' scans (``scan_1``, ... with a rear laser or more mounts),
 then the first laser's ``scan`` (the messages of
-:class:`atstar.ros.simio.SensorMessages`, stamped with the cycle's simulated
+[`atstar.ros.simio.SensorMessages`][atstar.ros.simio.SensorMessages], stamped with the cycle's simulated
 time; run the follower with ``scan_topics`` and ``laser_poses`` to match), and moves the robot with the
 ``cmd_vel`` it receives. The follower node's ``~/state`` (matched by stamp)
 gives what the metrics log (state, branch, headings, the tracked person).
@@ -65,7 +65,7 @@ class LockstepTimeout(TimeoutError):
 
 
 class SimNode(Node):
-    """Publishes a :class:`atstar.sim.Simulation`'s sensors and moves its robot by ``cmd_vel``.
+    """Publishes a [`atstar.sim.Simulation`][atstar.sim.Simulation]'s sensors and moves its robot by ``cmd_vel``.
 
     ``qos``: "reliable" (lockstep needs it) or "sensor_data"; ``follower_state``:
     the follower's ``~/state`` topic ("" not to read it); ``stamped``: the
@@ -211,7 +211,7 @@ def run_sim(sim: Simulation, *, lockstep: bool, rate: float = 1.0, qos: str = "r
             follower_state: str = "atstar_follower/state", stamped: bool = False, timeout: float = 10.0,
             args: list[str] | None = None, progress: Callable[[int, int], None] | None = None,
             wait: float = FIRST_CONTACT_S) -> Any:
-    """Run ``sim`` over ROS 2 to its end; returns its :class:`atstar.sim.RunResult`."""
+    """Run ``sim`` over ROS 2 to its end; returns its [`atstar.sim.RunResult`][atstar.sim.RunResult]."""
     if not (isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0):
         raise ValueError(f"--rate: expected a real-time factor > 0, got {rate!r}")
     if lockstep and "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ:

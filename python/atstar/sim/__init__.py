@@ -1,6 +1,6 @@
 """The simulator: re-creates the paper's Webots experiments without Webots
 (ALGORITHM.md §10): the world, the sensors and the kinematics around an
-:class:`atstar.Follower`, metrics and scenarios."""
+[`atstar.Follower`][atstar.Follower], metrics and scenarios."""
 
 from .detector import Detection, Detector
 from .people import PeopleModel

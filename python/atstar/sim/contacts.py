@@ -4,7 +4,7 @@ on its arc, every body on its own path), not only at the cycle instants.
 
 A contact begins when the robot's disc starts to overlap a body it did not
 overlap; it is one event however long it lasts. A body that entered the world
-less than :data:`APPEARED` seconds before the contact (a pedestrian who walks
+less than [`APPEARED`][APPEARED] seconds before the contact (a pedestrian who walks
 into the recorded data on top of the robot) is counted apart, in
 ``appeared``. Each event also carries the secondary "at fault" label: the
 robot's own motion over the last cycle brought it closer to the body, the body
@@ -14,7 +14,7 @@ Bodies: each static polygon, each disc (static, moving or tracked: pedestrians
 are discs), the followed person, and the map's walls as one body.
 
 The robot's body is its disc of ``radius``, or the footprint given
-(:class:`atstar.follow.Footprint`: a disc of its radius, or a polygon). A
+([`atstar.follow.Footprint`][atstar.follow.Footprint]: a disc of its radius, or a polygon). A
 polygon turns with the robot on its arc: its gap to each body is taken at
 instants along the cycle no more than 1 cm of travel apart for any point of
 the robot or of a body (bodies within a cycle moving straight between its
@@ -106,7 +106,7 @@ def _closest(r0: Array, r1: Array, c0: Array, c1: Array, reach: Array | float = 
 
 
 class Contacts:
-    """Counts the contacts of one run. Call :meth:`step` once per cycle with the robot's pose
+    """Counts the contacts of one run. Call [`step()`][step] once per cycle with the robot's pose
     and command over it and the followed person's positions at its start and end."""
 
     def __init__(self, world: Any, radius: float, dt: float, footprint: Footprint | None = None) -> None:

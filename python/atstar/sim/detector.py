@@ -1,7 +1,7 @@
 """The robot's person detector (issue 24): every person in the camera's field of
 view, as a detector sees them, instead of the oracle camera.
 
-A :class:`Detector` (the scenario's ``detector`` section) sees each person (the
+A [`Detector`][Detector] (the scenario's ``detector`` section) sees each person (the
 followed one and every disc that is a person) in its field of view and range
 whose body is at least ``visible_fraction`` unoccluded (by tall obstacles, the
 map's walls and other people's bodies), detects each with probability
@@ -14,7 +14,7 @@ delivers each frame ``latency`` seconds after it was taken: at the first
 control cycle after that, with its ``age``. The detections of a frame are in
 bearing order, right to left: nothing in the list says which one is the
 followed person. ``detector: ideal`` keeps the oracle camera
-(:class:`atstar.sim.sensors.Camera`): the followed person alone, at once,
+([`atstar.sim.sensors.Camera`][atstar.sim.sensors.Camera]): the followed person alone, at once,
 similarity 1. Defaults and their sources: docs/sensors.md.
 """
 

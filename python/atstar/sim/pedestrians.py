@@ -6,7 +6,7 @@ is ``dt`` seconds. For the ETH BIWI files: 0.4 s for "hotel" (median walking
 speed 1.27 m/s); for "eth" the file was resampled from an annotation that
 stepped by 6 frames at 0.4 s, so one step of 10 is 0.4 x 10 / 6 = 0.667 s
 (median speed 1.47 m/s; at 0.4 s it would read 2.45 m/s, which nobody walks).
-:func:`default_step` knows both.
+[`default_step()`][default_step] knows both.
 """
 
 from __future__ import annotations
@@ -125,7 +125,7 @@ def pedestrian_scenario(path: str | os.PathLike[str], follow: int, *, robot_offs
     the robot starts ``robot_offset`` m behind the person on their initial
     direction of motion, facing them (where another pedestrian walks there at
     t = 0, at the nearest offset between 1 and 3 m clear of them); the
-    duration is the track's. ``dt`` defaults to :func:`default_step`. The scene
+    duration is the track's. ``dt`` defaults to [`default_step()`][default_step]. The scene
     has no static obstacles: its
     results measure following among people.
     """

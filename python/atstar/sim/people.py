@@ -82,11 +82,11 @@ class PeopleModel:
 
 class Gait:
     """The legs of every person of one world: the followed person first, then each disc that is
-    a person (:attr:`atstar.sim.world.Disc.is_person`), in the order of ``World.discs``.
+    a person ([`atstar.sim.world.Disc.is_person`][atstar.sim.world.Disc.is_person]), in the order of ``World.discs``.
 
-    :meth:`reset` draws each person's initial phase and (for one who never walks) facing from
-    its own random stream; :meth:`advance` moves the phases on by the distance each person
-    walked over a step; :meth:`circles` gives the laser's discs at the world's time.
+    [`reset()`][reset] draws each person's initial phase and (for one who never walks) facing from
+    its own random stream; [`advance()`][advance] moves the phases on by the distance each person
+    walked over a step; [`circles()`][circles] gives the laser's discs at the world's time.
     """
 
     def __init__(self, model: PeopleModel, world: World) -> None:

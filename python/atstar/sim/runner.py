@@ -1,11 +1,11 @@
 """The simulation loop (ALGORITHM.md §10): the world and the sensors here,
-everything the robot does in :class:`atstar.Follower`:
+everything the robot does in [`atstar.Follower`][atstar.Follower]:
 
     sensors (laser, compass, detector, wheel odometry) -> Follower.step -> unicycle kinematics -> world.step
 
-The detector gives a list of :class:`~atstar.sim.detector.Detection` per
+The detector gives a list of [`Detection`][atstar.sim.detector.Detection] per
 cycle (every person it sees, with their age); until the follower takes that
-list (issue 22's ``Follower.step(..., detections=...)``), :func:`detector_inputs`
+list (issue 22's ``Follower.step(..., detections=...)``), `detector_inputs()`
 is the one adapter that turns it into today's ``target`` / ``bearing``.
 """
 
@@ -86,8 +86,8 @@ class SimConfig:
     turn) that the follower receives. Each laser casts from its mount:
     ``laser`` from the follower's first mount (``laser_pose``), ``rear_laser``
     (None: no rear laser) from its second; a follower with one mount is given
-    :data:`~atstar.sim.sensors.REAR_MOUNT` as the second when a rear laser is
-    set. ``detector``: a :class:`~atstar.sim.detector.Detector` (the default:
+    `REAR_MOUNT` as the second when a rear laser is
+    set. ``detector``: a [`Detector`][atstar.sim.detector.Detector] (the default:
     misses, false positives, noise growing with range, latency, an appearance
     score) or ``"ideal"``, the oracle ``camera`` (the followed person alone,
     their bearing and a coarse range from their apparent size, at once).
@@ -157,7 +157,7 @@ class RunResult:
     snapshots: list[dict[str, Any]] = field(default_factory=list)
     world: Any = None
     end_reason: str = "duration"
-    #: Every contact of the run (:class:`atstar.sim.contacts.Contact`), those with bodies that had just
+    #: Every contact of the run ([`atstar.sim.contacts.Contact`][atstar.sim.contacts.Contact]), those with bodies that had just
     #: appeared included (they are not in ``metrics["collisions"]``).
     contacts: list[Any] = field(default_factory=list)
     #: With ``simulate(record_inputs=True)``: per cycle, what the follower was given
@@ -165,12 +165,12 @@ class RunResult:
     #: and the cycle's ``detections``, as the detector gave them.
     inputs: list[dict[str, Any]] = field(default_factory=list)
     #: Per cycle, world frame: the people some laser could see ({"person" or disc index: (x, y)}) and the
-    #: follower's confirmed tracks ({track id: (x, y)}), for :meth:`mot`.
+    #: follower's confirmed tracks ({track id: (x, y)}), for [`mot()`][mot].
     truth_frames: list[dict[Any, tuple[float, float]]] = field(default_factory=list)
     track_frames: list[dict[int, tuple[float, float]]] = field(default_factory=list)
 
     def mot(self, gate: float = 0.75) -> Any:
-        """The run's tracking scored as the field scores it (:func:`atstar.mot.clear_mot`: MOTA, MOTP,
+        """The run's tracking scored as the field scores it (`atstar.mot.clear_mot()`: MOTA, MOTP,
         IDF1, identity switches at a ``gate`` m match), computed now, after the run."""
         from ..mot import clear_mot
 
@@ -368,7 +368,7 @@ def _carried(d: Detection, motion: Sequence[tuple[float, float, float]],
 def detected_people(detections: list[Detection], motion: Sequence[tuple[float, float, float]], dt: float,
                     followed: Detection | None = None) -> list[tuple[float, float]]:
     """Everyone else the detector saw (those with a range, but ``followed``: the one
-    :func:`detector_inputs` takes for the followed person), robot frame now:
+    `detector_inputs()` takes for the followed person), robot frame now:
     ``Follower.step(..., detections=...)``."""
     out = []
     for d in detections:
@@ -426,7 +426,7 @@ class Cycle:
     robot frame), ``goal`` (window cell), ``desired_heading`` (compass frame)
     and ``window_heading`` (robot frame), ``planner_ms``, ``seen`` (a
     measurement of the person this cycle), ``thinned`` (AT* thinned the
-    window). :meth:`of` makes one from an :class:`atstar.Command`; a ROS 2
+    window). `of()` makes one from an [`atstar.Command`][atstar.Command]; a ROS 2
     simulation makes one from the follower node's ``cmd_vel`` and ``~/state``.
     ``command`` and ``prev_heading`` (the follower's accepted heading before
     the step) are kept for snapshots, when there is a Command.
@@ -462,10 +462,10 @@ class Cycle:
 
 
 class Simulation:
-    """One run's world, sensors and robot, a cycle at a time: :meth:`sense` gives what the follower
-    is given, :meth:`advance` takes what it answered (a :class:`Cycle`), moves the robot and the
-    world and logs the cycle; :meth:`result` when :attr:`done`. :func:`simulate` drives it with an
-    in-process :class:`atstar.Follower`; ``atstar ros2 sim`` with a follower node over ROS 2.
+    """One run's world, sensors and robot, a cycle at a time: [`sense()`][sense] gives what the follower
+    is given, [`advance()`][advance] takes what it answered (a [`Cycle`][Cycle]), moves the robot and the
+    world and logs the cycle; [`result()`][result] when `done`. [`simulate()`][simulate] drives it with an
+    in-process [`atstar.Follower`][atstar.Follower]; ``atstar ros2 sim`` with a follower node over ROS 2.
     """
 
     def __init__(self, spec: str | dict[str, Any], *, seed: int = 0, config: SimConfig | None = None,
@@ -515,7 +515,7 @@ class Simulation:
 
     def sense(self) -> dict[str, Any]:
         """This cycle's sensor readings as the follower takes them: ``scan``, ``heading``, ``target``
-        and ``bearing`` (from the cycle's detections through :func:`detector_inputs`: the robot-frame
+        and ``bearing`` (from the cycle's detections through `detector_inputs()`: the robot-frame
         position and the bearing of the one most like the followed person, or None), ``odometry``
         (the wheel odometry of the last step, None at the first cycle), ``dt``, and ``detections``
         (everyone the detector reported this cycle, with their ages)."""
@@ -614,7 +614,7 @@ class Simulation:
         self.track_frames.append(tracks)
 
     def result(self, planner: str) -> RunResult:
-        """The run so far as a :class:`RunResult` (its metrics over the cycles logged)."""
+        """The run so far as a [`RunResult`][RunResult] (its metrics over the cycles logged)."""
         columns = list(zip(*self.rows)) if self.rows else [() for _ in _LOG_KEYS]
         arrays = {k: np.asarray(vals) for k, vals in zip(_LOG_KEYS, columns)}
         metrics = _metrics(arrays, self.config.follower, self.contacts, self.config.dt)
@@ -639,14 +639,14 @@ def simulate(
     """Run one scenario with one planner; seeded and deterministic.
 
     ``spec`` is a scenario name or dict; ``planner`` a name from
-    :data:`PLANNERS` or a planner object. ``snapshot_every`` keeps the window,
+    `PLANNERS` or a planner object. ``snapshot_every`` keeps the window,
     plan and pose of every n-th cycle and of every thinning re-plan (for
     pictures and animations). ``progress(cycle, total)`` is called per cycle.
     ``record_inputs`` keeps the follower's inputs per cycle (``RunResult.inputs``).
     ``as_messages`` sends the sensors to the follower as the ROS 2 messages
     ``atstar ros2 sim`` publishes, read back as ``atstar ros2 follow`` reads
     them (float32 ranges, quaternions, odometry poses; see
-    :class:`atstar.ros.simio.MessageLink`): the in-process twin of a run over ROS 2.
+    [`atstar.ros.simio.MessageLink`][atstar.ros.simio.MessageLink]): the in-process twin of a run over ROS 2.
     """
     sim = Simulation(spec, seed=seed, config=config, snapshot_every=snapshot_every, record_inputs=record_inputs)
     follower = Follower(planner, sim.config.follower)

@@ -1,13 +1,13 @@
 """Scene families for the safety layer (docs/algorithm.md §11): a CrowdNav-like
 crowd, door passages, and the office map's door frame.
 
-- :func:`crowd_scenario`: 5-20 walkers that do not react to the robot, on
+- [`crowd_scenario()`][crowd_scenario]: 5-20 walkers that do not react to the robot, on
   straight or gently curved paths at 0.8-1.5 m/s, crossing the area between
   the robot and the followed person, who walks among them; no two bodies
   (walkers, the person, the robot's start) ever overlap.
-- :func:`door_scenario`: a wall with one opening 0.8-1.2 m wide; the person
+- [`door_scenario()`][door_scenario]: a wall with one opening 0.8-1.2 m wide; the person
   approaches it at 0-60 degrees, walks through and on; the robot follows.
-- :func:`office_door_scenario`: the office map (``atstar.data``) with the
+- [`office_door_scenario()`][office_door_scenario]: the office map (``atstar.data``) with the
   person walking at 1.0 m/s along the route ``atstar plan office.yaml --start
   -0.075,2.275 --goal 12.525,0.775 --inflate 0.36`` gives; the robot starts at
   (-0.8, 1.0), heading 1.2 rad; 40 s.

@@ -1,5 +1,5 @@
 """Scenarios as data: dicts, or YAML / JSON files of the same shape, checked
-strictly (the format, key by key, is in :mod:`atstar.sim.schema` and
+strictly (the format, key by key, is in `atstar.sim.schema` and
 docs/scenarios.md).
 
 ``scenario(name)`` returns a fresh copy of a built-in one; ``load_scenario(path)``
@@ -8,7 +8,7 @@ either into a World; ``scenario_config(spec, base)`` applies a scenario's
 follower, laser and camera sections to a SimConfig. Scene families for sweeps:
 ``random_scenario``, ``static_target_scenario``, ``l_corridor``,
 ``crossing_scenario`` (walkers crossing between the robot and the person; not
-the built-in scene "crossing"); real pedestrians: :mod:`atstar.sim.pedestrians`.
+the built-in scene "crossing"); real pedestrians: [`atstar.sim.pedestrians`][atstar.sim.pedestrians].
 """
 
 from __future__ import annotations
@@ -107,9 +107,9 @@ def scenario(name: str) -> dict[str, Any]:
 
 
 def load_scenario(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read a scenario from a YAML or JSON file, strictly (see :mod:`atstar.sim.schema`).
+    """Read a scenario from a YAML or JSON file, strictly (see `atstar.sim.schema`).
 
-    Raises :class:`~atstar.sim.schema.ScenarioError` (a ValueError) with one line
+    Raises `ScenarioError` (a ValueError) with one line
     naming the file and the key: unknown keys, wrong types, out-of-range values,
     syntax errors (with the line number), and impossible scenes (the robot or the
     person starting inside a static obstacle, a person's route through one).
@@ -461,7 +461,7 @@ def static_target_scenario(index: int, *, duration: float = 15.0) -> dict[str, A
     }
 
 
-#: What :func:`crossing_scenario` guarantees on the robot's nominal course: each walker hides the
+#: What [`crossing_scenario()`][crossing_scenario] guarantees on the robot's nominal course: each walker hides the
 #: person's centre from the camera this long (s) at least; and keeps these gaps (m, body to body).
 CROSSING_OCCLUSION = 0.6
 CROSSING_GAP_PERSON = 0.2

@@ -296,7 +296,7 @@ _PERSON_KINDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {  # kind: (
 
 
 def validate(spec: Any, where: str = "scenario", check: Callable[[dict[str, Any]], None] | None = None) -> None:
-    """Raise :class:`ScenarioError` for anything that is not a possible scenario.
+    """Raise [`ScenarioError`][ScenarioError] for anything that is not a possible scenario.
 
     ``where`` names the source in the message (a file name). ``check`` may add
     a test of the geometry (the loader passes the impossible-scene test).

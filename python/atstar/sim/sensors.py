@@ -2,7 +2,7 @@
 
 Ray casting is exact, in C++: every beam against every obstacle edge
 (ray-segment) and every disc, including the person's body (ray-circle), and
-against the squares of a grid map (:func:`cast_rays_grid`).
+against the squares of a grid map ([`cast_rays_grid()`][cast_rays_grid]).
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def cast_rays_grid(origin: tuple[float, float], angles: npt.ArrayLike, obstacles
     """Distance along each world-frame ray to the first obstacle cell of a grid map, ``inf`` if none.
 
     ``obstacles``: a 2-D grid, nonzero / True where a cell is an obstacle, laid
-    out as :class:`atstar.maps.GridMap` lays out ``free``: row 0 is the map's
+    out as [`atstar.maps.GridMap`][atstar.maps.GridMap] lays out ``free``: row 0 is the map's
     top row, cells of ``resolution`` metres, and ``map_origin = (x, y, yaw)``
     is the world pose of the lower-left corner of the lower-left cell (ROS
     map_server). For a GridMap ``m``: ``cast_rays_grid(o, a, ~m.free,
@@ -102,7 +102,7 @@ def mounted(pose: tuple[float, float, float], mount: tuple[float, float, float])
 class Laser:
     """SICK LMS291-like scanner: ``fov_deg`` centred on its own x axis, one beam every
     ``resolution_deg`` (``fov_deg`` 360: a full turn, beams from -180° on, none repeated).
-    It casts from its mount on the robot (:meth:`scan`'s ``mount``)."""
+    It casts from its mount on the robot ([`scan()`][scan]'s ``mount``)."""
 
     fov_deg: float = 180.0
     resolution_deg: float = 0.5

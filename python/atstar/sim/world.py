@@ -1,5 +1,5 @@
 """The simulated world: static polygons and discs, a grid map of walls
-(:class:`MapWorld`, from a ROS map_server map), moving discs (at a constant
+([`MapWorld`][MapWorld], from a ROS map_server map), moving discs (at a constant
 velocity or along a recorded track, present between their appear and
 disappear times), and the followed person."""
 
@@ -192,7 +192,7 @@ _NO_CIRCLES.setflags(write=False)
 @dataclass(frozen=True)
 class MapWorld:
     """A grid map as static obstacles (a ROS map_server map): ``obstacles`` (True where a
-    cell is an obstacle) laid out as :class:`atstar.maps.GridMap` lays out ``free``, cells
+    cell is an obstacle) laid out as [`atstar.maps.GridMap`][atstar.maps.GridMap] lays out ``free``, cells
     of ``resolution`` m, ``origin`` (x, y, yaw) the world pose of its lower-left corner."""
 
     obstacles: npt.NDArray[np.bool_]
@@ -214,8 +214,8 @@ class MapWorld:
 class World:
     """Obstacles and the person at time ``t``: polygons (static), discs (static, moving or
     appearing), and optionally a grid map (static walls). With a ``gait``
-    (:class:`atstar.sim.people.Gait`) the lasers see people as two legs
-    (:meth:`laser_circles`); the camera and the contacts see their bodies."""
+    (`atstar.sim.people.Gait`) the lasers see people as two legs
+    ([`laser_circles()`][laser_circles]); the camera and the contacts see their bodies."""
 
     polygons: list[Polygon] = field(default_factory=list)
     discs: list[Disc] = field(default_factory=list)
@@ -284,7 +284,7 @@ class World:
     def disc_states(self, t: float) -> tuple[Array, npt.NDArray[np.bool_]]:
         """Every disc's centre (m, 2) at time ``t`` and whether it is present then, in the order
         of ``discs``; all discs at once (a table of the tracks on the union of their sample
-        times, linear between, as :meth:`Disc.center` is)."""
+        times, linear between, as `Disc.center()` is)."""
         table = self._table()
         recent = self._cache.setdefault("states", {})  # the last few times asked for (a cycle's instants)
         hit = recent.get(t)
