@@ -277,7 +277,8 @@ def test_staleness_by_receive_time():
     assert inp.stale(501 * MS).startswith("no scan for 0.50")
     inp.on_imu(imu_msg(0), 0)
     cycle = inp.on_scan(scan_msg(600 * MS), 600 * MS)  # the heading is 0.6 s old
-    assert cycle.stale == "heading 0.60 s old" and cycle.command is None and not rec.calls
+    assert (cycle.state, cycle.reason) == ("stale", "heading 0.60 s old") and cycle.command is None
+    assert (cycle.v, cycle.omega) == (0.0, 0.0) and not rec.calls
     inp.on_imu(imu_msg(650 * MS), 650 * MS)
     assert inp.stale(700 * MS) is None and inp.on_scan(scan_msg(700 * MS), 700 * MS).command is not None
     assert inp.stale(1201 * MS).startswith("no scan for 0.50")
@@ -295,7 +296,7 @@ def test_a_dropped_scan_is_counted_never_raised():
 def test_several_lasers_go_in_as_a_list_in_order():
     rec, inp = fed(lasers=2)
     inp.on_imu(imu_msg(0), 0)
-    assert inp.on_scan(scan_msg(0), 0).stale.startswith("no scan of laser 1")
+    assert inp.on_scan(scan_msg(0), 0).reason.startswith("no scan of laser 1")
     inp.on_scan(scan_msg(5 * MS, ranges=np.full(181, 2.0)), 5 * MS, laser=1)
     inp.on_scan(scan_msg(10 * MS), 10 * MS)
     scans = rec.calls[0]["scan"]

@@ -3,8 +3,8 @@ the person, staleness, then one [`atstar.Follower.step()`][atstar.Follower.step]
 
 [`FollowerInputs`][FollowerInputs] is fed messages (anything shaped like them: rclpy
 messages in the node, dicts in ``atstar run --as-messages``) with the time
-they were received on the node's clock, and returns a [`Cycle`][Cycle] for each
-scan of the first laser (the one that drives the cycle):
+they were received on the node's clock, and returns a [`atstar.sim.Cycle`][atstar.sim.Cycle]
+(the simulator's type: one for both) for each scan of the first laser (the one that drives the cycle):
 
 - every message is checked first; a bad one (a NaN or out-of-range header,
   scan metadata, orientation, pose, twist, person point) is dropped and
@@ -28,9 +28,9 @@ from __future__ import annotations
 import inspect
 import math
 from collections import Counter
-from dataclasses import dataclass, field
 from typing import Any
 
+from ..sim import Cycle
 from .messages import (
     OdometryBuffer,
     _inverse,
@@ -45,7 +45,7 @@ from .messages import (
     stamp_ns,
 )
 
-__all__ = ["SET_TARGET_RANGE", "STALE_S", "Cycle", "FollowerInputs", "choose_nearest_ahead", "choose_track",
+__all__ = ["SET_TARGET_RANGE", "STALE_S", "FollowerInputs", "choose_nearest_ahead", "choose_track",
            "follower_takes", "nearest_ahead"]
 
 #: A scan stream silent for this long, or a heading this old (seconds), stops the robot.
@@ -101,17 +101,6 @@ def follower_takes(follower: Any, name: str) -> bool:
         return name in inspect.signature(follower.step).parameters
     except (TypeError, ValueError):
         return False
-
-
-@dataclass
-class Cycle:
-    """One scan's outcome: ``stale`` (a reason: the node publishes a zero command) or the
-    ``command`` of a Follower.step on ``inputs`` (what it was given)."""
-
-    stamp_ns: int
-    command: Any = None
-    stale: str | None = None
-    inputs: dict[str, Any] = field(default_factory=dict)
 
 
 class FollowerInputs:
@@ -246,7 +235,9 @@ class FollowerInputs:
         return None
 
     def on_scan(self, msg: Any, now_ns: int, laser: int = 0) -> Cycle | None:
-        """A scan of laser ``laser``; for laser 0 the cycle's outcome (None: the scan was dropped)."""
+        """A scan of laser ``laser``; for laser 0 the cycle's outcome (None: the scan was dropped): the
+        step's command, or a stop (state "stale", the reason in ``reason``: the node publishes a zero
+        command)."""
         role = "scan" if laser == 0 else f"scan_{laser}"
         self.received[role] += 1
         try:
@@ -264,7 +255,7 @@ class FollowerInputs:
         self.scans[0] = (now_ns, scan)
         reason = self.stale(now_ns)
         if reason is not None:
-            return Cycle(t, stale=reason)
+            return Cycle.stop(t, "stale", reason)
         return self._step(t, scan, msg)
 
     def _fresh(self, item: Any, t: int) -> bool:
@@ -317,8 +308,9 @@ class FollowerInputs:
         if detections is not None and self.takes_detections:
             kwargs["detections"] = detections
         inputs["detections"] = detections
+        prev_heading = getattr(self.follower, "prev_heading", None)
         command = self.follower.step(inputs["scan"], heading, target, **kwargs)
-        return Cycle(t, command=command, inputs=inputs)
+        return Cycle.of(command, prev_heading, stamp_ns=t, inputs=inputs)
 
     def _checked_person(self, xy: tuple[float, float] | None, role: str) -> tuple[float, float] | None:
         if xy is None:

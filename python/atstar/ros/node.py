@@ -286,10 +286,11 @@ class FollowerNode(LifecycleNode):
         cycle = inputs.on_scan(msg, self._now(), laser)
         if cycle is None:
             return
-        if cycle.stale is not None:
-            self._stop(cycle.stale, cycle.stamp_ns)
+        stamp = self._stamp_now() if cycle.stamp_ns is None else cycle.stamp_ns
+        if cycle.command is None:
+            self._stop(cycle.reason or cycle.state, stamp)
             return
-        self._publish(cycle.stamp_ns, cycle.command, cycle.inputs, began)
+        self._publish(stamp, cycle.command, cycle.inputs, began)
 
     def _watchdog(self) -> None:
         if self.inputs is None or not self._active:

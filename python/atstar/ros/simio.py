@@ -120,7 +120,7 @@ class MessageLink:
         cycle = inp.on_scan(msgs["scan"], t)
         if cycle is None or cycle.command is None:
             raise RuntimeError(f"the message link dropped the cycle at {t} ns: {dict(inp.dropped)} "
-                               f"{cycle.stale if cycle else ''}")
+                               f"{cycle.reason if cycle else ''}")
         self.last = (cycle.command.v, cycle.command.omega)
         return cycle.command
 

@@ -419,7 +419,8 @@ _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "
 
 @dataclass(frozen=True)
 class Cycle:
-    """What the robot's loop answered for one cycle, as the simulator logs it.
+    """What the robot's loop answered for one cycle: what the simulator logs, and what a follower
+    node's [`FollowerInputs`][atstar.ros.inputs.FollowerInputs] returns for a scan (the one type of both).
 
     ``v``, ``omega`` move the robot; the rest is logged: ``state``,
     ``branch`` ("none" without a plan), ``target`` (the tracked person,
@@ -430,6 +431,10 @@ class Cycle:
     simulation makes one from the follower node's ``cmd_vel`` and ``~/state``.
     ``command`` and ``prev_heading`` (the follower's accepted heading before
     the step) are kept for snapshots, when there is a Command.
+    ``stamp_ns`` is the scan's stamp (ns) and ``inputs`` what the follower was
+    given, when messages went in; `stop()` makes the cycle of a robot that
+    stands without a step (a zero command): ``state`` "stale" or "error",
+    ``reason`` why.
     """
 
     v: float
@@ -447,9 +452,13 @@ class Cycle:
     command: Any = None
     prev_heading: float | None = None
     target_id: int = -1
+    stamp_ns: int | None = None
+    reason: str | None = None
+    inputs: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
-    def of(cls, cmd: Any, prev_heading: float | None = None) -> Cycle:
+    def of(cls, cmd: Any, prev_heading: float | None = None, *, stamp_ns: int | None = None,
+           inputs: dict[str, Any] | None = None) -> Cycle:
         plan = cmd.plan
         return cls(cmd.v, cmd.omega, cmd.state, plan.branch if plan else "none", cmd.target, cmd.goal,
                    math.nan if cmd.desired_heading is None else cmd.desired_heading,
@@ -458,7 +467,13 @@ class Cycle:
                    bool(cmd.estimate is not None and cmd.estimate.seen),
                    plan is not None and plan.skeleton is not None,
                    "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading,
-                   -1 if cmd.estimate is None else getattr(cmd.estimate, "id", -1))
+                   -1 if cmd.estimate is None else getattr(cmd.estimate, "id", -1), stamp_ns, None,
+                   {} if inputs is None else inputs)
+
+    @classmethod
+    def stop(cls, stamp_ns: int | None, state: str, reason: str) -> Cycle:
+        """A zero command without a step: ``state`` "stale" (an input too old) or "error" (the step raised)."""
+        return cls(0.0, 0.0, state, stamp_ns=stamp_ns, reason=reason)
 
 
 class Simulation:
