@@ -293,6 +293,37 @@ def test_a_dropped_scan_is_counted_never_raised():
     assert inp.on_scan(scan_msg(10 * MS, ranges=np.full(181, np.nan)), 10 * MS).command is not None
 
 
+def test_a_step_that_raises_is_an_error_cycle_and_the_next_goes_on():
+    rec, inp = fed()
+    inp.on_imu(imu_msg(0), 0)
+    real = rec.step
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("a bug in the follower")
+
+    rec.step = broken
+    cycle = inp.on_scan(scan_msg(0), 0)
+    assert (cycle.state, cycle.v, cycle.omega, cycle.command) == ("error", 0.0, 0.0, None)
+    assert cycle.reason == "Follower.step raised ZeroDivisionError: a bug in the follower" == inp.last_error
+    assert inp.errors == 1
+    rec.step = real
+    assert inp.on_scan(scan_msg(100 * MS), 100 * MS).command is not None
+
+
+def test_odometry_whose_difference_overflows_is_dropped_at_the_check():
+    rec, inp = fed()
+    for k, x in enumerate((1e308, -1e308, 1e9 + 1.0)):  # each finite; 1e308 - -1e308 is not
+        t = k * 100 * MS
+        inp.on_imu(imu_msg(t), t)
+        inp.on_odom(odom_msg(t, (x, 0.0, 0.0)), t)
+        assert inp.on_scan(scan_msg(t), t).command is not None
+    assert inp.dropped["odom"] == 3 and "farther than 1e+09 m" in inp.last_drop and inp.errors == 0
+    assert [c["odometry"] for c in rec.calls] == [None] * 3
+    with pytest.raises(ValueError, match=r"odom.pose.pose.position.x: 1e\+308 m is farther than"):
+        ros.check_odometry(odom_msg(0, (1e308, 0.0, 0.0)))
+    assert ros.check_odometry(odom_msg(0, (5e8, -1e7, 0.0)))[:2] == (5e8, -1e7)  # UTM-sized: taken
+
+
 def test_several_lasers_go_in_as_a_list_in_order():
     rec, inp = fed(lasers=2)
     inp.on_imu(imu_msg(0), 0)

@@ -21,6 +21,9 @@ they were received on the node's clock, and returns a [`atstar.sim.Cycle`][atsta
   receive time (std_msgs/Float64 has no stamp), and the detector's people.
 - no scan for ``stale_s`` (by receive time), or a heading received longer ago
   than that, makes the cycle "stale": the node publishes a zero command.
+- a step that raises (any exception) makes the cycle "error": a zero command,
+  the exception named in ``reason`` and counted in `FollowerInputs.errors`; the next
+  scan is stepped as usual.
 """
 
 from __future__ import annotations
@@ -46,7 +49,7 @@ from .messages import (
 )
 
 __all__ = ["SET_TARGET_RANGE", "STALE_S", "FollowerInputs", "choose_nearest_ahead", "choose_track",
-           "follower_takes", "nearest_ahead"]
+           "describe", "follower_takes", "nearest_ahead"]
 
 #: A scan stream silent for this long, or a heading this old (seconds), stops the robot.
 STALE_S = 0.5
@@ -94,6 +97,12 @@ def choose_track(follower: Any, track_id: Any) -> tuple[bool, str]:
     return True, f"following track {track_id}"
 
 
+def describe(exc: BaseException) -> str:
+    """An exception in one line: its type and message (``ZeroDivisionError: division by zero``)."""
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
 def follower_takes(follower: Any, name: str) -> bool:
     """Whether ``follower.step`` takes the keyword ``name`` (the one place that asks: ``detections``
     comes with a newer follower)."""
@@ -127,6 +136,8 @@ class FollowerInputs:
         self.takes_detections = follower_takes(follower, "detections")
         self.dropped: Counter[str] = Counter()
         self.received: Counter[str] = Counter()
+        self.errors = 0  # steps that raised
+        self.last_error = ""
         self.odom = OdometryBuffer()
         self.reset_clock(None)
 
@@ -309,14 +320,19 @@ class FollowerInputs:
             kwargs["detections"] = detections
         inputs["detections"] = detections
         prev_heading = getattr(self.follower, "prev_heading", None)
-        command = self.follower.step(inputs["scan"], heading, target, **kwargs)
+        try:
+            command = self.follower.step(inputs["scan"], heading, target, **kwargs)
+        except Exception as exc:  # one bad cycle: a zero command, and the next one goes on
+            self.errors += 1
+            self.last_error = f"Follower.step raised {describe(exc)}"
+            return Cycle.stop(t, "error", self.last_error)
         return Cycle.of(command, prev_heading, stamp_ns=t, inputs=inputs)
 
     def _checked_person(self, xy: tuple[float, float] | None, role: str) -> tuple[float, float] | None:
         if xy is None:
             self._drop(role, ValueError("in the odometry frame before any odometry"))
             return None
-        if math.hypot(*xy) > self.person_max_range:
+        if not math.hypot(*xy) <= self.person_max_range:  # NaN too (a point carried by huge poses)
             self._drop(role, ValueError(f"at {math.hypot(*xy):.1f} m, beyond person_max_range "
                                         f"{self.person_max_range:g} m"))
             return None

@@ -44,6 +44,7 @@ from ..frames import Window, wrap
 from ..maps import UNKNOWN_POLICIES, GridMap, occupancy_to_free
 
 __all__ = [
+    "MAX_POSITION_M",
     "OdometryBuffer",
     "carry_point",
     "check_imu",
@@ -473,14 +474,25 @@ def _check_quaternion(q: Any, name: str) -> None:
         raise ValueError(f"{name}: expected a unit quaternion, got norm {norm:.6g}")
 
 
+#: An odometry position farther than this from its frame's origin (m) is refused: UTM coordinates
+#: (~1e7 m) are well inside, and the difference of two poses within it cannot overflow.
+MAX_POSITION_M = 1e9
+
+
 def check_odometry(msg: Any, name: str = "odom") -> tuple[float, float, float]:
-    """(x, y, yaw) of a nav_msgs/Odometry, after checking its header, pose and twist (finite)."""
+    """(x, y, yaw) of a nav_msgs/Odometry, after checking its header, pose and twist (finite) and
+    its position (within `MAX_POSITION_M` of the origin: two finite poses whose difference
+    overflows, x = 1e308 then -1e308, would make a step fail)."""
     stamp_ns(msg, f"{name}.header")
     q = _field(msg, "pose.pose.orientation")
     if q is _MISSING:
         raise TypeError(f"{name}: expected nav_msgs/Odometry (pose.pose), got {type(msg).__name__}")
     _check_quaternion(q, f"{name}.pose.pose.orientation")
     pose = pose2d_from_msg(msg, name)
+    for k, v in zip("xy", pose[:2]):
+        if abs(v) > MAX_POSITION_M:
+            raise ValueError(f"{name}.pose.pose.position.{k}: {v!r} m is farther than {MAX_POSITION_M:g} m from "
+                             "the odometry frame's origin")
     twist = _field(msg, "twist.twist")
     if twist is not _MISSING:
         for part in ("linear", "angular"):

@@ -21,6 +21,10 @@ lifecycle, the clock and the watchdog.
   ``use_sim_time``): no scan for ``stale_timeout`` or a heading that old
   publishes a zero command and state "stale". Deactivation and shutdown
   publish a zero command.
+- No callback lets an exception out (one would end the node): a cycle that
+  raises, in the step or anywhere in a callback, publishes a zero command and
+  state "error" (level ERROR, the exception named in the status message and in
+  ``last_error``, counted in ``errors``), and the next message is taken as usual.
 """
 
 from __future__ import annotations
@@ -50,7 +54,7 @@ from visualization_msgs.msg import MarkerArray
 
 from ..follow import Follower
 from . import messages as m
-from .inputs import FollowerInputs, choose_nearest_ahead, choose_track
+from .inputs import FollowerInputs, choose_nearest_ahead, choose_track, describe
 from .params import follower_config, mounts, parameters
 from .rosmsg import to_ros
 
@@ -206,23 +210,23 @@ class FollowerNode(LifecycleNode):
         inputs = self.inputs
         assert inputs is not None
         inputs.reset_clock(self._now())
+        feed = self._feed
         self._subs = [
-            self.create_subscription(Odometry, values["odom_topic"], lambda msg: inputs.on_odom(msg, self._now()), qos),
-            self.create_subscription(Imu, values["imu_topic"], lambda msg: inputs.on_imu(msg, self._now()), qos),
+            self.create_subscription(Odometry, values["odom_topic"], feed(inputs.on_odom), qos),
+            self.create_subscription(Imu, values["imu_topic"], feed(inputs.on_imu), qos),
             self.create_subscription(PointStamped if values["person_type"] == "point" else PoseStamped,
-                                     values["person_topic"], lambda msg: inputs.on_person(msg, self._now()), qos),
-            self.create_subscription(Float64, values["person_bearing_topic"],
-                                     lambda msg: inputs.on_bearing(msg, self._now()), qos),
+                                     values["person_topic"], feed(inputs.on_person), qos),
+            self.create_subscription(Float64, values["person_bearing_topic"], feed(inputs.on_bearing), qos),
             self.create_subscription(Float32MultiArray, values["people_similarity_topic"],
-                                     lambda msg: inputs.on_similarities(msg, self._now()), qos),
-            self.create_subscription(PoseArray, values["people_topic"], lambda msg: inputs.on_people(msg, self._now()),
-                                     qos),
-            self.create_subscription(Int32, "~/target_id", self._on_target_id, 10),
+                                     feed(inputs.on_similarities), qos),
+            self.create_subscription(PoseArray, values["people_topic"], feed(inputs.on_people), qos),
+            self.create_subscription(Int32, "~/target_id", self._guarded(self._on_target_id), 10),
         ]
         for i, topic in enumerate(values["scan_topics"]):  # last: see the module's docstring
-            self._subs.append(self.create_subscription(LaserScan, topic, partial(self._on_scan, laser=i), qos))
+            self._subs.append(self.create_subscription(LaserScan, topic,
+                                                       self._guarded(partial(self._on_scan, laser=i)), qos))
         clock = self.get_clock() if self._sim_time() else self._steady
-        self._timer = self.create_timer(WATCHDOG_S, self._watchdog, clock=clock)
+        self._timer = self.create_timer(WATCHDOG_S, self._guarded(self._watchdog), clock=clock)
         result = super().on_activate(state)
         self._active = True
         self._publish_state(self._stamp_now(), "stale", "activated: no scan yet", m.STALE)
@@ -276,6 +280,41 @@ class FollowerNode(LifecycleNode):
 
     # -- the cycle ----------------------------------------------------------
 
+    def _guarded(self, callback: Any) -> Any:
+        """``callback`` that never raises into the executor: an exception is a failed cycle (see `_fail()`)."""
+        def run(*args: Any) -> Any:
+            try:
+                return callback(*args)
+            except Exception as exc:  # one bad cycle must not end the node
+                self._fail(f"{getattr(callback, '__name__', 'callback')} raised {describe(exc)}")
+                return None
+
+        return run
+
+    def _feed(self, on_message: Any) -> Any:
+        """A subscription's callback: the message to ``on_message`` with its receive time, guarded."""
+        def take(msg: Any) -> None:
+            on_message(msg, self._now())
+
+        take.__name__ = on_message.__name__
+        return self._guarded(take)
+
+    def _fail(self, reason: str, stamp_ns: int | None = None) -> None:
+        """A zero command and state "error" (level ERROR, ``reason`` in the status message); counted."""
+        inputs = self.inputs
+        if inputs is not None and not reason.startswith("Follower.step raised"):
+            inputs.errors += 1  # FollowerInputs counted the step's own
+            inputs.last_error = reason
+        self.get_logger().error(f"a cycle failed: {reason}; a zero command, the next cycle goes on",
+                                throttle_duration_sec=1.0)
+        if not self._pubs:
+            return
+        stamp = self._stamp_now() if stamp_ns is None else stamp_ns
+        try:
+            self._publish_twist((0.0, 0.0), stamp)
+        finally:
+            self._publish_state(stamp, "error", reason, m.ERROR)
+
     def _on_scan(self, msg: Any, laser: int) -> None:
         began = time.perf_counter()
         if self._rebuild:
@@ -287,10 +326,12 @@ class FollowerNode(LifecycleNode):
         if cycle is None:
             return
         stamp = self._stamp_now() if cycle.stamp_ns is None else cycle.stamp_ns
-        if cycle.command is None:
+        if cycle.state == "error":
+            self._fail(cycle.reason or "error", stamp)
+        elif cycle.command is None:
             self._stop(cycle.reason or cycle.state, stamp)
-            return
-        self._publish(stamp, cycle.command, cycle.inputs, began)
+        else:
+            self._publish(stamp, cycle.command, cycle.inputs, began)
 
     def _watchdog(self) -> None:
         if self.inputs is None or not self._active:
@@ -364,6 +405,9 @@ class FollowerNode(LifecycleNode):
             values.update({f"dropped_{k}": n for k, n in sorted(inputs.dropped.items())})
             if inputs.dropped:
                 values["last_dropped"] = getattr(inputs, "last_drop", "")
+            values["errors"] = inputs.errors
+            if inputs.errors:
+                values["last_error"] = inputs.last_error
         self._pubs["state"].publish(to_ros(DiagnosticArray, m.state_to_msg(
             values, _stamp(stamp_ns), name=self.get_fully_qualified_name(), level=level, message=message)))
 
@@ -372,7 +416,10 @@ class FollowerNode(LifecycleNode):
         (self.get_logger().info if ok else self.get_logger().warning)(f"~/target_id: {text}")
 
     def _on_set_target(self, request: Any, response: Any) -> Any:
-        ok, text = choose_nearest_ahead(self.follower, self._last)
+        try:
+            ok, text = choose_nearest_ahead(self.follower, self._last)
+        except Exception as exc:  # answered, never raised into the executor
+            ok, text = False, f"set_target raised {describe(exc)}"
         response.success, response.message = ok, text
         return response
 

@@ -1,0 +1,136 @@
+"""The follower node in this process (rclpy, one executor for it and a test node, its own domain): a cycle
+that raises does not end it; a scan early for its odometry waits for it at most ``odom_wait``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ros2_helpers import RosNode, new_domain, require_ros2
+
+require_ros2()
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import Twist  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import Imu, LaserScan  # noqa: E402
+
+import atstar  # noqa: E402
+from atstar import ros  # noqa: E402
+from atstar.ros import messages  # noqa: E402
+from atstar.ros.rosmsg import to_ros  # noqa: E402
+
+RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+MS = 1_000_000
+
+
+def level(value) -> int:
+    """A DiagnosticStatus level (a byte in rclpy) as an int."""
+    return value[0] if isinstance(value, bytes) else int(value)
+
+
+class Bench:
+    """The follower node and a test robot in one executor of this process."""
+
+    def __init__(self, **params) -> None:
+        from atstar.ros.node import FollowerNode
+
+        self.test = RosNode(new_domain(), "atstar_node_test")
+        overrides = [Parameter("qos", value="reliable")] + [Parameter(k, value=v) for k, v in params.items()]
+        self.node = FollowerNode(context=self.test.context, parameter_overrides=overrides)
+        self.test.executor.add_node(self.node)
+        from rclpy.lifecycle import TransitionCallbackReturn
+
+        assert self.node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        assert self.node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+        nd = self.test.node
+        self.pubs = {"scan": nd.create_publisher(LaserScan, "scan", RELIABLE),
+                     "imu": nd.create_publisher(Imu, "imu", RELIABLE),
+                     "odom": nd.create_publisher(Odometry, "odom", RELIABLE)}
+        self.twists: list = []
+        self.states: list = []
+        nd.create_subscription(Twist, "cmd_vel", self.twists.append, RELIABLE)
+        nd.create_subscription(DiagnosticArray, "atstar_follower/state",
+                               lambda m: self.states.append(ros.state_values(m) | {"_message": m.status[0].message,
+                                                                                   "_level": level(m.status[0].level)}),
+                               LATCHED)
+        self.test.spin_until(lambda: all(p.get_subscription_count() for p in self.pubs.values()), 20,
+                             "the node's subscriptions")
+        ranges = np.full(361, 6.0)
+        ranges[170:191] = 2.0
+        self.scan = atstar.Scan(ranges, -math.pi / 2, math.pi / 360, 0.05, 8.0)
+
+    def send(self, topic: str, msg) -> None:
+        kind = {"scan": LaserScan, "imu": Imu, "odom": Odometry}[topic]
+        self.pubs[topic].publish(to_ros(kind, msg))
+        self.test.spin_for(0.02)
+
+    def cycle(self, t_ns: int, x: float = 0.0) -> None:
+        stamp = {"sec": t_ns // 10**9, "nanosec": t_ns % 10**9}
+        self.send("odom", ros.odometry_to_msg((x, 0.0, 0.0), "odom", "base_link", stamp))
+        self.send("imu", ros.imu_to_msg(0.0, "imu_link", stamp))
+        self.send("scan", ros.scan_to_msg(self.scan, "laser", stamp))
+
+    def wait_states(self, n: int) -> list:
+        self.test.spin_until(lambda: len(self.states) >= n, 5, f"{n} states")
+        return self.states
+
+    def close(self) -> None:
+        self.test.executor.remove_node(self.node)
+        self.node.destroy_node()
+        self.test.close()
+
+
+@pytest.fixture
+def bench():
+    made: list[Bench] = []
+
+    def make(**params):
+        made.append(Bench(**params))
+        return made[-1]
+
+    yield make
+    for b in made:
+        b.close()
+
+
+def test_a_step_that_raises_is_a_zero_command_and_an_error_then_the_node_goes_on(bench):
+    b = bench()
+    t0 = 5 * 10**9
+    b.cycle(t0)
+    b.test.spin_until(lambda: b.twists, 5, "a command")
+    real_step = b.node.follower.step
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("a bug in the follower")
+
+    b.node.follower.step = broken
+    b.states.clear()
+    b.twists.clear()
+    b.cycle(t0 + 100 * MS)
+    state = b.wait_states(1)[-1]
+    assert state["state"] == "error" and state["_level"] == messages.ERROR
+    assert "ZeroDivisionError: a bug in the follower" in state["_message"]
+    assert state["errors"] == "1" and "ZeroDivisionError" in state["last_error"]
+    assert [(t.linear.x, t.angular.z) for t in b.twists] == [(0.0, 0.0)]
+    b.node.follower.step = real_step
+    b.states.clear()
+    b.cycle(t0 + 200 * MS)
+    after = b.wait_states(1)[-1]
+    assert after["state"] not in ("error", "stale") and "branch" in after  # stepped: the next cycle goes on
+
+
+def test_odometry_whose_difference_overflows_is_dropped_and_the_node_goes_on(bench):
+    b = bench()
+    t0 = 5 * 10**9
+    b.cycle(t0, x=1e308)
+    b.cycle(t0 + 100 * MS, x=-1e308)  # both finite: the difference is -inf
+    b.cycle(t0 + 200 * MS, x=0.0)
+    b.test.spin_until(lambda: len(b.states) >= 3 and b.states[-1].get("dropped_odom") == "2", 5,
+                      "two dropped odometry messages")
+    assert all(s["state"] not in ("error", "stale") and "branch" in s for s in b.states[-3:])
+    assert b.states[-1]["errors"] == "0" and "1e+308" in b.states[-1]["last_dropped"]
