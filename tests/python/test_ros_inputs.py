@@ -52,6 +52,9 @@ class Recorder:
         return self.inner.step(scan if not isinstance(scan, list) else scan[0], heading, target, bearing=bearing,
                                odometry=odometry, dt=dt)
 
+    def halt(self):
+        self.inner.halt()
+
     def _step_with_detections(self, scan, heading, target=None, *, bearing=None, odometry=None, dt=0.1,
                               detections=None):
         cmd = Recorder.step(self, scan, heading, target, bearing=bearing, odometry=odometry, dt=dt)
@@ -282,6 +285,39 @@ def test_staleness_by_receive_time():
     inp.on_imu(imu_msg(650 * MS), 650 * MS)
     assert inp.stale(700 * MS) is None and inp.on_scan(scan_msg(700 * MS), 700 * MS).command is not None
     assert inp.stale(1201 * MS).startswith("no scan for 0.50")
+
+
+def _following(inp, ks, heading=True):
+    """Cycles ``ks`` (100 ms apart) with the person 2.5 m ahead, the IMU too unless ``heading`` is False."""
+    cycles = []
+    for k in ks:
+        t = k * 100 * MS
+        if heading:
+            inp.on_imu(imu_msg(t), t)
+            inp.on_person(ros.point_to_msg((2.5, 0.0), "base_link", stamp(t)), t)
+        cycles.append(inp.on_scan(scan_msg(t), t))
+    return cycles
+
+
+@pytest.mark.parametrize("dropout", ["heading", "scans"])
+def test_after_a_stop_the_command_ramps_from_zero_within_the_limits(dropout):
+    """The follower at full speed; then 1 s of stale cycles (no IMU) or no scans at all (the node's watchdog
+    publishes zero). The first command after is within accel_max of zero over one cycle, and the next ones
+    within it of the one before; the tracker still gets the whole gap as dt."""
+    rec, inp = fed()
+    cfg = rec.inner.config
+    before = _following(inp, range(15))
+    assert before[-1].v == cfg.v_max  # at full speed
+    if dropout == "heading":
+        stale = _following(inp, range(15, 25), heading=False)
+        assert [c.state for c in stale[-5:]] == ["stale"] * 5 and all(c.v == 0.0 for c in stale[-5:])
+    after = _following(inp, range(25, 32))
+    assert rec.calls[len(before) + (5 if dropout == "heading" else 0)]["dt"] == pytest.approx(
+        0.6 if dropout == "heading" else 1.1)  # the time since the last step
+    v = [0.0] + [c.v for c in after]
+    steps = np.diff(v)
+    assert after[0].state == "following" and 0 < after[0].v <= cfg.accel_max * 0.1 + 1e-12
+    assert np.all(np.abs(steps) <= cfg.accel_max * 0.1 + 1e-12), v
 
 
 def test_a_dropped_scan_is_counted_never_raised():

@@ -197,6 +197,8 @@ class Follower:
         self._heading: float | None = None
         self._prev_world: float | None = None  # the last accepted desired heading, compass frame
         self._command = (0.0, 0.0)
+        self._period: float | None = None  # the last step's dt (s), unless it followed a halt
+        self._halted = False  # halt() since the last step: the next command ramps from standstill
         self._estimate: Estimate | None = None  # the followed person's estimate of the last step
         self._travel: list[float] = []  # forward distance (m) of each of the last memory / dt cycles
         self._nearest: list[float] = []  # the nearest obstacle point's gap to the footprint (m), the last steps
@@ -221,6 +223,15 @@ class Follower:
             else:
                 dx, dy = v * dt, 0.0
         return (dx, dy, dyaw)
+
+    def halt(self) -> None:
+        """The robot was stopped from outside (a watchdog's zero command, a failed cycle): the next
+        step's command ramps from standstill, within ``accel_max`` and ``alpha_max`` over one cycle
+        (the last step's ``dt``), however long the robot stood; a manoeuvre under way is dropped.
+        The tracker and the window go on: the next ``dt`` is still the time since the last step."""
+        self.controller.halt()
+        self._command = (0.0, 0.0)
+        self._halted = True
 
     def set_target(self, track_id: int) -> bool:
         """Follow the tracked person ``track_id`` (an ``id`` of `Command.people`) from the next
@@ -293,7 +304,10 @@ class Follower:
         v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
         t5 = time.perf_counter()
         people = self._safety_people(estimate, self.tracker.people)
-        safe = self.safety.step((v_d, w_d), self._command, view.points, people, dt,
+        # after a halt the command starts from standstill over one cycle, not over the time stood
+        ramp = min(dt, self._period) if self._halted and self._period is not None else dt
+        self._halted, self._period = False, ramp
+        safe = self.safety.step((v_d, w_d), self._command, view.points, people, ramp,
                                 -cfg.backoff_speed if may_reverse else 0.0)
         v, omega = safe.v, safe.omega
         if safe.action == "emergency":

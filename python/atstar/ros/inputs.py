@@ -21,6 +21,9 @@ they were received on the node's clock, and returns a [`atstar.sim.Cycle`][atsta
   receive time (std_msgs/Float64 has no stamp), and the detector's people.
 - no scan for ``stale_s`` (by receive time), or a heading received longer ago
   than that, makes the cycle "stale": the node publishes a zero command.
+  After any zero command (stale, failed, the watchdog's) the follower's next
+  command ramps from standstill within its limits ([`atstar.Follower.halt()`][atstar.Follower.halt]);
+  ``dt`` stays the time since its last step (the tracker predicts over it).
 - a step that raises (any exception) makes the cycle "error": a zero command,
   the exception named in ``reason`` and counted in `FollowerInputs.errors`; the next
   scan is stepped as usual.
@@ -263,11 +266,21 @@ class FollowerInputs:
         if self.prev_stamp is not None and t <= self.prev_stamp:
             self._drop("scan", ValueError(f"stamp {t} ns is not after the last scan's {self.prev_stamp} ns"))
             return None
+        if self.stale(now_ns) is not None and self.scans[0] is not None:
+            self.stop()  # a scan stream silent for stale_s: the watchdog stopped the robot meanwhile
         self.scans[0] = (now_ns, scan)
         reason = self.stale(now_ns)
         if reason is not None:
+            self.stop()
             return Cycle.stop(t, "stale", reason)
         return self._step(t, scan, msg)
+
+    def stop(self) -> None:
+        """The robot was sent a zero command (a stale or failed cycle, the node's watchdog): the
+        follower's next command ramps from standstill ([`atstar.Follower.halt()`][atstar.Follower.halt])."""
+        halt = getattr(self.follower, "halt", None)
+        if halt is not None:
+            halt()
 
     def _fresh(self, item: Any, t: int) -> bool:
         return item is not None and t - item[0] <= self.stale_ns
@@ -325,6 +338,7 @@ class FollowerInputs:
         except Exception as exc:  # one bad cycle: a zero command, and the next one goes on
             self.errors += 1
             self.last_error = f"Follower.step raised {describe(exc)}"
+            self.stop()
             return Cycle.stop(t, "error", self.last_error)
         return Cycle.of(command, prev_heading, stamp_ns=t, inputs=inputs)
 

@@ -302,9 +302,11 @@ class FollowerNode(LifecycleNode):
     def _fail(self, reason: str, stamp_ns: int | None = None) -> None:
         """A zero command and state "error" (level ERROR, ``reason`` in the status message); counted."""
         inputs = self.inputs
-        if inputs is not None and not reason.startswith("Follower.step raised"):
-            inputs.errors += 1  # FollowerInputs counted the step's own
-            inputs.last_error = reason
+        if inputs is not None:
+            inputs.stop()
+            if not reason.startswith("Follower.step raised"):
+                inputs.errors += 1  # FollowerInputs counted the step's own
+                inputs.last_error = reason
         self.get_logger().error(f"a cycle failed: {reason}; a zero command, the next cycle goes on",
                                 throttle_duration_sec=1.0)
         if not self._pubs:
@@ -342,6 +344,8 @@ class FollowerNode(LifecycleNode):
 
     def _stop(self, reason: str, stamp_ns: int | None = None) -> None:
         """A zero command and state "stale" (the reason in the status message)."""
+        if self.inputs is not None:
+            self.inputs.stop()
         if not self._pubs:
             return
         stamp = self._stamp_now() if stamp_ns is None else stamp_ns
