@@ -235,8 +235,35 @@ def test_scans_step_with_odometry_interpolated_to_their_stamps():
     assert inp.dropped["scan"] == 1
 
 
+def test_a_scan_early_for_its_odometry_waits_for_it_at_most_odom_wait():
+    rec, inp = fed(odom_wait_s=0.05)
+    inp.on_imu(imu_msg(0), 0)
+    assert inp.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0) is None
+    assert inp.on_scan(scan_msg(50 * MS), 52 * MS) is None and inp.deadline == 102 * MS  # no odometry after 50 ms
+    assert inp.poll(101 * MS) is None and not rec.calls
+    cycle = inp.on_odom(odom_msg(100 * MS, (1.0, 0.0, 0.0)), 101 * MS)  # it covers the scan: the scan goes on
+    assert cycle.stamp_ns == 50 * MS and cycle.command is not None and rec.calls[0]["odometry"] is None
+    assert inp.on_scan(scan_msg(150 * MS), 150 * MS) is None  # waits; nothing comes
+    assert inp.poll(199 * MS) is None
+    cycle = inp.poll(200 * MS)  # waited 50 ms: on with the latest pose, counted
+    assert cycle.stamp_ns == 150 * MS and inp.odom_late == 1 and inp.held is None
+    assert rec.calls[1]["odometry"] == pytest.approx((0.5, 0.0, 0.0))  # from 0.5 m (interpolated) to the latest
+    assert inp.on_scan(scan_msg(250 * MS), 250 * MS) is None
+    cycle = inp.on_scan(scan_msg(350 * MS), 351 * MS)  # a newer scan: the waiting one goes on, this one waits
+    assert cycle.stamp_ns == 250 * MS and inp.held[0] == 350 * MS and inp.odom_late == 1
+    assert inp.on_scan(scan_msg(340 * MS), 352 * MS) is None and inp.dropped["scan"] == 1  # older than the waiting
+    assert inp.on_odom(odom_msg(400 * MS, (1.0, 0.0, 0.0)), 360 * MS).stamp_ns == 350 * MS
+    _, at_once = fed(odom_wait_s=0.0)
+    at_once.on_imu(imu_msg(0), 0)
+    at_once.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0)
+    assert at_once.on_scan(scan_msg(50 * MS), 50 * MS).command is not None  # 0: no waiting
+    for bad in (-0.1, math.nan, "0.1", True):
+        with pytest.raises(ValueError, match="odom_wait_s: expected seconds >= 0"):
+            FollowerInputs(Recorder(), odom_wait_s=bad)
+
+
 def test_a_person_is_used_once_and_carried_by_odometry():
-    rec, inp = fed()
+    rec, inp = fed(odom_wait_s=0.0)  # scans go on with the latest pose at once (waiting: tested below)
     inp.on_imu(imu_msg(0), 0)
     inp.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0)
     inp.on_odom(odom_msg(100 * MS, (0.5, 0.0, 0.0)), 100 * MS)

@@ -40,7 +40,8 @@ class Bench:
         from atstar.ros.node import FollowerNode
 
         self.test = RosNode(new_domain(), "atstar_node_test")
-        overrides = [Parameter("qos", value="reliable")] + [Parameter(k, value=v) for k, v in params.items()]
+        params = {"qos": "reliable", "stale_timeout": 5.0, **params}  # a loaded machine is slow: nothing goes stale
+        overrides = [Parameter(k, value=v) for k, v in params.items()]
         self.node = FollowerNode(context=self.test.context, parameter_overrides=overrides)
         self.test.executor.add_node(self.node)
         from rclpy.lifecycle import TransitionCallbackReturn
@@ -75,9 +76,9 @@ class Bench:
         self.send("imu", ros.imu_to_msg(0.0, "imu_link", stamp))
         self.send("scan", ros.scan_to_msg(self.scan, "laser", stamp))
 
-    def wait_states(self, n: int) -> list:
-        self.test.spin_until(lambda: len(self.states) >= n, 5, f"{n} states")
-        return self.states
+    def wait_state(self, what: str, ok=lambda s: "branch" in s) -> dict:
+        """The latest ``~/state`` for which ``ok`` holds (default: a stepped cycle's), waiting for one."""
+        return self.test.spin_until(lambda: next((s for s in reversed(self.states) if ok(s)), None), 5, what)
 
     def close(self) -> None:
         self.test.executor.remove_node(self.node)
@@ -112,7 +113,7 @@ def test_a_step_that_raises_is_a_zero_command_and_an_error_then_the_node_goes_on
     b.states.clear()
     b.twists.clear()
     b.cycle(t0 + 100 * MS)
-    state = b.wait_states(1)[-1]
+    state = b.wait_state("the error state", lambda s: s["state"] == "error")
     assert state["state"] == "error" and state["_level"] == messages.ERROR
     assert "ZeroDivisionError: a bug in the follower" in state["_message"]
     assert state["errors"] == "1" and "ZeroDivisionError" in state["last_error"]
@@ -120,8 +121,8 @@ def test_a_step_that_raises_is_a_zero_command_and_an_error_then_the_node_goes_on
     b.node.follower.step = real_step
     b.states.clear()
     b.cycle(t0 + 200 * MS)
-    after = b.wait_states(1)[-1]
-    assert after["state"] not in ("error", "stale") and "branch" in after  # stepped: the next cycle goes on
+    after = b.wait_state("stepped cycle")
+    assert after["state"] not in ("error", "stale")  # stepped: the next cycle goes on
 
 
 def test_odometry_whose_difference_overflows_is_dropped_and_the_node_goes_on(bench):
@@ -130,7 +131,45 @@ def test_odometry_whose_difference_overflows_is_dropped_and_the_node_goes_on(ben
     b.cycle(t0, x=1e308)
     b.cycle(t0 + 100 * MS, x=-1e308)  # both finite: the difference is -inf
     b.cycle(t0 + 200 * MS, x=0.0)
-    b.test.spin_until(lambda: len(b.states) >= 3 and b.states[-1].get("dropped_odom") == "2", 5,
+    b.test.spin_until(lambda: b.states and b.states[-1].get("dropped_odom") == "2", 5,
                       "two dropped odometry messages")
-    assert all(s["state"] not in ("error", "stale") and "branch" in s for s in b.states[-3:])
+    after = [s for s in b.states if "dropped_odom" in s]
+    assert after and all(s["state"] not in ("error", "stale") and "branch" in s for s in after)
     assert b.states[-1]["errors"] == "0" and "1e+308" in b.states[-1]["last_dropped"]
+
+
+def test_a_scan_early_for_its_odometry_waits_for_it_at_most_odom_wait(bench):
+    b = bench(odom_wait=0.3)
+    t0 = 5 * 10**9
+    b.cycle(t0)
+    b.wait_state("the first cycle")
+    b.test.spin_until(lambda: b.twists, 5, "the first command")
+    stamp = {"sec": 5, "nanosec": 50 * MS}
+    b.twists.clear()
+    b.send("scan", ros.scan_to_msg(b.scan, "laser", stamp))  # stamped after the newest odometry: it waits
+    b.test.spin_for(0.1)
+    assert not b.twists, b.states
+    b.send("odom", ros.odometry_to_msg((0.1, 0.0, 0.0), "odom", "base_link", {"sec": 5, "nanosec": 100 * MS}))
+    b.test.spin_until(lambda: b.twists, 2, "the command of the scan that waited")
+    b.test.spin_until(lambda: "given_odometry" in b.states[-1], 2, "its state")
+    assert b.states[-1]["odom_late"] == "0" and b.states[-1]["given_odometry"] == "True"
+    b.twists.clear()
+    b.send("scan", ros.scan_to_msg(b.scan, "laser", {"sec": 5, "nanosec": 200 * MS}))  # no odometry comes
+    b.test.spin_for(0.15)
+    assert not b.twists, b.states
+    b.test.spin_until(lambda: b.twists, 2, "the command after odom_wait")
+    b.test.spin_until(lambda: b.states[-1].get("odom_late") == "1", 2, "odom_late counted")
+    assert "branch" in b.states[-1]
+
+
+def test_a_follower_parameter_changed_at_run_time_keeps_the_inputs_flowing(bench):
+    b = bench()
+    t0 = 5 * 10**9
+    b.cycle(t0)
+    b.wait_state("the first cycle")
+    assert b.node.set_parameters([Parameter("v_max", value=1.0)])[0].successful
+    for k in range(1, 4):
+        b.cycle(t0 + k * 100 * MS)
+    b.test.spin_until(lambda: b.node.follower.config.v_max == 1.0 and "branch" in b.states[-1], 5,
+                      "cycle of the new follower")
+    assert b.states[-1]["state"] != "stale"  # its odometry and IMU reach the new follower's inputs

@@ -12,7 +12,13 @@ they were received on the node's clock, and returns a [`atstar.sim.Cycle`][atsta
   raised. NaN, +-inf and 0.0 in ``ranges`` are readings and go to the follower.
 - the odometry is matched to each scan by stamp (interpolated, see
   [`OdometryBuffer`][atstar.ros.messages.OdometryBuffer]); the motion between two
-  scans is the relative pose of the odometry at their stamps.
+  scans is the relative pose of the odometry at their stamps. A scan that
+  arrives before the odometry covering its stamp (none stamped at or after
+  it yet) waits for it, at most ``odom_wait_s`` (one odometry period, as
+  tf2's message filter waits for a transform): `on_odom()` steps it when that
+  odometry comes, `poll()` once it has waited that long, with the latest pose
+  then (counted in `FollowerInputs.odom_late`). A newer scan meanwhile steps
+  it at once and waits in its place. Without any odometry yet, nothing waits.
 - a person (PointStamped / PoseStamped) in the base frame is carried by the
   odometry from its stamp to the scan's; one in the odometry frame is put into
   the base frame at the scan's stamp. It is used once, at the first scan
@@ -39,6 +45,7 @@ from typing import Any
 from ..sim import Cycle
 from .messages import (
     OdometryBuffer,
+    _has,
     _inverse,
     carry_point,
     check_imu,
@@ -49,13 +56,16 @@ from .messages import (
     point_from_msg,
     relative_pose,
     stamp_ns,
+    yaw_from_msg,
 )
 
-__all__ = ["SET_TARGET_RANGE", "STALE_S", "FollowerInputs", "choose_nearest_ahead", "choose_track",
+__all__ = ["ODOM_WAIT_S", "SET_TARGET_RANGE", "STALE_S", "FollowerInputs", "choose_nearest_ahead", "choose_track",
            "describe", "follower_takes", "nearest_ahead"]
 
 #: A scan stream silent for this long, or a heading this old (seconds), stops the robot.
 STALE_S = 0.5
+#: A scan early for its odometry waits for it at most this long (s): one period of 20 Hz odometry.
+ODOM_WAIT_S = 0.05
 
 
 #: ``~/set_target`` picks the nearest tracked person ahead within this distance (m).
@@ -121,20 +131,31 @@ class FollowerInputs:
     ``follower``: an [`atstar.Follower`][atstar.Follower]; ``lasers``: how many scan
     topics (scans of laser 0 drive the cycle; with several, the latest scan of
     each goes in as a list, in order); ``heading``: "imu" (sensor_msgs/Imu) or
-    "odom" (the odometry's yaw); ``base_frame`` / ``odom_frame``: the frames a
-    person may be given in; ``person_max_range`` (m): a person farther from
-    the robot is out of range (dropped).
+    "odom" (the odometry's yaw), or any heading message given to `on_heading()`;
+    ``base_frame`` / ``odom_frame``: the frames a person may be given in;
+    ``person_max_range`` (m): a person farther from the robot is out of range
+    (dropped); ``odom_wait_s`` (s, >= 0): how long a scan waits for the
+    odometry covering its stamp; ``still_without_odometry``: with no odometry
+    at all, the robot is taken to stand between scans (a bag's robot did not
+    execute these commands) rather than to have executed its last command.
     """
 
     def __init__(self, follower: Any, *, lasers: int = 1, heading: str = "imu", base_frame: str = "base_link",
-                 odom_frame: str = "odom", stale_s: float = STALE_S, person_max_range: float = 20.0) -> None:
+                 odom_frame: str = "odom", stale_s: float = STALE_S, person_max_range: float = 20.0,
+                 odom_wait_s: float = ODOM_WAIT_S, still_without_odometry: bool = False) -> None:
         if heading not in ("imu", "odom"):
             raise ValueError(f"heading: expected 'imu' or 'odom', got {heading!r}")
         if isinstance(lasers, bool) or not isinstance(lasers, int) or lasers < 1:
             raise ValueError(f"lasers: expected a count >= 1, got {lasers!r}")
+        if isinstance(odom_wait_s, bool) or not isinstance(odom_wait_s, (int, float)) or \
+                not (math.isfinite(odom_wait_s) and odom_wait_s >= 0):
+            raise ValueError(f"odom_wait_s: expected seconds >= 0, got {odom_wait_s!r}")
         self.follower, self.lasers, self.heading_source = follower, lasers, heading
         self.base_frame, self.odom_frame = base_frame.lstrip("/"), odom_frame.lstrip("/")
         self.stale_ns = int(stale_s * 1e9)
+        self.odom_wait_ns = int(round(odom_wait_s * 1e9))
+        self.still_without_odometry = still_without_odometry
+        self.odom_late = 0  # scans that went on with the latest pose after waiting odom_wait_s
         self.person_max_range = person_max_range
         self.takes_detections = follower_takes(follower, "detections")
         self.dropped: Counter[str] = Counter()
@@ -154,6 +175,7 @@ class FollowerInputs:
         self.similarities: tuple[int, Any] | None = None  # (receive time, message)
         self.prev_stamp: int | None = None
         self.prev_pose: tuple[float, float, float] | None = None
+        self.held: tuple[int, Any, Any, int] | None = None  # a scan waiting for odometry: stamp, Scan, msg, receive
         self.odom = OdometryBuffer()
         self.since = now_ns  # staleness counts from here before the first scan
 
@@ -172,17 +194,51 @@ class FollowerInputs:
         if self.heading_source == "imu":
             self.heading = (now_ns, yaw)
 
-    def on_odom(self, msg: Any, now_ns: int) -> None:
+    def on_heading(self, msg: Any, now_ns: int) -> None:
+        """A heading from a topic of its own, whatever ``heading`` says: sensor_msgs/Imu (checked as
+        `on_imu()` checks it), nav_msgs/Odometry (its yaw) or std_msgs/Float64 (radians)."""
+        self.received["heading"] += 1
+        try:
+            if _has(msg, "orientation"):
+                yaw = check_imu(msg, "heading")
+            elif _has(msg, "pose"):
+                yaw = check_odometry(msg, "heading")[2]
+            else:
+                yaw = yaw_from_msg(msg, "heading")
+        except (TypeError, ValueError) as exc:
+            return self._drop("heading", exc)
+        self.heading = (now_ns, yaw)
+
+    def on_odom(self, msg: Any, now_ns: int) -> Cycle | None:
+        """An odometry message; the cycle of a scan that waited for it (its stamp covers the scan's), or None."""
         self.received["odom"] += 1
         try:
             pose = check_odometry(msg)
             t = stamp_ns(msg, "odom.header")
         except (TypeError, ValueError) as exc:
-            return self._drop("odom", exc)
+            self._drop("odom", exc)
+            return None
         if not self.odom.add(t, pose):
-            return self._drop("odom", ValueError(f"stamp {t} ns is older than the last one"))
+            self._drop("odom", ValueError(f"stamp {t} ns is older than the last one"))
+            return None
         if self.heading_source == "odom":
             self.heading = (now_ns, pose[2])
+        if self.held is not None and t >= self.held[0]:
+            return self._release()
+        return None
+
+    def poll(self, now_ns: int) -> Cycle | None:
+        """The cycle of a scan that has waited ``odom_wait_s`` for its odometry by ``now_ns`` (it goes on with
+        the latest pose, counted in `odom_late`), or None. The node calls it on a timer and with every message."""
+        if self.held is not None and now_ns - self.held[3] >= self.odom_wait_ns:
+            self.odom_late += 1
+            return self._release()
+        return None
+
+    @property
+    def deadline(self) -> int | None:
+        """When (receive time, ns) the waiting scan goes on without its odometry, or None."""
+        return None if self.held is None else self.held[3] + self.odom_wait_ns
 
     def on_person(self, msg: Any, now_ns: int) -> None:
         self.received["person"] += 1
@@ -263,17 +319,30 @@ class FollowerInputs:
         if laser:
             self.scans[laser] = (now_ns, scan)
             return None
-        if self.prev_stamp is not None and t <= self.prev_stamp:
-            self._drop("scan", ValueError(f"stamp {t} ns is not after the last scan's {self.prev_stamp} ns"))
+        last = self.prev_stamp if self.held is None else self.held[0]
+        if last is not None and t <= last:
+            self._drop("scan", ValueError(f"stamp {t} ns is not after the last scan's {last} ns"))
             return None
         if self.stale(now_ns) is not None and self.scans[0] is not None:
             self.stop()  # a scan stream silent for stale_s: the watchdog stopped the robot meanwhile
         self.scans[0] = (now_ns, scan)
+        released = self._release() if self.held is not None else None  # a newer scan: the waiting one goes on
+        newest = self.odom.newest
+        self.held = (t, scan, msg, now_ns)
+        if released is not None or (newest is not None and newest < t and self.odom_wait_ns > 0):
+            return released  # this one waits for the odometry covering its stamp
+        return self._release()
+
+    def _release(self) -> Cycle:
+        """The waiting scan's cycle: a stop if it was stale when it arrived, else the step."""
+        assert self.held is not None
+        t, scan, msg, now_ns = self.held
+        self.held = None
         reason = self.stale(now_ns)
         if reason is not None:
             self.stop()
             return Cycle.stop(t, "stale", reason)
-        return self._step(t, scan, msg)
+        return self._step(t, scan, msg, now_ns)
 
     def stop(self) -> None:
         """The robot was sent a zero command (a stale or failed cycle, the node's watchdog): the
@@ -292,12 +361,14 @@ class FollowerInputs:
             return xy
         return carry_point(xy, self.odom.at(stamp), pose)
 
-    def _step(self, t: int, scan: Any, msg: Any) -> Cycle:
+    def _step(self, t: int, scan: Any, msg: Any, now_ns: int) -> Cycle:
         self._t = t
         pose = self.odom.at(t)
         odometry = None
         if pose is not None and self.prev_pose is not None:
             odometry = relative_pose(self.prev_pose, pose)
+        elif pose is None and self.still_without_odometry:
+            odometry = (0.0, 0.0, 0.0)
         if self.prev_stamp is not None:
             dt = (t - self.prev_stamp) / 1e9
         else:
@@ -312,7 +383,7 @@ class FollowerInputs:
                 target = self._checked_person(self._in_base(stamp, frame, xy, pose), "person")
         bearing = None
         if self.bearing is not None:
-            bearing = self.bearing[1] if self._fresh(self.bearing, self.scans[0][0]) else None  # type: ignore[index]
+            bearing = self.bearing[1] if self._fresh(self.bearing, now_ns) else None
             self.bearing = None
         detections = None
         if self.people is not None and self.people[0] <= t:

@@ -104,6 +104,7 @@ class FollowerNode(LifecycleNode):
         self._pubs: dict[str, Any] = {}
         self._subs: list[Any] = []
         self._timer: Any = None
+        self._wait_timer: Any = None  # a scan waits for its odometry until it fires
         self._service: Any = None
         self._active = False
         self._last: Any = None  # the last cycle's command
@@ -128,6 +129,9 @@ class FollowerNode(LifecycleNode):
             v = values[name]
             if not (isinstance(v, float) and math.isfinite(v) and v > 0):
                 raise ValueError(f"{name}: expected a number > 0, got {v!r}")
+        wait = values["odom_wait"]
+        if not (isinstance(wait, float) and math.isfinite(wait) and wait >= 0):
+            raise ValueError(f"odom_wait: expected seconds >= 0, got {wait!r}")
         if not values["scan_topics"] or not all(isinstance(t, str) and t for t in values["scan_topics"]):
             raise ValueError(f"scan_topics: expected one or more topic names, got {values['scan_topics']!r}")
         mounts(values["laser_poses"], len(values["scan_topics"]))
@@ -154,7 +158,7 @@ class FollowerNode(LifecycleNode):
         values = self.values()
         changed, self._changed, self._rebuild = self._changed, set(), False
         self._values.update({k: values[k] for k in changed})
-        if changed - {"stale_timeout", "person_max_range", "publish_window", "publish_markers"}:
+        if changed - {"stale_timeout", "person_max_range", "odom_wait", "publish_window", "publish_markers"}:
             self._build(self._values)
             self.inputs.reset_clock(self._now())  # type: ignore[union-attr]
             self.get_logger().info(f"{', '.join(sorted(changed))} changed: a new follower")
@@ -162,6 +166,7 @@ class FollowerNode(LifecycleNode):
             inputs = self.inputs
             assert inputs is not None
             inputs.stale_ns = int(self._values["stale_timeout"] * 1e9)
+            inputs.odom_wait_ns = int(round(self._values["odom_wait"] * 1e9))
             inputs.person_max_range = self._values["person_max_range"]
 
     def _build(self, values: dict[str, Any]) -> None:
@@ -169,9 +174,12 @@ class FollowerNode(LifecycleNode):
         self.follower = Follower(values["planner"], config)
         inputs = FollowerInputs(self.follower, lasers=len(values["scan_topics"]), heading=values["heading_source"],
                                 base_frame=values["base_frame"], odom_frame=values["odom_frame"],
-                                stale_s=values["stale_timeout"], person_max_range=values["person_max_range"])
+                                stale_s=values["stale_timeout"], person_max_range=values["person_max_range"],
+                                odom_wait_s=values["odom_wait"])
         if self.inputs is not None:
             inputs.dropped, inputs.received = self.inputs.dropped, self.inputs.received
+            inputs.errors, inputs.last_error = self.inputs.errors, self.inputs.last_error
+            inputs.odom_late = self.inputs.odom_late
         self.inputs = inputs
         self._rebuild = False
 
@@ -212,14 +220,14 @@ class FollowerNode(LifecycleNode):
         inputs.reset_clock(self._now())
         feed = self._feed
         self._subs = [
-            self.create_subscription(Odometry, values["odom_topic"], feed(inputs.on_odom), qos),
-            self.create_subscription(Imu, values["imu_topic"], feed(inputs.on_imu), qos),
+            self.create_subscription(Odometry, values["odom_topic"], feed("on_odom"), qos),
+            self.create_subscription(Imu, values["imu_topic"], feed("on_imu"), qos),
             self.create_subscription(PointStamped if values["person_type"] == "point" else PoseStamped,
-                                     values["person_topic"], feed(inputs.on_person), qos),
-            self.create_subscription(Float64, values["person_bearing_topic"], feed(inputs.on_bearing), qos),
-            self.create_subscription(Float32MultiArray, values["people_similarity_topic"],
-                                     feed(inputs.on_similarities), qos),
-            self.create_subscription(PoseArray, values["people_topic"], feed(inputs.on_people), qos),
+                                     values["person_topic"], feed("on_person"), qos),
+            self.create_subscription(Float64, values["person_bearing_topic"], feed("on_bearing"), qos),
+            self.create_subscription(Float32MultiArray, values["people_similarity_topic"], feed("on_similarities"),
+                                     qos),
+            self.create_subscription(PoseArray, values["people_topic"], feed("on_people"), qos),
             self.create_subscription(Int32, "~/target_id", self._guarded(self._on_target_id), 10),
         ]
         for i, topic in enumerate(values["scan_topics"]):  # last: see the module's docstring
@@ -254,9 +262,10 @@ class FollowerNode(LifecycleNode):
         for sub in self._subs:
             self.destroy_subscription(sub)
         self._subs = []
-        if self._timer is not None:
-            self.destroy_timer(self._timer)
-            self._timer = None
+        for timer in (self._timer, self._wait_timer):
+            if timer is not None:
+                self.destroy_timer(timer)
+        self._timer = self._wait_timer = None
 
     def _teardown_outputs(self) -> None:
         for pub in self._pubs.values():
@@ -286,18 +295,53 @@ class FollowerNode(LifecycleNode):
             try:
                 return callback(*args)
             except Exception as exc:  # one bad cycle must not end the node
-                self._fail(f"{getattr(callback, '__name__', 'callback')} raised {describe(exc)}")
+                name = getattr(callback, "__name__", None) or getattr(getattr(callback, "func", None), "__name__", "")
+                self._fail(f"{name.lstrip('_') or 'a callback'} raised {describe(exc)}")
                 return None
 
         return run
 
-    def _feed(self, on_message: Any) -> Any:
-        """A subscription's callback: the message to ``on_message`` with its receive time, guarded."""
+    def _feed(self, method: str) -> Any:
+        """A subscription's callback: the message to the inputs' ``method`` (looked up at each message: a new
+        follower has new inputs) with its receive time, guarded; a scan that waited for odometry and goes on
+        now (``on_odom`` returns its cycle) is published."""
         def take(msg: Any) -> None:
-            on_message(msg, self._now())
+            began = time.perf_counter()
+            self._poll()
+            inputs = self.inputs
+            if inputs is None or not self._active:
+                return
+            cycle = getattr(inputs, method)(msg, self._now())
+            if cycle is not None:
+                self._answer(cycle, began)
 
-        take.__name__ = on_message.__name__
+        take.__name__ = method
         return self._guarded(take)
+
+    def _poll(self) -> None:
+        """A scan that has waited odom_wait for its odometry goes on now."""
+        inputs = self.inputs
+        if inputs is not None and inputs.held is not None and self._active:
+            began = time.perf_counter()
+            cycle = inputs.poll(self._now())
+            if cycle is not None:
+                self._answer(cycle, began)
+
+    def _arm(self) -> None:
+        """A one-shot timer at the waiting scan's deadline (the odometry may come first: then it finds none)."""
+        inputs = self.inputs
+        if inputs is None or inputs.deadline is None or self._wait_timer is not None:
+            return
+        clock = self.get_clock() if self._sim_time() else self._steady
+
+        def fire() -> None:
+            self.destroy_timer(self._wait_timer)
+            self._wait_timer = None
+            self._poll()
+            self._arm()  # a newer scan may wait now
+
+        delay = max(1e-4, (inputs.deadline - self._now()) / 1e9)
+        self._wait_timer = self.create_timer(delay, self._guarded(fire), clock=clock)
 
     def _fail(self, reason: str, stamp_ns: int | None = None) -> None:
         """A zero command and state "error" (level ERROR, ``reason`` in the status message); counted."""
@@ -324,9 +368,14 @@ class FollowerNode(LifecycleNode):
         inputs = self.inputs
         if inputs is None or not self._active:
             return
+        self._poll()
         cycle = inputs.on_scan(msg, self._now(), laser)
-        if cycle is None:
-            return
+        if cycle is not None:
+            self._answer(cycle, began)
+        self._arm()
+
+    def _answer(self, cycle: Any, began: float) -> None:
+        """Publish a cycle's outcome: the command and what goes with it, or a stop (stale, error)."""
         stamp = self._stamp_now() if cycle.stamp_ns is None else cycle.stamp_ns
         if cycle.state == "error":
             self._fail(cycle.reason or "error", stamp)
@@ -338,6 +387,7 @@ class FollowerNode(LifecycleNode):
     def _watchdog(self) -> None:
         if self.inputs is None or not self._active:
             return
+        self._poll()
         reason = self.inputs.stale(self._now())
         if reason is not None:
             self._stop(reason)
@@ -409,6 +459,7 @@ class FollowerNode(LifecycleNode):
             values.update({f"dropped_{k}": n for k, n in sorted(inputs.dropped.items())})
             if inputs.dropped:
                 values["last_dropped"] = getattr(inputs, "last_drop", "")
+            values["odom_late"] = inputs.odom_late
             values["errors"] = inputs.errors
             if inputs.errors:
                 values["last_error"] = inputs.last_error

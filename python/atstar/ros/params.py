@@ -188,6 +188,9 @@ NODE_PARAMETERS = (
           "--lockstep needs)", choices=("sensor_data", "reliable")),
     Param("stale_timeout", 0.5, "no scan for this long, or a heading this old, publishes a zero command (s), > 0",
           low=0.0, high=sys.float_info.max, runtime=True),
+    Param("odom_wait", 0.05, "a scan stamped after the newest odometry waits this long for the odometry covering "
+          "its stamp, then goes on with the latest pose, counted in odom_late (s; one odometry period, as tf2's "
+          "message filter tolerance; 0: no wait)", low=0.0, high=sys.float_info.max, runtime=True),
     Param("person_max_range", 20.0, "a person farther from the robot is dropped (m), > 0", low=0.0,
           high=sys.float_info.max, runtime=True),
     Param("publish_window", True, "publish ~/window (nav_msgs/OccupancyGrid) each cycle", runtime=True),

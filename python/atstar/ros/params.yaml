@@ -76,6 +76,7 @@ atstar_follower:
     odom_frame: odom
     qos: sensor_data
     stale_timeout: 0.5
+    odom_wait: 0.05
     person_max_range: 20.0
     publish_window: true
     publish_markers: true
