@@ -157,3 +157,26 @@ def read_bag(path: Path) -> list[tuple[str, int, object]]:
 
     with AnyReader([path], default_typestore=get_typestore(Stores.ROS2_HUMBLE)) as reader:
         return [(c.topic, t, reader.deserialize(raw, c.msgtype)) for c, t, raw in reader.messages()]
+
+
+def jitter_bag(src: Path, dst: Path, max_ms: float = 40.0, seed: int = 0) -> Path:
+    """``src`` (a ROS 2 bag) rewritten to ``dst`` with every message's receive time delayed by a seeded uniform
+    0..``max_ms`` ms, as a real recording has them; the messages (and so their stamps) are the same bytes."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    rng = np.random.default_rng(seed)
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    with AnyReader([src], default_typestore=store) as reader:
+        conns = {c.id: c for c in reader.connections}
+        items = [(t + int(rng.uniform(0.0, max_ms * 1e6)), i, c.id, bytes(raw))
+                 for i, (c, t, raw) in enumerate(reader.messages())]
+    plugin = StoragePlugin.MCAP if any(src.glob("*.mcap")) else StoragePlugin.SQLITE3
+    writer = Writer(dst, version=9, storage_plugin=plugin)
+    writer.open()
+    out = {cid: writer.add_connection(c.topic, c.msgtype, typestore=store) for cid, c in conns.items()}
+    for t, _, cid, raw in sorted(items):
+        writer.write(out[cid], t, raw)
+    writer.close()
+    return dst

@@ -1,9 +1,9 @@
 """``atstar replay``: bags written with rosbags' writers (ROS 1, ROS 2 sqlite3 and mcap) from simulator runs,
-replayed; the commands equal those of stepping a Follower directly on the same messages."""
+replayed; the commands equal those of the follower node's inputs (FollowerInputs) given the same messages in
+stamp order, and a bag's receive times (jittered as a real recording's are) change nothing."""
 
 from __future__ import annotations
 
-import bisect
 import csv
 import json
 import math
@@ -19,14 +19,16 @@ from rosbag_helpers import (  # noqa: E402
     T0_NS,
     BagWriter,
     Messages,
+    jitter_bag,
     read_bag,
     sim_inputs,
     write_sim_bag,
 )
 
 import atstar  # noqa: E402
-from atstar import cli, ros  # noqa: E402
-from atstar.ros.bag import STALE_S, BagInputs, heading_change_stats  # noqa: E402
+from atstar import cli  # noqa: E402
+from atstar.ros.bag import REORDER_S, BagReader, heading_change_stats, replay_cycles  # noqa: E402
+from atstar.ros.inputs import FollowerInputs  # noqa: E402
 
 TOPICS = ["--scan", "/scan", "--heading", "/heading", "--target", "/target"]
 
@@ -45,51 +47,39 @@ def read_csv(path):
     return rows
 
 
-def reference(bag, *, heading="/heading", bearing=None, odom=None, planner="atstar", laser_pose=(0.0, 0.0, 0.0)):
-    """Step a Follower on the bag's messages read back: for each scan the latest heading and odometry received at
-    or before it, and the latest target and bearing received at or before it once (not at a later scan), one
-    older than 0.5 s not seen."""
-    by_topic: dict[str, list] = {}
-    for topic, t, msg in read_bag(bag):
-        by_topic.setdefault(topic, []).append((t, msg))
+#: Where each replay topic goes in the node's FollowerInputs, and the order of a cycle's messages at one stamp.
+FEED = {"/odom": "on_odom", "/heading": "on_heading", "/imu": "on_heading", "/target": "on_person",
+        "/person": "on_person", "/bearing": "on_bearing", "/person_bearing": "on_bearing", "/people": "on_people",
+        "/scan": "on_scan"}
+ORDER = ["on_odom", "on_heading", "on_person", "on_bearing", "on_people", "on_scan"]
 
-    used: dict[str, int] = {}  # topic -> index of the last message used once
 
-    def latest(topic, t, max_age=None):
-        msgs = by_topic.get(topic, [])
-        i = bisect.bisect_right([m[0] for m in msgs], t) - 1
-        if max_age is not None:  # a target or bearing: used once, at the first scan at or after it
-            if i < 0 or used.get(topic) == i:
-                return None
-            used[topic] = i
-            if t - msgs[i][0] > max_age * 1e9:
-                return None
-        return None if i < 0 else msgs[i]
-
+def reference(bag, topics, *, planner="atstar", laser_pose=(0.0, 0.0, 0.0), frame="base_link"):
+    """The follower node's inputs given the bag's messages in stamp order, each at its stamp (a Float64 at its
+    receive time; at one stamp the scan last), polled with every message as the node polls: the rows of
+    commands.csv."""
+    msgs = []
+    for i, (topic, received, msg) in enumerate(read_bag(bag)):
+        if topic in topics:
+            header = getattr(msg, "header", None)
+            t = received if header is None else header.stamp.sec * 10**9 + header.stamp.nanosec
+            msgs.append((t, ORDER.index(FEED[topic]), i, FEED[topic], msg))
     follower = atstar.Follower(planner, atstar.FollowerConfig(laser_pose=laser_pose))
-    rows, prev_t, prev_pose = [], None, None
-    first = by_topic["/scan"][0][0]
-    for t, scan in by_topic["/scan"]:
-        h = latest(heading, t)
-        if h is None:
+    inputs = FollowerInputs(follower, base_frame=frame, still_without_odometry="/odom" not in topics)
+    cycles = []
+    for t, _, _, method, msg in sorted(msgs, key=lambda m: m[:3]):
+        cycles += [inputs.poll(t), getattr(inputs, method)(msg, t)]
+    if inputs.deadline is not None:
+        cycles.append(inputs.poll(inputs.deadline))
+    cycles = [c for c in cycles if c is not None]
+    first = cycles[0].stamp_ns
+    rows = []
+    for c in cycles:
+        if c.reason == "no heading yet":
             continue
-        target = latest("/target", t, STALE_S)
-        b = latest(bearing, t, STALE_S) if bearing else None
-        odometry = (0.0, 0.0, 0.0)
-        if odom and latest(odom, t) is not None:
-            pose = ros.pose2d_from_msg(latest(odom, t)[1])
-            if prev_pose is not None:
-                odometry = ros.relative_pose(prev_pose, pose)
-            prev_pose = pose
-        dt = (t - prev_t) / 1e9 if prev_t is not None else float(scan.scan_time)
-        prev_t = t
-        cmd = follower.step(scan, ros.yaw_from_msg(h[1]), None if target is None else ros.point_from_msg(target[1]),
-                            bearing=None if b is None else b[1].data, odometry=odometry, dt=dt)
-        tx, ty = cmd.target if cmd.target is not None else (math.nan, math.nan)
-        rows.append({"t": (t - first) / 1e9, "v": cmd.v, "omega": cmd.omega, "state": cmd.state,
-                     "branch": cmd.plan.branch if cmd.plan is not None else "none",
-                     "heading": math.nan if cmd.desired_heading is None else cmd.desired_heading,
-                     "target_x": tx, "target_y": ty})
+        tx, ty = c.target if c.target is not None else (math.nan, math.nan)
+        rows.append({"t": (c.stamp_ns - first) / 1e9, "v": c.v, "omega": c.omega, "state": c.state,
+                     "branch": c.branch, "heading": c.desired_heading, "target_x": tx, "target_y": ty})
     return rows
 
 
@@ -114,7 +104,7 @@ def test_replay_equals_stepping_the_follower_on_the_same_messages(tmp_path, caps
     assert cli.main(["replay", *args]) == 0
     summary = json.loads(capsys.readouterr().out)
     rows = read_csv(out / "commands.csv")
-    want = reference(bag, bearing="/bearing", odom="/odom")
+    want = reference(bag, {"/scan", "/heading", "/target", "/bearing", "/odom"}, frame=frame)
     assert_same_rows(rows, want)
     assert len(rows) == len(inputs) == summary["scans"] == summary["scans_in_bag"]
     assert rows[0]["t"] == 0.0 and rows[-1]["t"] == pytest.approx((len(inputs) - 1) * 0.1)
@@ -158,53 +148,43 @@ def test_replay_without_odometry_assumes_no_translation(tmp_path, capsys, inputs
     assert cli.main(["replay", str(bag), *TOPICS, *pose, "--planner", "astar", "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert f"{len(inputs)} scans over 5.9 s" in printed and "windows.gif" in printed
-    want = reference(bag, planner="astar", laser_pose=(-0.05, 0.02, -0.01))
+    topics = {"/scan", "/heading", "/target"}
+    want = reference(bag, topics, planner="astar", laser_pose=(-0.05, 0.02, -0.01))
     assert_same_rows(read_csv(out / "commands.csv"), want)
-    centred = reference(bag, planner="astar")
+    centred = reference(bag, topics, planner="astar")
     assert [r["omega"] for r in want] != [r["omega"] for r in centred]  # the laser's pose counts
     assert (out / "windows.gif").read_bytes()[:6] == b"GIF89a"
-    with BagInputs(bag, {"scan": "/scan", "heading": "/heading", "target": "/target"}) as bag_inputs:
-        assert {inp.odometry for inp in bag_inputs} == {(0.0, 0.0, 0.0)}
+    with BagReader(bag, {"scan": "/scan", "heading": "/heading", "target": "/target"}) as reader:
+        inputs = FollowerInputs(atstar.Follower("astar"), still_without_odometry=True)
+        stepped = [c for c in replay_cycles(reader, inputs) if c.command is not None]
+    assert len(stepped) == len(want) and {c.inputs["odometry"] for c in stepped} == {(0.0, 0.0, 0.0)}
     # replaying again into the same folder replaces the commands bag
     assert cli.main(["replay", str(bag), *TOPICS, "--out", str(out), "--no-gif", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["planner"] == "atstar"
 
 
-def test_matching_by_receive_time(tmp_path):
-    """Latest heading and odometry at or before each scan (the same instant counts), a target used once at the
-    first scan at or after it (not seen again later, not seen when older than 0.5 s there), scans before the first
-    heading skipped, odometry as the relative pose between the poses at consecutive scans."""
+def test_messages_go_in_by_stamp_not_by_receive_time(tmp_path):
+    """The order the replay gives the node: header stamps; a Float64 (no header) by its receive time; at one stamp
+    the odometry, heading, target and bearing before the scan; then as received; a message received more than
+    REORDER_S after its stamp where it was received."""
     w = BagWriter(tmp_path / "m.bag", "ros1")
     m = w.msgs
     scan = atstar.Scan(np.full(181, 4.0), -math.pi / 2, math.pi / 180, 0.0, 8.0)
     ms = 1_000_000
-    w.add("/scan", T0_NS, m.scan(T0_NS, scan))  # no heading yet: skipped
-    w.add("/heading", T0_NS + 50 * ms, m.float64(0.1))
-    w.add("/target", T0_NS + 50 * ms, m.point(T0_NS, 2.0, 0.5))
-    w.add("/odom", T0_NS + 60 * ms, m.odometry(T0_NS, 1.0, 0.0, 0.5))
-    w.add("/scan", T0_NS + 100 * ms, m.scan(T0_NS, scan))  # heading 0.1, target seen 50 ms ago, no motion yet
-    w.add("/heading", T0_NS + 200 * ms, m.float64(0.2))  # the same instant as the next scan: counts
-    w.add("/odom", T0_NS + 150 * ms, m.odometry(T0_NS, 1.0 + math.cos(0.5), math.sin(0.5), 0.7))
-    w.add("/scan", T0_NS + 200 * ms, m.scan(T0_NS, scan))  # the target was used: not seen again
-    w.add("/target", T0_NS + 250 * ms, m.point(T0_NS, 3.0, -0.5))
-    w.add("/scan", T0_NS + 750 * ms, m.scan(T0_NS, scan))  # that target exactly 0.5 s old: still seen
-    w.add("/target", T0_NS + 760 * ms, m.point(T0_NS, 3.0, 0.0))
-    w.add("/scan", T0_NS + 1261 * ms, m.scan(T0_NS, scan))  # 0.501 s: not seen
-    w.add("/target", T0_NS + 1300 * ms, m.point(T0_NS, math.nan, 0.0))  # a broken message: dropped
-    w.add("/scan", T0_NS + 1300 * ms, m.scan(T0_NS, scan))
+    late = int(REORDER_S * 1000) + 1
+    w.add("/scan", T0_NS + 10 * ms, m.scan(T0_NS + 100 * ms, scan))  # received first, stamped last of its cycle
+    w.add("/odom", T0_NS + 20 * ms, m.odometry(T0_NS + 100 * ms, 1.0, 0.0, 0.0))
+    w.add("/target", T0_NS + 30 * ms, m.point(T0_NS + 50 * ms, 2.0, 0.0))
+    w.add("/heading", T0_NS + 40 * ms, m.float64(0.1))  # no header: at its receive time
+    w.add("/scan", T0_NS + 200 * ms, m.scan(T0_NS + 200 * ms, scan))
+    w.add("/target", T0_NS + (200 + late) * ms, m.point(T0_NS + 150 * ms, 3.0, 0.0))  # too late to reorder
+    w.add("/scan", T0_NS + (300 + late) * ms, m.scan(T0_NS + (300 + late) * ms, scan))
     w.close()
     topics = {"scan": "/scan", "heading": "/heading", "target": "/target", "odom": "/odom"}
-    with BagInputs(tmp_path / "m.bag", topics) as bag:
-        got = list(bag)
-        stats = bag.stats
-    assert [g.t_ns - T0_NS for g in got] == [100 * ms, 200 * ms, 750 * ms, 1261 * ms, 1300 * ms]
-    assert [g.heading for g in got] == [0.1, 0.2, 0.2, 0.2, 0.2]
-    assert [g.target for g in got] == [(2.0, 0.5), None, (3.0, -0.5), None, None]
-    assert got[0].odometry == (0.0, 0.0, 0.0)
-    assert got[1].odometry == pytest.approx((1.0, 0.0, 0.2))  # 1 m along the previous pose's heading, turned 0.2
-    assert got[2].odometry == (0.0, 0.0, 0.0)  # no new odometry
-    assert [g.dt for g in got] == pytest.approx([0.1, 0.1, 0.55, 0.511, 0.039])  # the first: the scan's scan_time
-    assert stats.skipped_no_heading == 1 and stats.scans_in_bag == 6 and dict(stats.bad) == {"/target": 1}
+    with BagReader(tmp_path / "m.bag", topics) as reader:
+        order = [((t - T0_NS) // ms, role) for t, role, _ in reader.in_stamp_order()]
+    assert order == [(40, "heading"), (50, "target"), (100, "odom"), (100, "scan"), (200, "scan"),
+                     (150, "target"), (300 + late, "scan")]
 
 
 def test_a_target_slower_than_the_scans_goes_to_one_scan_each(tmp_path, capsys, inputs):
@@ -369,3 +349,34 @@ def test_heading_statistics_are_the_simulators():
     assert stats == {k: run.metrics[k] for k in stats}
     assert stats["heading_changes_over_threshold"] >= 1  # not a trivial series
     assert heading_change_stats(np.array([np.nan, 0.2]), 30.0)["max_heading_change_deg"] is None
+
+
+def test_a_jittered_bag_replays_to_the_clean_ones_commands_bit_for_bit(tmp_path, capsys):
+    """A simulated bag (atstar run --as-messages --bag) and the same bag with every receive time delayed by a seeded
+    0-40 ms, stamps and messages unchanged, as a real recording has them: the same commands, bit for bit, equal to
+    the node's inputs given the messages in stamp order and to the run's own commands."""
+    spec = atstar.sim.scenario("moving")
+    spec["duration"] = 8.0
+    scen = tmp_path / "short.json"
+    scen.write_text(json.dumps(spec))
+    assert cli.main(["run", "--scenario", str(scen), "--as-messages", "--bag", str(tmp_path / "clean"), "--out",
+                     str(tmp_path / "run"), "--json"]) == 0
+    capsys.readouterr()
+    log = np.load(tmp_path / "run" / "log_moving_atstar.npz")
+    jitter_bag(tmp_path / "clean", tmp_path / "jittered", max_ms=40.0, seed=7)
+    got = {}
+    for name in ("clean", "jittered"):
+        assert cli.main(["replay", str(tmp_path / name), "--scan", "/scan", "--heading", "/imu", "--target",
+                         "/person", "--odom", "/odom", "--people", "/people", "--out", str(tmp_path / f"out_{name}"),
+                         "--no-gif", "--json"]) == 0
+        got[name] = json.loads(capsys.readouterr().out), read_csv(tmp_path / f"out_{name}" / "commands.csv")
+    received = [(t, topic) for topic, t, _ in read_bag(tmp_path / "jittered")]
+    assert received != sorted(received, key=lambda r: (r[0] // PERIOD_NS, r[1]))  # the jitter reorders topics
+    (clean_summary, clean), (jittered_summary, jittered) = got["clean"], got["jittered"]
+    assert_same_rows(jittered, clean)
+    assert [r["v"] for r in clean] == log["v"].tolist() and [r["omega"] for r in clean] == log["omega"].tolist()
+    node = reference(tmp_path / "jittered", {"/scan", "/imu", "/person", "/odom", "/people"})
+    assert_same_rows(node, clean)
+    for key in ("scans", "scans_with_target", "states", "odom_late", "dropped_messages"):
+        assert jittered_summary[key] == clean_summary[key], key
+    assert clean_summary["scans_with_target"] > 0 and clean_summary["odom_late"] == 0

@@ -72,10 +72,11 @@ def register(sub: Any) -> None:
         "replay",
         help="run the follower on a recorded ROS bag (needs atstar[ros])",
         description="Run the follower on a ROS 1 .bag or a ROS 2 bag (sqlite3 or mcap; a folder or its file), read "
-        "with rosbags (python -m pip install 'atstar[ros]'). Each scan is stepped with the latest heading and "
-        "odometry received at or before it (by the bag's receive time), and a target or bearing received at or "
-        f"before it once: at the scan it belongs to, if at most {STALE_S:g} s old there. Without --odom no "
-        "translation is assumed between scans. Writes commands.csv, metrics.json, headings.png, windows.gif and a "
+        "with rosbags (python -m pip install 'atstar[ros]'). The messages go to the follower node's own rules in "
+        "the order of their header stamps (std_msgs/Float64, which has none, by its receive time), each taken "
+        "at its stamp: the odometry interpolated to each scan's stamp, a target carried from its stamp to the "
+        f"scan's and used once, if at most {STALE_S:g} s old there; a heading that old stops the robot. Without "
+        "--odom no motion is assumed between scans. Writes commands.csv, metrics.json, headings.png, windows.gif and a "
         "bag with /cmd_vel and /atstar/path (commands.bag for ROS 1 input, the ROS 2 sqlite3 folder commands/ for "
         "ROS 2 input) to --out. 'atstar run --bag DIR' makes a bag to try it on.",
     )

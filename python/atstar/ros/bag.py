@@ -4,20 +4,21 @@ callable from Python: [`replay()`][replay]), and a simulator run written as a ba
 pure-Python ``rosbags`` package (the ``atstar[ros]`` extra): ROS 1 ``.bag``,
 ROS 2 sqlite3 and mcap.
 
-Every topic is matched by the bag's receive time (log time): for each scan,
-the latest heading and odometry received at or before it, and the target and
-bearing received at or before it and not yet used (messages received at the
-same instant as the scan count). A target or bearing is used once, at the
-scan it belongs to, and only if it is at most `STALE_S` old there; on
-later scans it is not seen (the follower's tracker carries the person between
-detections). The robot's motion between two scans is what its odometry says
-(``odom``), never what atstar commands; without odometry no translation is
-assumed.
+A replay does what the follower node does: the bag's messages go to the
+node's [`FollowerInputs`][atstar.ros.inputs.FollowerInputs] in the order of their
+header stamps (a message without a header, std_msgs/Float64, by its receive
+time; at one stamp a cycle's other inputs before its scan), each received at
+its stamp. A bag is all there, so nothing waits: the odometry is interpolated
+to each scan's stamp, a person carried from its stamp to the scan's, and
+the receive times' jitter of a real recording changes nothing. The robot's
+motion between two scans is what its odometry says (``odom``), never what
+atstar commands; without odometry it is taken to stand.
 """
 
 from __future__ import annotations
 
 import csv
+import heapq
 import json
 import math
 import os
@@ -35,25 +36,21 @@ import numpy as np
 from .._extras import MissingExtra
 from .._files import open_replacing
 from .._paths import writable_dir
+from ..sim import Cycle
 from ..stats import heading_change_stats
-from .messages import (
-    path_to_msg,
-    people_from_msg,
-    point_from_msg,
-    pose2d_from_msg,
-    relative_pose,
-    scan_from_msg,
-    stamp_to_msg,
-    twist_to_msg,
-    yaw_from_msg,
-)
+from . import inputs as _inputs
+from .inputs import FollowerInputs
+from .messages import frame_of, path_to_msg, stamp_ns, stamp_to_msg, twist_to_msg
 
-__all__ = ["BagError", "BagInputs", "MissingExtra", "ScanInput", "TOPIC_TYPES", "replay", "replay_steps",
+__all__ = ["BagError", "BagReader", "MissingExtra", "TOPIC_TYPES", "replay", "replay_cycles", "replay_steps",
            "require_rosbags", "write_run_bag"]
 
 
-#: A target or bearing received longer than this before the scan it belongs to (seconds) counts as not seen.
-STALE_S = 0.5
+#: A target or bearing this much older (seconds) than the scan it belongs to counts as not seen (the node's rule).
+STALE_S = _inputs.STALE_S
+#: A message received more than this (seconds) after its stamp is taken where it was received: late, as a node
+#: takes it (a scan older than the last one is dropped, counted).
+REORDER_S = 5.0
 #: At most this many frames in the GIF of the windows (every n-th scan).
 GIF_FRAMES = 100
 
@@ -97,29 +94,12 @@ class BagError(ValueError):
 
 
 @dataclass
-class ScanInput:
-    """What [`atstar.Follower.step()`][atstar.Follower.step] is given for one scan."""
-
-    t_ns: int  # receive time
-    scan: Any  # the atstar.Scan of the message
-    stamp: Any  # the scan's header.stamp (or None)
-    heading: float
-    target: tuple[float, float] | None
-    bearing: float | None
-    odometry: tuple[float, float, float]
-    dt: float
-    detections: list[tuple[float, float]] | None = None  # everyone else the detector saw (base frame)
-
-
-@dataclass
 class BagStats:
     """Counts made while reading."""
 
     scans_in_bag: int = 0
-    skipped_no_heading: int = 0
+    scans_read: int = 0  # in stamp order, so far
     messages: Counter[str] = field(default_factory=Counter)
-    bad: Counter[str] = field(default_factory=Counter)
-    first_scan_ns: int | None = None
 
 
 def bag_format(path: Path) -> str:
@@ -136,13 +116,12 @@ def bag_format(path: Path) -> str:
     return "ros2-mcap" if any(path.glob("*.mcap")) else "ros2-sqlite3"
 
 
-class BagInputs:
-    """The follower's inputs from a bag, one [`ScanInput`][ScanInput] per scan (a context manager).
+class BagReader:
+    """A bag's messages by role, in stamp order (a context manager; see [`in_stamp_order()`][in_stamp_order]).
 
     ``topics`` maps "scan", "heading" and optionally "target", "bearing",
     "odom" and "people" to topic names (or None); the option names (``--scan``, ...) are
-    used in the messages. A target, bearing or people message goes to one scan only (the
-    first received at or after it, if at most `STALE_S` later). Bad bags raise [`BagError`][BagError] (a ValueError)
+    used in the messages. Bad bags raise [`BagError`][BagError] (a ValueError)
     naming the topic or the file.
     """
 
@@ -180,7 +159,7 @@ class BagInputs:
             except Exception:  # closing a damaged bag may fail again; the first error is the one to report
                 pass
 
-    def __enter__(self) -> BagInputs:
+    def __enter__(self) -> BagReader:
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -255,68 +234,65 @@ class BagInputs:
             raise BagError(f"--{role} {self.topics[role]}: no messages in {self.path}")
         return int(item[1])
 
-    def __iter__(self) -> Iterator[ScanInput]:
+    def in_stamp_order(self) -> Iterator[tuple[int, str, Any]]:
+        """(time ns, role, message) for every message of the roles' topics (one per role a topic serves), in
+        the order of the time: the header's stamp, or the receive time for a message without one (or with
+        a stamp that does not read: the follower's check drops it). At one time, the odometry, heading,
+        target, bearing and people before the scan, as the node takes a cycle's messages; then as received.
+        A message received more than `REORDER_S` after its stamp comes where it was received (late)."""
         roles_of: dict[str, list[str]] = {}
         for role, topic in self.topics.items():
             roles_of.setdefault(topic, []).append(role)
-        latest: dict[str, tuple[int, Any]] = {}  # role -> (receive time, decoded value)
-        pending: list[tuple[int, Any]] = []  # scans received at the instant being read
-        state: dict[str, Any] = {"prev_ns": None, "odom_at_step": None}
-        decode = {"heading": yaw_from_msg, "target": point_from_msg, "bearing": yaw_from_msg, "odom": pose2d_from_msg,
-                  "people": lambda msg, where: people_from_msg(msg, name=where)}
-
-        def flush() -> Iterator[ScanInput]:
-            for t_ns, msg in pending:
-                made = self._scan_input(t_ns, msg, latest, state)
-                if made is not None:
-                    yield made
-            pending.clear()
-
-        for t_ns, topic, msg in self._messages():
-            if pending and t_ns > pending[0][0]:
-                yield from flush()
+        horizon = int(REORDER_S * 1e9)
+        heap: list[tuple[int, int, int, str, Any]] = []
+        seq = 0
+        for received, topic, msg in self._messages():
             self.stats.messages[topic] += 1
+            try:
+                key = stamp_ns(msg) if _has_header(msg) else received
+            except (TypeError, ValueError):
+                key = received
+            while heap and heap[0][0] + horizon < received:  # due before this one comes in
+                yield self._pop(heap)
             for role in roles_of[topic]:
-                if role == "scan":
-                    pending.append((t_ns, msg))
-                    if self.stats.first_scan_ns is None:
-                        self.stats.first_scan_ns = t_ns
-                    continue
-                try:
-                    latest[role] = (t_ns, decode[role](msg, f"{topic} at {t_ns} ns"))
-                except (TypeError, ValueError):  # a non-finite value: the message is dropped, the last one stands
-                    self.stats.bad[topic] += 1
-        yield from flush()
+                heapq.heappush(heap, (key, _ROLE_ORDER.index(role), seq, role, msg))
+                seq += 1
+        while heap:
+            yield self._pop(heap)
 
-    def _scan_input(self, t_ns: int, msg: Any, latest: dict[str, tuple[int, Any]],
-                    state: dict[str, Any]) -> ScanInput | None:
-        if "heading" not in latest:
-            self.stats.skipped_no_heading += 1
-            return None
-        try:
-            scan = scan_from_msg(msg)
-        except (TypeError, ValueError):
-            self.stats.bad[self.topics["scan"]] += 1
-            return None
+    def _pop(self, heap: list[tuple[int, int, int, str, Any]]) -> tuple[int, str, Any]:
+        key, _, _, role, msg = heapq.heappop(heap)
+        if role == "scan":
+            self.stats.scans_read += 1
+        return key, role, msg
 
-        def fresh(role: str) -> Any:  # used once: the next scan does not see it again
-            seen = latest.pop(role, None)
-            return None if seen is None or t_ns - seen[0] > STALE_S * 1e9 else seen[1]
 
-        odometry = (0.0, 0.0, 0.0)
-        if "odom" in latest:
-            pose = latest["odom"][1]
-            if state["odom_at_step"] is not None:
-                odometry = relative_pose(state["odom_at_step"], pose)
-            state["odom_at_step"] = pose
-        prev = state["prev_ns"]
-        nominal = float(getattr(msg, "scan_time", 0.0) or 0.0)
-        nominal = nominal if math.isfinite(nominal) and nominal > 0 else 0.1
-        dt = (t_ns - prev) / 1e9 if prev is not None and t_ns > prev else nominal
-        state["prev_ns"] = t_ns
-        header = getattr(msg, "header", None)
-        return ScanInput(t_ns, scan, getattr(header, "stamp", None), latest["heading"][1], fresh("target"),
-                         fresh("bearing"), odometry, dt, fresh("people"))
+#: The order of a cycle's messages at one stamp: the scan last (as the node and ``atstar ros2 sim`` order them).
+_ROLE_ORDER = ("odom", "heading", "target", "bearing", "people", "scan")
+
+
+def _has_header(msg: Any) -> bool:
+    header = getattr(msg, "header", None)
+    return header is not None and getattr(header, "stamp", None) is not None
+
+
+def replay_cycles(reader: BagReader, inputs: FollowerInputs) -> Iterator[Cycle]:
+    """Feed ``inputs`` (the node's [`FollowerInputs`][atstar.ros.inputs.FollowerInputs]) the bag's messages in
+    stamp order, each received at its stamp; yield every cycle (stepped, stale or failed) as it comes.
+    A scan that waits for its odometry goes on when that comes or when the next message is
+    ``odom_wait_s`` later (as the node's timer would), at the end of the bag at its deadline."""
+    feed: dict[str, Callable[[Any, int], Cycle | None]] = {
+        "scan": inputs.on_scan, "heading": inputs.on_heading, "target": inputs.on_person,
+        "bearing": inputs.on_bearing, "odom": inputs.on_odom, "people": inputs.on_people}
+    for t, role, msg in reader.in_stamp_order():
+        for cycle in (inputs.poll(t), feed[role](msg, t)):
+            if cycle is not None:
+                yield cycle
+    deadline = inputs.deadline
+    if deadline is not None:
+        last = inputs.poll(deadline)
+        if last is not None:
+            yield last
 
 
 def _why(exc: BaseException) -> str:
@@ -426,9 +402,10 @@ def _remove_old_outputs(out: Path) -> None:
 
 @dataclass
 class Step:
-    """What the follower commanded for one scan (what the summary and the plot need)."""
+    """What the follower commanded for one scan (what the summary and the plot need); a stale or failed
+    cycle is a zero command with state "stale" or "error", as the node publishes it."""
 
-    t_ns: int
+    t_ns: int  # the scan's stamp
     v: float
     omega: float
     state: str
@@ -444,7 +421,7 @@ class Step:
 class ReplayWriter:
     """commands.csv and the commands bag, written as the scans are stepped; on an error both are removed."""
 
-    def __init__(self, out: str, ros1: bool, window: Any, frame_id: str, t0_ns: int) -> None:
+    def __init__(self, out: str, ros1: bool, window: Any, frame_id: str, t0_ns: int = 0) -> None:
         self.out, self.window, self.frame_id, self.t0_ns = Path(out), window, frame_id, t0_ns
         _remove_old_outputs(self.out)
         self.csv_path = self.out / "commands.csv"
@@ -458,13 +435,14 @@ class ReplayWriter:
             self.csv_path.unlink()
             raise
 
-    def write(self, inp: ScanInput, cmd: Any, step: Step) -> None:
+    def write(self, cycle: Cycle, step: Step) -> None:
         tx, ty = (math.nan, math.nan) if step.target is None else step.target
         self._csv.writerow([(step.t_ns - self.t0_ns) / 1e9, step.v, step.omega, step.state, step.branch,
                             step.heading, tx, ty])
-        stamp = stamp_to_msg(inp.stamp if inp.stamp is not None else inp.t_ns / 1e9)
-        self.bag.write("/cmd_vel", inp.t_ns, twist_to_msg(cmd))
-        self.bag.write("/atstar/path", inp.t_ns, path_to_msg(cmd.plan, self.window, self.frame_id, stamp))
+        stamp = stamp_to_msg(step.t_ns / 1e9)
+        plan = None if cycle.command is None else cycle.command.plan
+        self.bag.write("/cmd_vel", step.t_ns, twist_to_msg((step.v, step.omega)))
+        self.bag.write("/atstar/path", step.t_ns, path_to_msg(plan, self.window, self.frame_id, stamp))
 
     def __enter__(self) -> ReplayWriter:
         return self
@@ -478,51 +456,68 @@ class ReplayWriter:
             self.csv_path.unlink()
 
 
-def replay_steps(inputs: Iterable[ScanInput], follower: Any, *, on_step: Any = None, every: int = 0,
-                 t0_ns: int = 0) -> tuple[list[Step], list[dict[str, Any]]]:
-    """Step the follower on every scan input; ``on_step(input, command, step)`` after each. Returns the
-    steps and every ``every``-th window (for the GIF)."""
+def replay_steps(cycles: Iterable[Cycle], window: Any, *, on_step: Any = None, every: int = 0,
+                 t0_ns: int | None = None) -> tuple[list[Step], list[dict[str, Any]], int]:
+    """A [`Step`][Step] per cycle; ``on_step(cycle, step)`` after each. Cycles before the first heading
+    ("no heading yet": the node stands) are left out and counted. Returns the steps, every ``every``-th
+    stepped window (for the GIF; times from ``t0_ns``, by default the first cycle's stamp) and the count
+    left out."""
     from ..frames import wrap
 
-    window = follower.config.window
     steps: list[Step] = []
     snapshots: list[dict[str, Any]] = []
-    for inp in inputs:
-        prev = follower.prev_heading
-        cmd = follower.step(inp.scan, inp.heading, inp.target, bearing=inp.bearing, odometry=inp.odometry,
-                            dt=inp.dt, detections=inp.detections)
-        plan = cmd.plan
-        step = Step(inp.t_ns, cmd.v, cmd.omega, cmd.state, "none" if plan is None else plan.branch,
-                    math.nan if cmd.desired_heading is None else cmd.desired_heading, cmd.target,
-                    cmd.timings["planning"] / 1e3 if plan is not None else math.nan,
-                    plan is not None and plan.skeleton is not None, inp.target is not None, inp.bearing is not None)
+    skipped = 0
+    for cycle in cycles:
+        assert cycle.stamp_ns is not None
+        if t0_ns is None:
+            t0_ns = cycle.stamp_ns
+        if cycle.state == "stale" and cycle.reason == "no heading yet":
+            skipped += 1
+            continue
+        given = cycle.inputs
+        step = Step(cycle.stamp_ns, cycle.v, cycle.omega, cycle.state, cycle.branch, cycle.desired_heading,
+                    cycle.target, cycle.planner_ms, cycle.thinned, given.get("target") is not None,
+                    given.get("bearing") is not None)
         steps.append(step)
         if on_step is not None:
-            on_step(inp, cmd, step)
+            on_step(cycle, step)
+        cmd = cycle.command
         k = len(steps) - 1
-        if every and k % every == 0:
-            snapshots.append({"t": (inp.t_ns - t0_ns) / 1e9, "cycle": k, "free": cmd.window, "plan": plan,
+        if every and k % every == 0 and cmd is not None:
+            prev = cycle.prev_heading
+            snapshots.append({"t": (cycle.stamp_ns - t0_ns) / 1e9, "cycle": k, "free": cmd.window, "plan": cmd.plan,
                               "goal": cmd.goal, "state": cmd.state,
-                              "prev_window": None if prev is None else float(wrap(prev - inp.heading)),
+                              "prev_window": None if prev is None else float(wrap(prev - given["heading"])),
                               "target_cell": None if cmd.target is None else tuple(window.to_cells(cmd.target))})
-    return steps, snapshots
+    return steps, snapshots, skipped
 
 
-def _summary(bag: str, planner: str, inputs: BagInputs, steps: list[Step], threshold_deg: float) -> dict[str, Any]:
-    t0 = inputs.stats.first_scan_ns or 0
+#: FollowerInputs' roles (its counters' keys) by the replay's topic roles.
+_INPUT_ROLES = {"scan": "scan", "heading": "heading", "odom": "odom", "target": "person", "bearing": "person_bearing",
+                "people": "people"}
+
+
+def _summary(bag: str, planner: str, reader: BagReader, inputs: FollowerInputs, steps: list[Step], skipped: int,
+             t0: int, threshold_deg: float) -> dict[str, Any]:
     ms = np.array([s.planner_ms for s in steps])
     ms = ms[np.isfinite(ms)]
-    stats = inputs.stats
+    stats = reader.stats
+    dropped: Counter[str] = Counter()
+    for role, topic in reader.topics.items():
+        dropped[topic] += inputs.dropped[_INPUT_ROLES[role]]
     return {
         "bag": os.fspath(bag),
-        "format": inputs.format,
+        "format": reader.format,
         "planner": planner,
-        "topics": dict(inputs.topics),
+        "topics": dict(reader.topics),
         "scans": len(steps),
         "scans_in_bag": stats.scans_in_bag,
-        "skipped_before_first_heading": stats.skipped_no_heading,
+        "skipped_before_first_heading": skipped,
         "messages": dict(sorted(stats.messages.items())),
-        "dropped_messages": dict(sorted(stats.bad.items())),
+        "dropped_messages": {k: v for k, v in sorted(dropped.items()) if v},
+        "stale_cycles": sum(s.state == "stale" for s in steps),
+        "failed_cycles": inputs.errors,
+        "odom_late": inputs.odom_late,
         "seconds": round((steps[-1].t_ns - steps[0].t_ns) / 1e9, 6),
         "first_scan_s": round((steps[0].t_ns - t0) / 1e9, 6),
         "scans_with_target": sum(s.detection for s in steps),
@@ -582,25 +577,35 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
         if progress is not None:
             progress(what, done, total)
 
-    with BagInputs(bag, topics) as inputs:
-        first_target = inputs.first("target")
-        frame_id = str(getattr(getattr(first_target, "header", None), "frame_id", "") or "base_link")
-        total = inputs.stats.scans_in_bag
+    with BagReader(bag, topics) as reader:
+        frame_id = frame_of(reader.first("target")) or frame_of(reader.first("people")) or "base_link"
+        odom_frame = frame_of(reader.first("odom")) or "odom"
+        total = reader.stats.scans_in_bag
         every = max(1, math.ceil(total / GIF_FRAMES)) if gif else 0
-        t0 = inputs.first_time("scan")
-        with ReplayWriter(out, inputs.format == "ros1", config.window, frame_id, t0) as writer:
+        follower = follower_class(planner, config)
+        inputs = FollowerInputs(follower, base_frame=frame_id, odom_frame=odom_frame,
+                                still_without_odometry="odom" not in reader.topics)
+        with ReplayWriter(out, reader.format == "ros1", config.window, frame_id) as writer:
+            first: list[int] = []
 
-            def on_step(inp: ScanInput, cmd: Any, step: Step) -> None:
-                writer.write(inp, cmd, step)
-                tick("replaying", inputs.stats.messages[topics["scan"] or ""], total)
+            def on_step(cycle: Cycle, step: Step) -> None:
+                writer.write(cycle, step)
+                tick("replaying", reader.stats.scans_read, total)
 
-            steps, snapshots = replay_steps(inputs, follower_class(planner, config), on_step=on_step, every=every,
-                                            t0_ns=t0)
+            def stamped() -> Iterator[Cycle]:
+                for cycle in replay_cycles(reader, inputs):
+                    if not first:
+                        first.append(cycle.stamp_ns or 0)
+                        writer.t0_ns = first[0]
+                    yield cycle
+
+            steps, snapshots, skipped = replay_steps(stamped(), config.window, on_step=on_step, every=every)
             if not steps:
                 raise BagError(f"--heading {topics['heading']}: no heading was received at or before any of the "
                                f"{total} scans of {bag}")
         tick("replaying", total, total)
-    summary = _summary(bag, planner, inputs, steps, config.heading_threshold_deg)
+    t0 = first[0]
+    summary = _summary(bag, planner, reader, inputs, steps, skipped, t0, config.heading_threshold_deg)
     try:
         t = np.array([(s.t_ns - t0) / 1e9 for s in steps])
         run = SimpleNamespace(planner=planner, log={"t": t, "desired_heading": np.array([s.heading for s in steps])})
@@ -609,7 +614,7 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
         if gif:
             plot.save_window_animation(os.path.join(out, "windows.gif"), snapshots,
                                        progress=lambda i, n: tick("drawing", i, n))
-        bag_name = "commands.bag" if inputs.format == "ros1" else "commands"
+        bag_name = "commands.bag" if reader.format == "ros1" else "commands"
         summary["outputs"] = {"commands_csv": "commands.csv", "metrics": "metrics.json", "headings": "headings.png",
                               "gif": "windows.gif" if gif else None, "bag": bag_name,
                               "bag_topics": [topic for topic, _ in CommandBag.TOPICS], "path_frame": frame_id}
