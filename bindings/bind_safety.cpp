@@ -5,7 +5,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,13 +16,6 @@
 namespace atstar_bind {
 
 namespace {
-
-atstar::Footprint make_footprint(double radius, const std::optional<py::array>& polygon) {
-  if (!polygon) return atstar::Footprint(radius);
-  std::size_t n = 0;
-  const double* xy = f64_rows(*polygon, 2, "polygon", n);
-  return atstar::Footprint(xy, n);
-}
 
 // The predicted people: (n, K, 2) positions, (n, K) radii, (n,) followed flags, all C-contiguous.
 atstar::PeopleView people_view(const py::array& xy, const py::array& radius, const py::array& followed, double step) {
@@ -98,7 +90,7 @@ class PySafety {
     return py::make_tuple(vo, wo);
   }
 
-  double clearance(double x, double y) const { return footprint_.clearance(x, y); }
+  double clearance(double x, double y) const { return footprint_.distance(x, y); }
 
  private:
   atstar::Footprint footprint_;
@@ -109,41 +101,39 @@ class PySafety {
 }  // namespace
 
 void init_safety(py::module_& m) {
+  // The options as a struct with the core's defaults (as TrackerCore's and PerceptionCore's keyword
+  // arguments fill theirs): atstar.follow.Safety sets the fields FollowerConfig owns, by name.
+  py::class_<atstar::SafetyOptions>(m, "SafetyOptions")
+      .def(py::init<>())
+      .def_property(
+          "mode", [](const atstar::SafetyOptions& o) { return static_cast<int>(o.mode); },
+          [](atstar::SafetyOptions& o, int mode) {
+            if (mode < 0 || mode > 2) throw py::value_error("mode: expected 0, 1 or 2, got " + std::to_string(mode));
+            o.mode = static_cast<atstar::CheckMode>(mode);
+          })
+      .def_readwrite("horizon", &atstar::SafetyOptions::horizon)
+      .def_readwrite("margin", &atstar::SafetyOptions::margin)
+      .def_readwrite("people_margin", &atstar::SafetyOptions::people_margin)
+      .def_readwrite("people_time", &atstar::SafetyOptions::people_time)
+      .def_readwrite("reaction", &atstar::SafetyOptions::reaction)
+      .def_readwrite("v_max", &atstar::SafetyOptions::v_max)
+      .def_readwrite("omega_max", &atstar::SafetyOptions::omega_max)
+      .def_readwrite("accel_max", &atstar::SafetyOptions::accel_max)
+      .def_readwrite("decel_max", &atstar::SafetyOptions::decel_max)
+      .def_readwrite("alpha_max", &atstar::SafetyOptions::alpha_max)
+      .def_readwrite("emergency_decel", &atstar::SafetyOptions::emergency_decel)
+      .def_readwrite("v_samples", &atstar::SafetyOptions::v_samples)
+      .def_readwrite("omega_samples", &atstar::SafetyOptions::omega_samples)
+      .def_readwrite("window_time", &atstar::SafetyOptions::window_time)
+      .def_readwrite("vo_turn_time", &atstar::SafetyOptions::vo_turn_time)
+      .def_readwrite("stop_margin", &atstar::SafetyOptions::stop_margin)
+      .def_readwrite("slowdown_margin", &atstar::SafetyOptions::slowdown_margin)
+      .def_readwrite("slowdown_ratio", &atstar::SafetyOptions::slowdown_ratio)
+      .def_readwrite("time_before_collision", &atstar::SafetyOptions::time_before_collision);
+
   py::class_<PySafety>(m, "SafetyCore")
-      .def(py::init([](double radius, std::optional<py::array> polygon, int mode, double horizon, double margin,
-                       double people_margin, double people_time, double reaction, double v_max, double omega_max,
-                       double accel_max, double decel_max, double alpha_max, double emergency_decel, int v_samples,
-                       int omega_samples, double vo_turn_time, double stop_margin, double slowdown_margin,
-                       double slowdown_ratio, double time_before_collision) {
-             if (mode < 0 || mode > 2) throw py::value_error("mode: expected 0, 1 or 2, got " + std::to_string(mode));
-             atstar::SafetyOptions o;
-             o.mode = static_cast<atstar::CheckMode>(mode);
-             o.horizon = horizon;
-             o.margin = margin;
-             o.people_margin = people_margin;
-             o.people_time = people_time;
-             o.reaction = reaction;
-             o.v_max = v_max;
-             o.omega_max = omega_max;
-             o.accel_max = accel_max;
-             o.decel_max = decel_max;
-             o.alpha_max = alpha_max;
-             o.emergency_decel = emergency_decel;
-             o.v_samples = v_samples;
-             o.omega_samples = omega_samples;
-             o.vo_turn_time = vo_turn_time;
-             o.stop_margin = stop_margin;
-             o.slowdown_margin = slowdown_margin;
-             o.slowdown_ratio = slowdown_ratio;
-             o.time_before_collision = time_before_collision;
-             return new PySafety(make_footprint(radius, polygon), o);
-           }),
-           py::arg("radius"), py::arg("polygon"), py::arg("mode"), py::arg("horizon"), py::arg("margin"),
-           py::arg("people_margin"), py::arg("people_time"), py::arg("reaction"), py::arg("v_max"),
-           py::arg("omega_max"), py::arg("accel_max"), py::arg("decel_max"), py::arg("alpha_max"),
-           py::arg("emergency_decel"), py::arg("v_samples"), py::arg("omega_samples"), py::arg("vo_turn_time"),
-           py::arg("stop_margin"), py::arg("slowdown_margin"), py::arg("slowdown_ratio"),
-           py::arg("time_before_collision"))
+      .def(py::init<const atstar::Footprint&, const atstar::SafetyOptions&>(), py::arg("footprint"),
+           py::arg("options"))
       .def("step", &PySafety::step, py::arg("v"), py::arg("omega"), py::arg("v0"), py::arg("omega0"), py::arg("dt"),
            py::arg("v_min"), py::arg("points"), py::arg("people_xy"), py::arg("people_radius"),
            py::arg("people_followed"), py::arg("people_step"))

@@ -63,6 +63,22 @@ void check_footprint(const FootprintView& f) {
     area2 += cross(a[0], a[1], b[0], b[1]);
   }
   if (!(std::abs(area2) > 1e-12)) throw std::invalid_argument("footprint polygon: its area is zero");
+  // The base origin strictly inside (even-odd rule, as Footprint::distance) and off the boundary.
+  bool inside = false;
+  double d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* a = f.vertices + 2 * i;
+    const double* b = f.vertices + 2 * ((i + 1) % n);
+    const double ex = b[0] - a[0], ey = b[1] - a[1];
+    const double t = std::clamp((-a[0] * ex - a[1] * ey) / std::max(ex * ex + ey * ey, 1e-24), 0.0, 1.0);
+    d2 = std::min(d2, (a[0] + t * ex) * (a[0] + t * ex) + (a[1] + t * ey) * (a[1] + t * ey));
+    if ((a[1] > 0.0) != (b[1] > 0.0) && 0.0 < ex * (-a[1]) / (b[1] - a[1]) + a[0]) inside = !inside;
+  }
+  if (!inside || !(d2 > 0.0)) {
+    throw std::invalid_argument(
+        "footprint polygon: the base origin (0, 0) must lie inside the polygon, off its boundary (the robot turns "
+        "about it: give the vertices in the base frame)");
+  }
 }
 
 Footprint::Footprint(const FootprintView& f) {

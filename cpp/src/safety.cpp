@@ -185,13 +185,13 @@ double rollout_points(const Footprint& fp, const SafetyOptions& o, const Motion&
       const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
       if (px * px + py * py > far2) continue;
       const double qx = c * (px - x) + sn * (py - y), qy = -sn * (px - x) + c * (py - y);
-      if (fp.clearance(qx, qy) < o.margin) {
+      if (fp.distance(qx, qy) < o.margin) {
         if (s > 0) return t;
         // within the margin already: counts only if the motion brings the robot closer
         double x1, y1, th1;
         motion_pose(m, horizon / samples, x1, y1, th1);
         const double c1 = std::cos(th1), s1 = std::sin(th1);
-        if (fp.clearance(c1 * (px - x1) + s1 * (py - y1), -s1 * (px - x1) + c1 * (py - y1)) < fp.clearance(qx, qy)) {
+        if (fp.distance(c1 * (px - x1) + s1 * (py - y1), -s1 * (px - x1) + c1 * (py - y1)) < fp.distance(qx, qy)) {
           return 0.0;
         }
       }
@@ -311,33 +311,6 @@ void check_call(double v, double omega, double v0, double omega0, double dt) {
 }
 
 }  // namespace
-
-Footprint::Footprint(double radius) : radius_(radius), reach_(radius) { positive(radius, "footprint radius"); }
-
-Footprint::Footprint(const double* xy, std::size_t count) : radius_(0.0), reach_(0.0) {
-  if (count < 3 || xy == nullptr) {
-    throw std::invalid_argument("footprint: expected a polygon of at least 3 vertices, got " + std::to_string(count));
-  }
-  polygon_.assign(xy, xy + 2 * count);
-  for (std::size_t i = 0; i < 2 * count; ++i) finite(polygon_[i], "footprint vertex");
-  for (std::size_t i = 0; i < count; ++i) reach_ = std::max(reach_, norm2(polygon_[2 * i], polygon_[2 * i + 1]));
-  if (clearance(0.0, 0.0) >= 0) throw std::invalid_argument("footprint: the robot's centre (0, 0) is not inside the polygon");
-}
-
-double Footprint::clearance(double x, double y) const {
-  if (polygon_.empty()) return norm2(x, y) - radius_;
-  const std::size_t n = polygon_.size() / 2;
-  double best = kInf;
-  bool inside = false;
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const double ax = polygon_[2 * j], ay = polygon_[2 * j + 1], bx = polygon_[2 * i], by = polygon_[2 * i + 1];
-    const double ex = bx - ax, ey = by - ay, len2 = ex * ex + ey * ey;
-    const double s = len2 > 0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, norm2(x - ax - s * ex, y - ay - s * ey));
-    if ((ay > y) != (by > y) && x < ax + (y - ay) * ex / ey) inside = !inside;
-  }
-  return inside ? -best : best;
-}
 
 void check_people(const PeopleView& p) {
   if (p.tracks == 0) return;
@@ -508,7 +481,7 @@ MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, doubl
   for (std::size_t i = 0; i < points.count && !stop; ++i) {
     const double px = points.xy[2 * i], py = points.xy[2 * i + 1];
     if (sign * px <= 0) continue;
-    const double c = fp.clearance(px, py);
+    const double c = fp.distance(px, py);
     stop = c < o.stop_margin;
     slow = slow || c < o.slowdown_margin;
   }
@@ -516,7 +489,7 @@ MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, doubl
     double x, y, rad;
     person_at(people, i, 0, x, y, rad);
     if (sign * x <= 0) continue;
-    const double c = fp.clearance(x, y) - rad;
+    const double c = fp.distance(x, y) - rad;
     stop = c < o.stop_margin;
     slow = slow || (people.followed[i] == 0 && c < o.slowdown_margin);
   }

@@ -371,31 +371,31 @@ def grid_clearance(
     reach: float,
 ) -> float: ...
 
+class SafetyOptions:
+    mode: int
+    horizon: float
+    margin: float
+    people_margin: float
+    people_time: float
+    reaction: float
+    v_max: float
+    omega_max: float
+    accel_max: float
+    decel_max: float
+    alpha_max: float
+    emergency_decel: float
+    v_samples: int
+    omega_samples: int
+    window_time: float
+    vo_turn_time: float
+    stop_margin: float
+    slowdown_margin: float
+    slowdown_ratio: float
+    time_before_collision: float
+    def __init__(self) -> None: ...
+
 class SafetyCore:
-    def __init__(
-        self,
-        radius: float,
-        polygon: npt.NDArray[np.float64] | None,
-        mode: int,
-        horizon: float,
-        margin: float,
-        people_margin: float,
-        people_time: float,
-        reaction: float,
-        v_max: float,
-        omega_max: float,
-        accel_max: float,
-        decel_max: float,
-        alpha_max: float,
-        emergency_decel: float,
-        v_samples: int,
-        omega_samples: int,
-        vo_turn_time: float,
-        stop_margin: float,
-        slowdown_margin: float,
-        slowdown_ratio: float,
-        time_before_collision: float,
-    ) -> None: ...
+    def __init__(self, footprint: FootprintCore, options: SafetyOptions) -> None: ...
     def step(
         self,
         v: float,

@@ -60,13 +60,13 @@ TEST(a_polygon_footprint_gives_signed_distances) {
 }
 
 TEST(a_concave_footprint_is_inside_only_where_its_body_is) {
-  // an L: the notch at the top right is outside
-  const std::vector<double> l = {0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2};
+  // an L about the base origin: the notch at the top right is outside
+  const std::vector<double> l = {-0.5, -0.5, 1.5, -0.5, 1.5, 0.5, 0.5, 0.5, 0.5, 1.5, -0.5, 1.5};
   const Footprint f(polygon(l));
-  CHECK(f.contains(0.5, 1.5));
-  CHECK(f.contains(1.5, 0.5));
-  CHECK(!f.contains(1.5, 1.5));
-  CHECK_NEAR(f.distance(1.5, 1.5), 0.5, 1e-12);
+  CHECK(f.contains(0.0, 1.0));
+  CHECK(f.contains(1.0, 0.0));
+  CHECK(!f.contains(1.0, 1.0));
+  CHECK_NEAR(f.distance(1.0, 1.0), 0.5, 1e-12);
 }
 
 TEST(bad_footprints_are_refused_with_what_is_wrong) {
@@ -83,6 +83,10 @@ TEST(bad_footprints_are_refused_with_what_is_wrong) {
   CHECK_THROWS(Footprint{polygon(bowtie)}, std::invalid_argument, "must be simple");
   const std::vector<double> nan = {0, 0, 1, NAN, 1, 1};
   CHECK_THROWS(Footprint{polygon(nan)}, std::invalid_argument, "vertex 1 is not finite");
+  const std::vector<double> beside = {0.1, -1, 1, -1, 1, 1, 0.1, 1};  // the base origin outside
+  CHECK_THROWS(Footprint{polygon(beside)}, std::invalid_argument, "base origin (0, 0) must lie inside");
+  const std::vector<double> corner = {0, 0, 1, 0, 0, 1};  // on a vertex: not strictly inside
+  CHECK_THROWS(Footprint{polygon(corner)}, std::invalid_argument, "base origin (0, 0) must lie inside");
 }
 
 TEST(scan_points_drop_the_robots_own_returns_and_count_every_reading) {

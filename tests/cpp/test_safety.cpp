@@ -68,20 +68,23 @@ SafetyOptions options() {
 TEST(footprint_disc_and_polygon) {
   Footprint disc(0.25);
   CHECK(disc.is_disc());
-  CHECK_NEAR(disc.clearance(1.0, 0.0), 0.75, 1e-12);
-  CHECK_NEAR(disc.clearance(0.0, 0.0), -0.25, 1e-12);
+  CHECK_NEAR(disc.distance(1.0, 0.0), 0.75, 1e-12);
+  CHECK_NEAR(disc.distance(0.0, 0.0), -0.25, 1e-12);
   const std::vector<double> square = {0.3, 0.2, -0.3, 0.2, -0.3, -0.2, 0.3, -0.2};
   Footprint box(square.data(), 4);
   CHECK(!box.is_disc());
   CHECK_NEAR(box.reach(), std::hypot(0.3, 0.2), 1e-12);
-  CHECK_NEAR(box.clearance(1.0, 0.0), 0.7, 1e-12);
-  CHECK_NEAR(box.clearance(0.0, 0.5), 0.3, 1e-12);
-  CHECK_NEAR(box.clearance(0.0, 0.0), -0.2, 1e-12);
-  CHECK_NEAR(box.clearance(1.3, 1.2), std::hypot(1.0, 1.0), 1e-12);
+  CHECK_NEAR(box.distance(1.0, 0.0), 0.7, 1e-12);
+  CHECK_NEAR(box.distance(0.0, 0.5), 0.3, 1e-12);
+  CHECK_NEAR(box.distance(0.0, 0.0), -0.2, 1e-12);
+  CHECK_NEAR(box.distance(1.3, 1.2), std::hypot(1.0, 1.0), 1e-12);
   CHECK_THROWS(Footprint(0.0), std::invalid_argument, "footprint radius");
   CHECK_THROWS(Footprint(square.data(), 2), std::invalid_argument, "at least 3 vertices");
   const std::vector<double> away = {1.0, 1.0, 2.0, 1.0, 2.0, 2.0};
-  CHECK_THROWS(Footprint(away.data(), 3), std::invalid_argument, "not inside");
+  CHECK_THROWS(Footprint(away.data(), 3), std::invalid_argument, "must lie inside");
+  // The safety layer's footprint is the one footprint type: a self-crossing polygon is refused here too.
+  const std::vector<double> bowtie = {0.3, 0.2, -0.3, -0.2, -0.3, 0.2, 0.3, -0.2};
+  CHECK_THROWS(Footprint(bowtie.data(), 4), std::invalid_argument, "cross or touch");
 }
 
 TEST(closed_form_times_match_a_brute_force_rollout) {

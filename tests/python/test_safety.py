@@ -63,6 +63,30 @@ def test_config_validates_the_safety_fields():
         FollowerConfig(slowdown_ratio=2.0)
 
 
+def test_one_footprint_type_from_the_config_to_the_core():
+    """One C++ Footprint (cpp/include/atstar/footprint.hpp) for the checks, the scan reading and the
+    contacts: two classes of one name in one module broke the one-definition rule."""
+    from conftest import REPO
+
+    from atstar import _core
+    from atstar.follow import Footprint
+
+    headers = sorted((REPO / "cpp" / "include").rglob("*.hpp"))
+    defined = [h.name for h in headers if "class Footprint " in h.read_text() or "struct Footprint " in h.read_text()]
+    assert defined == ["footprint.hpp"]
+    box = Footprint([[-0.25, -0.33], [0.9, -0.33], [0.9, 0.33], [-0.25, 0.33]])
+    safety = Safety(FollowerConfig(footprint=box))
+    assert safety.footprint is FollowerConfig(footprint=box).footprint or safety.footprint == box
+    pts = np.array([[1.2, 0.0], [0.0, 0.5], [0.1, 0.1], [-0.6, 0.4]])
+    assert [safety._core.clearance(x, y) for x, y in pts] == box.distance(pts).tolist()
+    with pytest.raises(TypeError):
+        _core.SafetyCore(0.25, _core.SafetyOptions())  # a footprint object, not a radius
+    defaults = _core.SafetyOptions()
+    assert (defaults.v_samples, defaults.omega_samples, defaults.window_time, defaults.vo_turn_time) == (7, 9, 0.5, 0.5)
+    with pytest.raises(ValueError, match="mode"):
+        defaults.mode = 3
+
+
 @pytest.mark.parametrize("check", ["rollout", "velocity_obstacle"])
 def test_check_keeps_a_crossing_walker_at_people_time(check):
     cfg = FollowerConfig(safety_check=check)
@@ -298,3 +322,25 @@ def test_backing_off_needs_space_seen_behind():
     full = Follower("atstar")
     full.step(Scan(np.full(720, np.inf), -math.pi, math.radians(0.5), 0.0, 8.0), 0.0, odometry=(0.0, 0.0, 0.0))
     assert full.controller.may_reverse  # so does a 360 degree scanner
+
+
+def test_a_360_scanner_whose_rear_hits_the_robot_does_not_see_behind():
+    """A scanner at the front of a long body (a wheelchair's): its rear beams end on the robot's
+    own frame. Those returns are dropped as the robot itself, and the space behind was not seen:
+    no backing off on it (issue 32). With the rear beams passing the body, it sees behind."""
+    body = [[-0.6, -0.35], [0.45, -0.35], [0.45, 0.35], [-0.6, 0.35]]
+    cfg = FollowerConfig(footprint=body, lasers=((0.3, 0.0, 0.0),))
+    angles = -math.pi + math.radians(0.5) * np.arange(720)
+    rear = np.cos(angles) < -0.5  # within 60 degrees of straight behind: on the robot's frame, 0.6 m back
+    ranges = np.where(rear, 0.85, np.inf)
+    hidden = Follower("atstar", cfg)
+    hidden.step(Scan(ranges, -math.pi, math.radians(0.5), 0.05, 8.0), 0.0, odometry=(0.0, 0.0, 0.0))
+    assert hidden.controller.may_reverse is False
+    open_rear = Follower("atstar", cfg)
+    open_rear.step(Scan(np.full(720, np.inf), -math.pi, math.radians(0.5), 0.05, 8.0), 0.0,
+                   odometry=(0.0, 0.0, 0.0))
+    assert open_rear.controller.may_reverse is True
+    nan_rear = Follower("atstar", cfg)  # no reading behind (NaN): not seen either
+    nan_rear.step(Scan(np.where(rear, np.nan, np.inf), -math.pi, math.radians(0.5), 0.05, 8.0), 0.0,
+                  odometry=(0.0, 0.0, 0.0))
+    assert nan_rear.controller.may_reverse is False

@@ -23,15 +23,23 @@ struct FootprintView {
 
 /// Throws std::invalid_argument naming what is wrong: a disc's radius must be
 /// finite and > 0; a polygon needs at least 3 finite vertices, a nonzero area,
-/// and no two of its edges may cross or touch except neighbours at their shared
-/// vertex (a simple polygon: inside and outside are then unambiguous).
+/// no two of its edges may cross or touch except neighbours at their shared
+/// vertex (a simple polygon: inside and outside are then unambiguous), and the
+/// base origin must lie strictly inside it (the robot turns about it). The one
+/// check of a footprint: the safety layer, the scan reading and the simulator's
+/// contacts all take a Footprint, so none sees a shape another would refuse.
 void check_footprint(const FootprintView& footprint);
 
-/// A checked footprint, ready for many distance tests.
+/// A checked footprint, ready for many distance tests: the one footprint type
+/// of the library (the safety layer's checks ask only `distance` and `reach`).
 class Footprint {
  public:
   /// \throws as check_footprint.
   explicit Footprint(const FootprintView& footprint);
+  /// A disc of `radius` m. \throws as check_footprint.
+  explicit Footprint(double radius) : Footprint(FootprintView{radius, nullptr, 0}) {}
+  /// A polygon of `count` (x, y) vertices at `xy` (copied). \throws as check_footprint.
+  Footprint(const double* xy, std::size_t count) : Footprint(FootprintView{0.0, xy, count}) {}
 
   /// Signed distance (m) from (x, y), base frame, to the footprint's boundary:
   /// negative inside, 0 on it. NaN coordinates give NaN.
@@ -45,6 +53,7 @@ class Footprint {
   double reach() const { return reach_; }
 
   bool is_polygon() const { return !edges_.empty(); }
+  bool is_disc() const { return edges_.empty(); }
   double radius() const { return radius_; }
   /// The polygon's edges (x0, y0, x1, y1), one after the other; empty for a disc.
   const std::vector<double>& edges() const { return edges_; }

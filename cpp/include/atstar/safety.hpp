@@ -16,31 +16,9 @@
 #include <limits>
 #include <vector>
 
+#include "atstar/footprint.hpp"
+
 namespace atstar {
-
-/// The robot's body in its own frame: a disc of `radius` about the robot's
-/// centre, or a polygon (vertices as (x, y) pairs, m, in order). Every check
-/// below asks only `clearance` and `reach`, so either plugs in.
-class Footprint {
- public:
-  /// A disc of `radius` m. \throws std::invalid_argument unless finite and > 0.
-  explicit Footprint(double radius = 0.25);
-  /// A polygon of `count` vertices (pairs at `xy`, m). \throws
-  /// std::invalid_argument for fewer than 3 vertices or a non-finite one, or
-  /// when the robot's centre is not inside it.
-  Footprint(const double* xy, std::size_t count);
-
-  bool is_disc() const { return polygon_.empty(); }
-  /// The farthest the body reaches from the robot's centre (m).
-  double reach() const { return reach_; }
-  /// Signed distance (m) from (x, y) (robot frame) to the body: negative inside.
-  double clearance(double x, double y) const;
-
- private:
-  double radius_;
-  double reach_;
-  std::vector<double> polygon_;
-};
 
 /// Obstacle points in the robot frame: `count` (x, y) pairs at `xy` (m).
 struct PointsView {

@@ -31,6 +31,10 @@ _STUCK_CELLS = 2.0
 #: A body that came this much nearer (m) over this many steps to a standing robot is closing in on it.
 _CLOSING = 0.02
 _CLOSING_CYCLES = 5
+#: The rear counts as seen when, of a laser's beams within this angle (rad) of straight behind,
+#: this share returned beyond the footprint or saw nothing within range (``_sees_behind``).
+_REAR_SECTOR = math.radians(30.0)
+_REAR_SEEN = 0.8
 
 Planner = Union[AStarPlanner, ATStarPlanner, VFHPlanner, HysteresisPlanner, BiasedAStarPlanner,
                 HeadingPenaltyPlanner, HomotopyPlanner]
@@ -173,7 +177,7 @@ class Follower:
         self.safety = Safety(self.config)
         self._mounts = self.config.mounts
         self._rear_key: tuple[tuple[float, float, int], ...] = ()
-        self._rear = False
+        self._rear: list[npt.NDArray[np.intp]] = []  # per laser, its beams in the rear sector
         cfg = self.config
         steps = int(round(cfg.check_horizon / cfg.check_step)) + 1
         self._no_people = PredictedPeople.none(steps, cfg.check_step)
@@ -287,7 +291,7 @@ class Follower:
         t4 = time.perf_counter()
         heading_w = plan.heading if plan is not None and plan.heading is not None else None
         self._note_travel(dx, dt)
-        may_reverse = self._sees_behind(scans) or sum(self._travel) >= cfg.backoff_speed * dt
+        may_reverse = self._sees_behind(scans, reading.beams) or sum(self._travel) >= cfg.backoff_speed * dt
         self.controller.may_reverse = may_reverse
         self.controller.crowded = self._crowded(view.points, view.nearest)
         v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
@@ -361,7 +365,7 @@ class Follower:
             gaps = fp.distance(points) if len(points) else np.zeros(0)
             gap = float(gaps.min()) if len(gaps) else math.inf
         else:
-            gap = nearest - self.safety.footprint[0]
+            gap = nearest - self.safety.footprint.reach
         history = self._nearest
         history.append(gap)
         del history[:-_CLOSING_CYCLES]
@@ -383,17 +387,32 @@ class Follower:
         if len(self._travel) > keep:
             del self._travel[:-keep]
 
-    def _sees_behind(self, scans: list[Scan]) -> bool:
-        """Some laser's field of view covers straight behind the robot (a rear laser, a 360° scanner)."""
+    def _sees_behind(self, scans: list[Scan], beams: tuple[npt.NDArray[np.int64], ...]) -> bool:
+        """Space straight behind the robot was seen free this cycle: some laser's field of view
+        covers straight behind (a rear laser, a 360° scanner), and of its beams within
+        ``_REAR_SECTOR`` of straight behind at least ``_REAR_SEEN`` returned beyond the footprint
+        (``beams``: each scan's beams that gave a point) or saw nothing within range (+inf). A
+        beam that ends on the robot's own body, or reads nothing (NaN, an error code), saw nothing
+        behind it: a 360° scanner whose rear is hidden by the robot's frame does not see behind."""
         key = tuple((s.angle_min, s.angle_increment, len(s.ranges)) for s in scans)
         if key != self._rear_key:
-            self._rear_key, self._rear = key, False
+            self._rear_key, self._rear = key, []
             for (lo, inc, n), (_, _, yaw) in zip(key, self._mounts):
                 span = abs(inc) * (n - 1)
                 first = min(lo, lo + inc * (n - 1))
                 back = float((math.pi - yaw - first) % (2 * math.pi))
-                self._rear = self._rear or span >= 2 * math.pi - 2 * abs(inc) or back <= span
-        return self._rear
+                covers = span >= 2 * math.pi - 2 * abs(inc) or back <= span
+                off = np.abs(wrap(yaw + lo + inc * np.arange(n) - math.pi))  # each beam from straight behind
+                self._rear.append(np.flatnonzero(off <= _REAR_SECTOR) if covers else np.zeros(0, dtype=np.intp))
+        for scan, rear, hit in zip(scans, self._rear, beams):
+            if len(rear) == 0:
+                continue
+            returned = np.zeros(len(scan.ranges), dtype=bool)
+            returned[hit] = True
+            seen = returned[rear] | (scan.ranges[rear] == math.inf)
+            if np.count_nonzero(seen) >= _REAR_SEEN * len(rear):
+                return True
+        return False
 
     def _fault(self, estimate: Estimate | None, self_returns: int, t0: float, t1: float, t2: float) -> Command:
         """A scan with no reading that tells of the world (every beam NaN, an error code, out of

@@ -52,13 +52,10 @@ class Footprint:
         if pts.ndim != 2 or pts.shape[1] != 2:
             raise ValueError(f"footprint: a polygon is a list of [x, y] vertices, got shape {pts.shape}")
         pts = np.ascontiguousarray(pts)
-        try:
+        try:  # the one check of a footprint (cpp/src/footprint.cpp), the base origin inside included
             self._core = _core.FootprintCore(0.0, pts)
         except ValueError as exc:
-            raise ValueError(str(exc)) from None
-        if not float(self._core.distance(np.zeros((1, 2)))[0]) < 0:
-            raise ValueError(f"footprint: the base origin (0, 0) must lie inside the polygon (the robot turns "
-                             f"about it), got {pts.tolist()}")
+            raise ValueError(f"{exc}; got {pts.tolist()}") from None
         pts.setflags(write=False)
         self._polygon = pts
 

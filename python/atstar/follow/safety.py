@@ -23,6 +23,7 @@ import numpy.typing as npt
 
 from .. import _core
 from .config import SAFETY_CHECKS, FollowerConfig
+from .footprint import Footprint
 
 __all__ = ["ACTIONS", "PredictedPeople", "Safety", "SafetyResult", "footprint_of"]
 
@@ -96,17 +97,10 @@ class SafetyResult:
     time_to_collision: float
 
 
-def footprint_of(config: FollowerConfig) -> tuple[float, Array | None]:
+def footprint_of(config: FollowerConfig) -> Footprint:
     """The robot's footprint for the checks: ``config.footprint`` (an [`atstar.follow.Footprint`][atstar.follow.Footprint],
-    a disc or a polygon in the base frame) when the config has one, else the disc of ``robot_radius``.
-    Returns (radius that reaches every point of it, polygon (k, 2) or None)."""
-    fp = config.footprint
-    if fp is None:
-        return config.robot_radius, None
-    if fp.polygon is None:
-        return float(fp.reach), None
-    poly = np.ascontiguousarray(fp.polygon, dtype=np.float64)
-    return float(fp.reach), poly
+    a disc or a polygon in the base frame) when the config has one, else the disc of ``robot_radius``."""
+    return config.footprint if config.footprint is not None else Footprint(config.robot_radius)
 
 
 class Safety:
@@ -121,13 +115,25 @@ class Safety:
 
     def __init__(self, config: FollowerConfig | None = None) -> None:
         self.config = cfg = config or FollowerConfig()
-        radius, polygon = footprint_of(cfg)
-        self.footprint = (radius, polygon)
-        self._core = _core.SafetyCore(
-            radius, polygon, SAFETY_CHECKS.index(cfg.safety_check), cfg.check_horizon, cfg.check_margin,
-            cfg.people_margin, cfg.people_time, cfg.reaction_time, cfg.v_max, cfg.omega_max, cfg.accel_max,
-            cfg.decel_max, cfg.alpha_max, cfg.emergency_decel, 7, 9, 0.5, cfg.stop_margin, cfg.slowdown_margin,
-            cfg.slowdown_ratio, cfg.time_before_collision)
+        self.footprint = footprint_of(cfg)
+        options = _core.SafetyOptions()  # the fields FollowerConfig does not own keep the core's defaults
+        options.mode = SAFETY_CHECKS.index(cfg.safety_check)
+        options.horizon = cfg.check_horizon
+        options.margin = cfg.check_margin
+        options.people_margin = cfg.people_margin
+        options.people_time = cfg.people_time
+        options.reaction = cfg.reaction_time
+        options.v_max = cfg.v_max
+        options.omega_max = cfg.omega_max
+        options.accel_max = cfg.accel_max
+        options.decel_max = cfg.decel_max
+        options.alpha_max = cfg.alpha_max
+        options.emergency_decel = cfg.emergency_decel
+        options.stop_margin = cfg.stop_margin
+        options.slowdown_margin = cfg.slowdown_margin
+        options.slowdown_ratio = cfg.slowdown_ratio
+        options.time_before_collision = cfg.time_before_collision
+        self._core = _core.SafetyCore(self.footprint.core, options)
 
     def step(self, desired: tuple[float, float], current: tuple[float, float], points: Array,
              people: PredictedPeople, dt: float, v_min: float = 0.0) -> SafetyResult:

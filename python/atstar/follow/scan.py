@@ -114,13 +114,16 @@ class ScanReading:
     ((k, 3) of begin, x, y), as [`atstar.follow.cluster_points()`][atstar.follow.cluster_points] and the tracker take them;
     ``self_returns``: returns inside the footprint, dropped; ``blind``: the indices of the scans
     with no reading that tells of the world (REP-117: every reading NaN, an error code, out of
-    limits, or the robot itself; an all-``+inf`` scan is valid, "nothing within range").
+    limits, or the robot itself; an all-``+inf`` scan is valid, "nothing within range");
+    ``beams``: per scan, the indices of the beams whose return gave a point, beyond the
+    footprint (the space along such a beam, up to the return, was seen free).
     """
 
     points: Array
     segments: Array
     self_returns: int
     blind: tuple[int, ...]
+    beams: tuple[npt.NDArray[np.int64], ...] = ()
 
 
 def read_scans(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...],
@@ -128,22 +131,24 @@ def read_scans(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...]
     """Every scan's points in the robot frame (see [`scan_points()`][scan_points]), without the returns inside
     ``footprint``, and what the readings were ([`ScanReading`][ScanReading])."""
     fp = None if footprint is None else footprint.core
-    parts, own, blind = [], 0, []
+    parts, beams, own, blind = [], [], 0, []
     for i, (sc, m) in enumerate(zip(scans, mounts)):
         ranges = sc.ranges if sc.ranges.flags.c_contiguous else np.ascontiguousarray(sc.ranges)
-        pts, _, (n, inside, _close, no_return, _bad) = _core.scan_points(
+        pts, idx, (n, inside, _close, no_return, _bad) = _core.scan_points(
             ranges, sc.angle_min, sc.angle_increment, sc.range_min, sc.range_max, float(m[0]), float(m[1]),
             float(m[2]), fp)
         parts.append(pts)
+        beams.append(idx)
         own += inside
         if n == 0 and no_return == 0:
             blind.append(i)
     if len(parts) == 1:
-        return ScanReading(parts[0], np.array([[0.0, mounts[0][0], mounts[0][1]]]), int(own), tuple(blind))
+        return ScanReading(parts[0], np.array([[0.0, mounts[0][0], mounts[0][1]]]), int(own), tuple(blind),
+                           tuple(beams))
     begins = np.cumsum([0] + [len(p) for p in parts[:-1]])
     segments = np.array([[b, m[0], m[1]] for b, m, p in zip(begins, mounts, parts) if len(p)] or [[0.0, 0.0, 0.0]],
                         dtype=np.float64)
-    return ScanReading(np.ascontiguousarray(np.concatenate(parts)), segments, int(own), tuple(blind))
+    return ScanReading(np.ascontiguousarray(np.concatenate(parts)), segments, int(own), tuple(blind), tuple(beams))
 
 
 def scans_points(scans: list[Scan], mounts: tuple[tuple[float, float, float], ...],
