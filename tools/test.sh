@@ -5,14 +5,25 @@
 # --strict), then run the Python tests (pytest), the ROS 2 ones over real DDS
 # included (ATSTAR_REQUIRE_ROS2=1). Exits non-zero on any failure.
 #
+# The extension and the C++ unit tests are built once, in build/ci (pip's wheel build, with the
+# tests and warnings-as-errors switched on), and the Python tests run on two workers
+# (pytest-xdist); each stage prints how long it took.
+#
 #   bash tools/test.sh            # everything
 #   ATSTAR_VENV=/path bash tools/test.sh   # another environment folder
+#   ATSTAR_PYTEST_WORKERS=0 bash tools/test.sh   # the Python tests in one process
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PY=${PYTHON:-python3}
 VENV=${ATSTAR_VENV:-.venv}
-BUILD=build/cpp-tests
+BUILD=build/ci
+STAGE_START=$SECONDS
+stage() {  # the time the last stage took, then the next stage's title
+  [ "$SECONDS" -gt 0 ] && echo "   ($((SECONDS - STAGE_START)) s)"
+  STAGE_START=$SECONDS
+  echo "== $1"
+}
 
 if [ ! -x "$VENV/bin/python" ]; then
   "$PY" -m venv "$VENV"
@@ -20,29 +31,26 @@ fi
 VENV=$(cd "$VENV" && pwd)
 VPY="$VENV/bin/python"
 
-echo "== installing atstar[test,ros2,docs] into $VENV (ROS 2 Jazzy's wheels where they exist: Linux x86_64, CPython 3.10-3.14)"
-"$VPY" -m pip install --disable-pip-version-check -q ".[test,ros2,docs]"
+stage "installing atstar[test,ros2,docs] into $VENV (ROS 2 Jazzy's wheels where they exist: Linux x86_64, CPython 3.10-3.14), the C++ unit tests built beside the extension in $BUILD"
+"$VPY" -m pip install --disable-pip-version-check -q -C build-dir="$BUILD" -C cmake.define.ATSTAR_BUILD_TESTS=ON \
+  -C cmake.define.ATSTAR_WARNINGS_AS_ERRORS=ON ".[test,ros2,docs]"
 # The ROS 2 tests must run here: one that skips fails, unless this platform has no ROS 2 wheels (the tests say so).
 export ATSTAR_REQUIRE_ROS2=1
 
-echo "== C++ core and unit tests (ctest)"
+stage "C++ unit tests (ctest), built with the extension"
 CMAKE="$VENV/bin/cmake"
 [ -x "$CMAKE" ] || CMAKE=cmake
 CTEST="$VENV/bin/ctest"
 [ -x "$CTEST" ] || CTEST=ctest
-"$CMAKE" -S . -B "$BUILD" -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" \
-  -DATSTAR_BUILD_PYTHON=OFF -DATSTAR_BUILD_TESTS=ON -DATSTAR_WARNINGS_AS_ERRORS=ON \
-  -DPython_EXECUTABLE="$VPY" >/dev/null
-"$CMAKE" --build "$BUILD" -j 2
 "$CTEST" --test-dir "$BUILD" --output-on-failure
 
-echo "== C++ unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (ctest)"
+stage "C++ unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (ctest)"
 "$CMAKE" -S . -B build/sanitize -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DATSTAR_BUILD_PYTHON=OFF -DATSTAR_BUILD_TESTS=ON -DATSTAR_SANITIZE=ON -DPython_EXECUTABLE="$VPY" >/dev/null
 "$CMAKE" --build build/sanitize -j 2
 "$CTEST" --test-dir build/sanitize --output-on-failure
 
-echo "== libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, from the corpus in tests/fuzz/corpus"
+stage "libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, from the corpus in tests/fuzz/corpus"
 if ! command -v clang++ >/dev/null 2>&1; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang >/dev/null
@@ -63,13 +71,19 @@ for target in astar thinning; do
   rm -rf "$fresh"
 done
 
-echo "== typing and lint: the stub of atstar._core against the module, mypy on python/atstar, ruff"
+stage "typing and lint: the stub of atstar._core against the module, mypy on python/atstar, ruff"
 "$VPY" -m mypy.stubtest atstar._core --allowlist tools/stubtest-allowlist.txt
 "$VPY" -m mypy
 "$VENV/bin/ruff" check python tests benchmarks docs/hooks
 
-echo "== the documentation site (mkdocs build --strict: no warning, every page in the navigation, the API from the docstrings)"
+stage "the documentation site (mkdocs build --strict: no warning, every page in the navigation, the API from the docstrings)"
 NO_MKDOCS_2_WARNING=1 "$VPY" -m mkdocs build --strict --quiet --site-dir build/site
 
-echo "== Python tests (pytest)"
-"$VPY" -m pytest "$@"
+WORKERS=${ATSTAR_PYTEST_WORKERS:-2}
+stage "Python tests (pytest, $WORKERS workers)"
+if [ "$WORKERS" = 0 ]; then
+  "$VPY" -m pytest "$@"
+else
+  "$VPY" -m pytest -n "$WORKERS" "$@"
+fi
+stage "done in $((SECONDS / 60)) min $((SECONDS % 60)) s"
