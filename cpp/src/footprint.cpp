@@ -116,3 +116,167 @@ double Footprint::distance(double x, double y) const {
 }
 
 }  // namespace atstar
+
+namespace atstar {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Below this turn rate (rad/s), or a turning radius above this (m), the motion is a straight line (as the
+// safety layer's arcs: over 3 m of travel a radius of 1e6 m strays 5 µm from the line).
+constexpr double kStraightOmega = 1e-9;
+constexpr double kStraightRadius = 1e6;
+
+// How far a point turns, in the direction `sign` (+1 counter-clockwise), from the direction u to the
+// direction w (both about the same centre), as a "diamond angle" in [0, 4): not the angle, but in the
+// same order, without a trigonometric call (the least one is turned into radians once).
+double diamond(double ux, double uy, double wx, double wy, double sign) {
+  const double x = ux * wx + uy * wy, y = sign * (ux * wy - uy * wx);
+  if (y >= 0) return x >= 0 ? y / (x + y + 1e-300) : 1.0 - x / (y - x);
+  return x < 0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
+// The angle (rad, in [0, 2 pi)) of the same turn.
+double turned(double ux, double uy, double wx, double wy, double sign) {
+  double a = std::atan2(sign * (ux * wy - uy * wx), ux * wx + uy * wy);
+  if (a < 0) a += kTwoPi;
+  return a;
+}
+
+}  // namespace
+
+SweptFootprint::SweptFootprint(const Footprint& fp, double v, double omega, double margin)
+    : v_(v), omega_(omega), margin_(margin) {
+  // The footprint's boundary as segments (a disc: a polygon is what this is for; a disc is its own
+  // closed form in the safety layer, but answer for it too, as a circle of radius + margin).
+  const std::vector<double>& e = fp.edges();
+  if (fp.is_polygon()) {
+    for (std::size_t k = 0; k < e.size(); k += 4) {
+      const double ax = e[k], ay = e[k + 1], bx = e[k + 2], by = e[k + 3];
+      const double len = std::hypot(bx - ax, by - ay);
+      if (!(len > 0)) continue;
+      const double nx = (by - ay) / len * margin, ny = -(bx - ax) / len * margin;  // a normal, margin long
+      segments_.insert(segments_.end(), {ax + nx, ay + ny, bx + nx, by + ny});
+      if (margin > 0) {
+        segments_.insert(segments_.end(), {ax - nx, ay - ny, bx - nx, by - ny});
+        circles_.insert(circles_.end(), {ax, ay});
+      }
+    }
+    xlo_ = ylo_ = kInf;
+    xhi_ = yhi_ = -kInf;
+    for (std::size_t k = 0; k < e.size(); k += 4) {
+      xlo_ = std::min(xlo_, e[k]);
+      xhi_ = std::max(xhi_, e[k]);
+      ylo_ = std::min(ylo_, e[k + 1]);
+      yhi_ = std::max(yhi_, e[k + 1]);
+    }
+  } else {
+    xlo_ = ylo_ = -fp.radius();
+    xhi_ = yhi_ = fp.radius();
+  }
+  xlo_ -= margin;
+  ylo_ -= margin;
+  xhi_ += margin;
+  yhi_ += margin;
+  straight_ = std::fabs(omega) <= kStraightOmega || std::fabs(v / omega) > kStraightRadius;
+  if (!straight_) {
+    cy_ = v / omega;
+    // A point comes within reach only at a distance from the centre between the footprint's nearest
+    // (0 when the centre lies within the margin) and farthest, margin included.
+    const double near = std::max(0.0, fp.distance(0.0, cy_) - margin);
+    double far = 0.0;
+    if (fp.is_polygon()) {
+      for (std::size_t k = 0; k < e.size(); k += 4) far = std::max(far, std::hypot(e[k], e[k + 1] - cy_));
+    } else {
+      far = std::fabs(cy_) + fp.radius();
+    }
+    far += margin;
+    ring_lo2_ = near * near;
+    ring_hi2_ = far * far;
+  }
+  if (!fp.is_polygon()) circles_ = {0.0, 0.0};  // the disc: one circle of radius + margin about the origin
+  disc_radius_ = fp.is_polygon() ? margin : fp.radius() + margin;
+}
+
+double SweptFootprint::contact_time(double px, double py, double limit) const {
+  if (!(limit >= 0) || (v_ == 0.0 && omega_ == 0.0)) return kInf;
+  return straight_ ? line_time(px, py, limit) : circle_time(px, py, limit);
+}
+
+double SweptFootprint::circle_time(double px, double py, double limit) const {
+  const double ux = px, uy = py - cy_;  // the point about the centre of rotation
+  const double rho2 = ux * ux + uy * uy;
+  if (rho2 < ring_lo2_ || rho2 > ring_hi2_) return kInf;
+  // the point travels rho |omega| limit at most: farther than that from the footprint's box, it stays out
+  const double bx = std::max({xlo_ - px, 0.0, px - xhi_}), by = std::max({ylo_ - py, 0.0, py - yhi_});
+  const double path = std::fabs(omega_) * limit;
+  if (bx * bx + by * by > rho2 * path * path) return kInf;
+  const double sign = omega_ > 0 ? -1.0 : 1.0;  // fixed points turn against the robot
+  const double reach = std::fabs(omega_) * limit;  // the most the point turns (rad)
+  double best = kInf, bx_ = 0.0, by_ = 0.0;  // the least turn (diamond angle) and where it ends
+  auto take = [&](double wx, double wy) {
+    const double a = diamond(ux, uy, wx, wy, sign);
+    if (a < best) {
+      best = a;
+      bx_ = wx;
+      by_ = wy;
+    }
+  };
+  for (std::size_t k = 0; k < segments_.size(); k += 4) {
+    const double fx = segments_[k] - 0.0, fy = segments_[k + 1] - cy_;
+    const double dx = segments_[k + 2] - segments_[k], dy = segments_[k + 3] - segments_[k + 1];
+    const double a = dx * dx + dy * dy, b = fx * dx + fy * dy, c = fx * fx + fy * fy - rho2;
+    const double disc = b * b - a * c;
+    if (disc < 0 || !(a > 0)) continue;
+    const double root = std::sqrt(disc);
+    for (const double lambda : {(-b - root) / a, (-b + root) / a}) {
+      if (lambda >= 0.0 && lambda <= 1.0) take(fx + lambda * dx, fy + lambda * dy);
+    }
+  }
+  const double r = disc_radius_;
+  for (std::size_t k = 0; k < circles_.size(); k += 2) {
+    const double ex = circles_[k], ey = circles_[k + 1] - cy_;
+    const double d2 = ex * ex + ey * ey, d = std::sqrt(d2), rho = std::sqrt(rho2);
+    if (!(d > 0) || d > rho + r || d < std::fabs(rho - r)) continue;
+    const double along = (rho2 - r * r + d2) / (2.0 * d);
+    const double h = std::sqrt(std::max(0.0, rho2 - along * along));
+    const double cx = ex / d, cyy = ey / d;
+    take(along * cx - h * cyy, along * cyy + h * cx);
+    take(along * cx + h * cyy, along * cyy - h * cx);
+  }
+  if (best == kInf) return kInf;
+  const double a = turned(ux, uy, bx_, by_, sign);
+  return a <= reach ? a / std::fabs(omega_) : kInf;
+}
+
+double SweptFootprint::line_time(double px, double py, double limit) const {
+  // The point slides along -x at v (the robot drives along +x): q(s) = (px - sigma' s, py), s the travel.
+  const double sigma = v_ > 0 ? -1.0 : 1.0;
+  const double travel = std::fabs(v_) * limit;
+  if (py < ylo_ || py > yhi_) return kInf;
+  if (sigma < 0 ? (px < xlo_ || px - travel > xhi_) : (px > xhi_ || px + travel < xlo_)) return kInf;
+  double best = kInf;
+  for (std::size_t k = 0; k < segments_.size(); k += 4) {
+    const double ax = segments_[k], ay = segments_[k + 1];
+    const double dx = segments_[k + 2] - ax, dy = segments_[k + 3] - ay;
+    if (dy == 0.0) continue;  // parallel to the motion: its ends' circles and the other edges meet the point first
+    const double lambda = (py - ay) / dy;
+    if (lambda < 0.0 || lambda > 1.0) continue;
+    const double s = sigma * (ax + lambda * dx - px);
+    if (s >= 0.0 && s <= travel) best = std::min(best, s);
+  }
+  const double r = disc_radius_;
+  for (std::size_t k = 0; k < circles_.size(); k += 2) {
+    const double dy = py - circles_[k + 1];
+    if (std::fabs(dy) > r) continue;
+    const double half = std::sqrt(r * r - dy * dy);
+    for (const double x : {circles_[k] - half, circles_[k] + half}) {
+      const double s = sigma * (x - px);
+      if (s >= 0.0 && s <= travel) best = std::min(best, s);
+    }
+  }
+  return best < kInf ? best / std::fabs(v_) : kInf;
+}
+
+}  // namespace atstar

@@ -14,7 +14,8 @@ constexpr double kTwoPi = 6.283185307179586;
 // Below this turn rate (rad/s), or a radius above this (m), an arc is a straight line.
 constexpr double kStraightOmega = 1e-9;
 constexpr double kStraightRadius = 1e6;
-// The polygon footprint's sampled rollout: at most this far (m) and this much turn (rad) apart.
+// A point already within the margin is judged this far (m) or this much turn (rad) ahead: does the
+// motion bring the robot closer?
 constexpr double kSampleDistance = 0.02;
 constexpr double kSampleTurn = 0.02;
 // Unsafe candidates whose collision times differ by less than this (s), or predicted gaps by less than
@@ -157,7 +158,8 @@ void person_at(const PeopleView& p, std::size_t i, std::size_t k, double& x, dou
   r = p.radius[i * p.steps + j];
 }
 
-// Rollout: the command's arc against the points (a disc in closed form, a polygon sampled).
+// Rollout: the command's arc against the points, in closed form (a disc: the centre's circle against each
+// point; a polygon: SweptFootprint).
 double rollout_points(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PointsView& pts) {
   const double horizon = o.horizon;
   const double travel = std::max(std::fabs(m.v0), std::fabs(m.v1)) * horizon;
@@ -174,28 +176,34 @@ double rollout_points(const Footprint& fp, const SafetyOptions& o, const Motion&
     }
     return best;
   }
+  // A polygon in closed form, piece by piece (SweptFootprint): the first piece for tau, the second from
+  // where it ends. A point already within the margin counts at 0 only if the motion brings the robot
+  // closer (judged a short step ahead), as for the disc.
   const int n = static_cast<int>(std::ceil(std::max(travel / kSampleDistance, std::fabs(omega) * horizon / kSampleTurn)));
-  const int samples = std::max(1, n);
-  for (int s = 0; s <= samples; ++s) {
-    const double t = horizon * s / samples;
-    double x, y, th;
-    motion_pose(m, t, x, y, th);
-    const double c = std::cos(th), sn = std::sin(th);
-    for (std::size_t i = 0; i < pts.count; ++i) {
-      const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
-      if (px * px + py * py > far2) continue;
-      const double qx = c * (px - x) + sn * (py - y), qy = -sn * (px - x) + c * (py - y);
-      if (fp.distance(qx, qy) < o.margin) {
-        if (s > 0) return t;
-        // within the margin already: counts only if the motion brings the robot closer
-        double x1, y1, th1;
-        motion_pose(m, horizon / samples, x1, y1, th1);
-        const double c1 = std::cos(th1), s1 = std::sin(th1);
-        if (fp.distance(c1 * (px - x1) + s1 * (py - y1), -s1 * (px - x1) + c1 * (py - y1)) < fp.distance(qx, qy)) {
-          return 0.0;
-        }
+  const double probe = horizon / std::max(1, n);
+  double xp, yp, thp;
+  motion_pose(m, probe, xp, yp, thp);
+  const double cp = std::cos(thp), sp = std::sin(thp);
+  const double tau = std::min(m.tau, horizon);
+  const SweptFootprint first(fp, m.v0, m.w0, o.margin), second(fp, m.v1, m.w1, o.margin);
+  const double near = fp.reach() + o.margin, near2 = near * near;
+  for (std::size_t i = 0; i < pts.count; ++i) {
+    const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
+    const double r2 = px * px + py * py;
+    if (r2 > far2) continue;
+    if (r2 <= near2) {
+      const double d0 = fp.distance(px, py);
+      if (d0 < o.margin) {
+        if (fp.distance(cp * (px - xp) + sp * (py - yp), -sp * (px - xp) + cp * (py - yp)) < d0) return 0.0;
+        continue;
       }
     }
+    double t = tau > 0 ? first.contact_time(px, py, std::min(tau, best)) : kInf;
+    if (t == kInf && tau < std::min(horizon, best)) {
+      const double qx = m.c1 * (px - m.x1) + m.s1 * (py - m.y1), qy = -m.s1 * (px - m.x1) + m.c1 * (py - m.y1);
+      t = tau + second.contact_time(qx, qy, std::min(horizon, best) - tau);
+    }
+    best = std::min(best, t);
   }
   return best;
 }

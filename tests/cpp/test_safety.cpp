@@ -2,7 +2,9 @@
 // collision (closed form against a brute-force rollout), the vehicle limits, the
 // check and the collision monitor.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -123,13 +125,141 @@ TEST(times_straight_reverse_and_inside) {
   CHECK_EQ(collision_times(fp, o, 0.5, 0.0, view(touching), PeopleView{}).stop, 0.0);
   CHECK(std::isinf(collision_times(fp, o, -0.5, 0.0, view(touching), PeopleView{}).stop));
   CHECK(std::isinf(collision_times(fp, o, 0.0, 1.0, view(touching), PeopleView{}).stop));
-  // a polygon footprint (sampled rollout) agrees with its geometry: front face 0.3 m ahead of the centre
+  // a polygon footprint (closed form) agrees with its geometry: front face 0.3 m ahead of the centre
   const std::vector<double> square = {0.3, 0.2, -0.3, 0.2, -0.3, -0.2, 0.3, -0.2};
   const Footprint box(square.data(), 4);
-  CHECK_NEAR(collision_times(box, o, 1.0, 0.0, view(ahead), PeopleView{}).stop, 2.0 - 0.3 - 0.05, 0.021);
+  CHECK_NEAR(collision_times(box, o, 1.0, 0.0, view(ahead), PeopleView{}).stop, 2.0 - 0.3 - 0.05, 1e-12);
   // turning in place, its corner sweeps a point beside it that the disc would not reach
   const std::vector<double> corner = {0.3, 0.27};
   CHECK(collision_times(box, o, 0.0, 1.0, view(corner), PeopleView{}).stop < 0.5);
+}
+
+// The robot's pose after t s of (v, omega) from the origin, heading 0 (the oracle's own arc).
+void oracle_pose(double v, double omega, double t, double& x, double& y, double& th) {
+  th = omega * t;
+  if (std::fabs(omega) > 1e-9) {
+    x = v / omega * std::sin(th);
+    y = v / omega * (1.0 - std::cos(th));
+  } else {
+    x = v * t;
+    y = 0.0;
+  }
+}
+
+// The point (px, py)'s distance to the footprint with the robot at time t.
+double oracle_distance(const Footprint& fp, double v, double omega, double t, double px, double py) {
+  double x, y, th;
+  oracle_pose(v, omega, t, x, y, th);
+  const double c = std::cos(th), s = std::sin(th);
+  return fp.distance(c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y));
+}
+
+TEST(the_polygon_check_in_closed_form_against_a_rollout_sampled_every_millimetre) {
+  // Random simple polygons about the base origin (star-shaped: vertices at sorted angles), random
+  // points and arcs; the oracle samples the motion every 1 mm of travel and 1 mrad of turn. The closed
+  // form misses no contact the oracle finds (never later than the oracle's first sample within the
+  // margin) and reports none more than 1 mm from contact.
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int contacts = 0, checked = 0, grazes = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int k = 3 + static_cast<int>(u(rng) * 6);
+    std::vector<double> angles(static_cast<std::size_t>(k));
+    for (double& a : angles) a = u(rng) * 6.283185307179586;
+    std::sort(angles.begin(), angles.end());
+    std::vector<double> xy;
+    for (double a : angles) {
+      const double r = 0.15 + 0.5 * u(rng);
+      xy.push_back(r * std::cos(a));
+      xy.push_back(r * std::sin(a));
+    }
+    FootprintView fv{0.0, xy.data(), static_cast<std::size_t>(k)};
+    try {
+      check_footprint(fv);
+    } catch (const std::invalid_argument&) {
+      continue;  // the origin on the boundary or outside (angles more than pi apart): draw again
+    }
+    const Footprint fp(fv);
+    SafetyOptions o;
+    o.horizon = 2.0;
+    o.margin = trial % 4 == 0 ? 0.0 : 0.1 * u(rng);
+    const double v = trial % 7 == 0 ? 0.0 : -1.5 + 3.0 * u(rng);
+    const double omega = trial % 5 == 0 ? 0.0 : -1.5 + 3.0 * u(rng);
+    if (v == 0.0 && omega == 0.0) continue;
+    const double travel = std::fabs(v) * o.horizon, turn = std::fabs(omega) * o.horizon;
+    const int samples = static_cast<int>(std::ceil(std::max(travel / 1e-3, turn / 1e-3)));
+    for (int p = 0; p < 12; ++p) {
+      double px, py;
+      if (p % 2 == 0) {  // anywhere within 3.2 m
+        const double r = 0.2 + 3.0 * u(rng), a = u(rng) * 6.283185307179586;
+        px = r * std::cos(a);
+        py = r * std::sin(a);
+      } else {  // beside the path: where the robot will be at some time, up to 0.8 m to a side
+        double x, y, th;
+        oracle_pose(v, omega, o.horizon * u(rng), x, y, th);
+        const double side = -0.8 + 1.6 * u(rng), ahead = -0.8 + 1.6 * u(rng);
+        px = x + std::cos(th) * ahead - std::sin(th) * side;
+        py = y + std::sin(th) * ahead + std::cos(th) * side;
+      }
+      if (fp.distance(px, py) < o.margin + 1e-6) continue;  // starts outside the margin
+      const std::vector<double> one = {px, py};
+      const double t = collision_times(fp, o, v, omega, view(one), PeopleView{}).stop;
+      double first = kInf;
+      for (int s = 0; s <= samples; ++s) {
+        const double ts = o.horizon * s / samples;
+        if (oracle_distance(fp, v, omega, ts, px, py) < o.margin) {
+          first = ts;
+          break;
+        }
+      }
+      ++checked;
+      if (first < kInf) {
+        ++contacts;
+        CHECK(t <= first + 1e-9);  // no contact missed, none reported late
+      }
+      if (t < kInf) {
+        CHECK(std::fabs(oracle_distance(fp, v, omega, t, px, py) - o.margin) <= 1e-3);  // at contact
+        if (first == kInf) ++grazes;
+      }
+    }
+  }
+  CHECK(checked > 1000);
+  CHECK(contacts > 200);  // the draw meets the footprint often enough to mean something
+  CHECK(grazes < contacts / 10);
+}
+
+TEST(the_polygon_check_meets_the_disc_closed_form_for_a_many_sided_disc) {
+  // A 720-gon inscribed in a 0.3 m circle against the disc of 0.3 m: the same times within the
+  // polygon's sagitta (0.3 (1 - cos(pi / 720)) = 3 µm) over the travel.
+  std::vector<double> xy;
+  for (int i = 0; i < 720; ++i) {
+    const double a = 6.283185307179586 * i / 720;
+    xy.push_back(0.3 * std::cos(a));
+    xy.push_back(0.3 * std::sin(a));
+  }
+  const Footprint poly(xy.data(), 720), disc(0.3);
+  SafetyOptions o;
+  o.horizon = 2.0;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  int met = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double v = 0.6 * u(rng), omega = 0.6 * u(rng);
+    double x, y, th;  // beside the path
+    oracle_pose(v, omega, (u(rng) + 2.5) / 2.5, x, y, th);
+    const std::vector<double> one = {x + 0.3 * u(rng) * std::sin(th), y - 0.3 * u(rng) * std::cos(th)};
+    if (disc.distance(one[0], one[1]) < o.margin + 0.01) continue;
+    const double a = collision_times(poly, o, v, omega, view(one), PeopleView{}).stop;
+    const double b = collision_times(disc, o, v, omega, view(one), PeopleView{}).stop;
+    if (b < kInf) ++met;
+    if (a < kInf && b < kInf) {
+      CHECK(std::fabs(a - b) * std::max(std::fabs(v), 0.3 * std::fabs(omega)) < 1e-3);
+    } else if (a < kInf || b < kInf) {  // a graze the sagitta decides
+      const double t = std::min(a, b);
+      CHECK(std::fabs(oracle_distance(disc, v, omega, t, one[0], one[1]) - o.margin) < 1e-3);
+    }
+  }
+  CHECK(met > 100);
 }
 
 TEST(people_in_time_rollout_and_velocity_obstacle) {
