@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from atstar.follow import Footprint, FollowerConfig, PredictedPeople, Safety
+from atstar.follow import FollowerConfig, Footprint, PredictedPeople, Safety
 
 #: The base in the base frame (x forward, y left, m), counter-clockwise from the rear right.
 BOX = [[-0.2, -0.28], [0.6, -0.28], [0.6, 0.28], [-0.2, 0.28]]
