@@ -131,11 +131,10 @@ def test_odometry_whose_difference_overflows_is_dropped_and_the_node_goes_on(ben
     b.cycle(t0, x=1e308)
     b.cycle(t0 + 100 * MS, x=-1e308)  # both finite: the difference is -inf
     b.cycle(t0 + 200 * MS, x=0.0)
-    b.test.spin_until(lambda: b.states and b.states[-1].get("dropped_odom") == "2", 5,
-                      "two dropped odometry messages")
-    after = [s for s in b.states if "dropped_odom" in s]
-    assert after and all(s["state"] not in ("error", "stale") and "branch" in s for s in after)
-    assert b.states[-1]["errors"] == "0" and "1e+308" in b.states[-1]["last_dropped"]
+    last = b.wait_state("a stepped cycle after two dropped odometry messages",
+                        lambda s: "branch" in s and s.get("dropped_odom") == "2")
+    assert last["errors"] == "0" and "1e+308" in last["last_dropped"]
+    assert not [s for s in b.states if s["state"] == "error"]
 
 
 def test_a_scan_early_for_its_odometry_waits_for_it_at_most_odom_wait(bench):

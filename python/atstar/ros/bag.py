@@ -39,8 +39,10 @@ from .._paths import writable_dir
 from ..sim import Cycle
 from ..stats import heading_change_stats
 from . import inputs as _inputs
+from .fields import stamp_to_msg
 from .inputs import FollowerInputs
-from .messages import frame_of, path_to_msg, stamp_ns, stamp_to_msg, twist_to_msg
+from .reading import frame_of, stamp_ns
+from .writing import path_to_msg, twist_to_msg
 
 __all__ = ["BagError", "BagReader", "MissingExtra", "TOPIC_TYPES", "replay", "replay_cycles", "replay_steps",
            "require_rosbags", "write_run_bag"]
@@ -532,6 +534,20 @@ def _summary(bag: str, planner: str, reader: BagReader, inputs: FollowerInputs, 
     }
 
 
+def save_figures(out: str, name: str, planner: str, config: Any, steps: list[Step], t0_ns: int,
+                 snapshots: list[dict[str, Any]] | None, progress: Callable[[int, int], None] | None = None) -> None:
+    """A replay's pictures in ``out``: ``headings.png`` (the commanded heading and |Δγ| per scan, titled by the
+    bag's ``name``) and, given ``snapshots``, ``windows.gif`` (the windows with their plans)."""
+    from .. import plot
+
+    t = np.array([(s.t_ns - t0_ns) / 1e9 for s in steps])
+    run = SimpleNamespace(planner=planner, log={"t": t, "desired_heading": np.array([s.heading for s in steps])})
+    plot.save_headings(os.path.join(out, "headings.png"), [run], config=config,
+                       title=f"{name}: commanded heading and |Δγ| per scan")
+    if snapshots is not None:
+        plot.save_window_animation(os.path.join(out, "windows.gif"), snapshots, progress=progress)
+
+
 def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str | None = None,
            bearing: str | None = None, odom: str | None = None, people: str | None = None,
            laser_pose: tuple[float, float, float] = (0.0, 0.0, 0.0), planner: str = "atstar",
@@ -552,7 +568,6 @@ def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str 
     a missing rosbags [`MissingExtra`][atstar._extras.MissingExtra]; then nothing is
     left in ``out`` (nor ``out`` itself, when the replay made it).
     """
-    from .. import plot
     from ..follow import Follower, FollowerConfig
 
     require_rosbags()
@@ -563,8 +578,7 @@ def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str 
     try:
         return _replay_into(os.fspath(bag), out, {"scan": scan, "heading": heading, "target": target,
                                                   "bearing": bearing, "odom": odom, "people": people}, config,
-                            planner, gif, plot,
-                            Follower, progress)
+                            planner, gif, Follower, progress)
     except BaseException:
         if made and os.path.isdir(out) and not os.listdir(out):
             os.rmdir(out)
@@ -572,7 +586,7 @@ def replay(bag: str | os.PathLike[str], *, scan: str, heading: str, target: str 
 
 
 def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any, planner: str, gif: bool,
-                 plot: Any, follower_class: Any, progress: Callable[[str, int, int], None] | None) -> dict[str, Any]:
+                 follower_class: Any, progress: Callable[[str, int, int], None] | None) -> dict[str, Any]:
     def tick(what: str, done: int, total: int) -> None:
         if progress is not None:
             progress(what, done, total)
@@ -607,13 +621,8 @@ def _replay_into(bag: str, out: str, topics: dict[str, str | None], config: Any,
     t0 = first[0]
     summary = _summary(bag, planner, reader, inputs, steps, skipped, t0, config.heading_threshold_deg)
     try:
-        t = np.array([(s.t_ns - t0) / 1e9 for s in steps])
-        run = SimpleNamespace(planner=planner, log={"t": t, "desired_heading": np.array([s.heading for s in steps])})
-        plot.save_headings(os.path.join(out, "headings.png"), [run], config=config,
-                           title=f"{os.path.basename(os.path.normpath(bag))}: commanded heading and |Δγ| per scan")
-        if gif:
-            plot.save_window_animation(os.path.join(out, "windows.gif"), snapshots,
-                                       progress=lambda i, n: tick("drawing", i, n))
+        save_figures(out, os.path.basename(os.path.normpath(bag)), planner, config, steps, t0,
+                     snapshots if gif else None, lambda i, n: tick("drawing", i, n))
         bag_name = "commands.bag" if reader.format == "ros1" else "commands"
         summary["outputs"] = {"commands_csv": "commands.csv", "metrics": "metrics.json", "headings": "headings.png",
                               "gif": "windows.gif" if gif else None, "bag": bag_name,

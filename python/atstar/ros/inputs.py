@@ -11,7 +11,7 @@ they were received on the node's clock, and returns a [`atstar.sim.Cycle`][atsta
   counted in `FollowerInputs.dropped` by topic role and reason, never
   raised. NaN, +-inf and 0.0 in ``ranges`` are readings and go to the follower.
 - the odometry is matched to each scan by stamp (interpolated, see
-  [`OdometryBuffer`][atstar.ros.messages.OdometryBuffer]); the motion between two
+  [`OdometryBuffer`][atstar.ros.odometry.OdometryBuffer]); the motion between two
   scans is the relative pose of the odometry at their stamps. A scan that
   arrives before the odometry covering its stamp (none stamped at or after
   it yet) waits for it, at most ``odom_wait_s`` (one odometry period, as
@@ -43,18 +43,15 @@ from collections import Counter
 from typing import Any
 
 from ..sim import Cycle
-from .messages import (
-    OdometryBuffer,
-    _has,
-    _inverse,
-    carry_point,
+from .fields import _has
+from .odometry import OdometryBuffer, _inverse, carry_point, relative_pose
+from .reading import (
     check_imu,
     check_odometry,
     check_scan,
     frame_of,
     people_from_msg,
     point_from_msg,
-    relative_pose,
     stamp_ns,
     yaw_from_msg,
 )

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .inputs import FollowerInputs
-from .messages import imu_to_msg, odometry_to_msg, people_to_msg, point_to_msg, scan_to_msg
+from .writing import imu_to_msg, odometry_to_msg, people_to_msg, point_to_msg, scan_to_msg
 
 __all__ = ["SIM_T0_NS", "Frames", "MessageLink", "SensorMessages", "cycle_from_state", "cycle_stamp_ns", "laser_frame",
            "scan_topics"]
