@@ -1,5 +1,5 @@
 """``atstar replay``: the follower on a recorded bag (ROS 1 ``.bag``, ROS 2
-sqlite3 or mcap); the work is [`atstar.ros.bag.replay()`][atstar.ros.bag.replay]."""
+sqlite3 or mcap); the work is [`atstar.ros.bag.replay()`][atstar.ros.replay.replay]."""
 
 from __future__ import annotations
 

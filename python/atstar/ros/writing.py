@@ -1,6 +1,6 @@
 """ROS messages out, as plain dicts with the fields of the ROS message, nested as in the message
 (``{"linear": {"x": ...}, ...}``), which a node copies into its message type
-([`atstar.ros.rosmsg.to_ros()`][atstar.ros.rosmsg.to_ros]) and a replay writes into bags.
+(``atstar.ros.rosmsg.to_ros``) and a replay writes into bags.
 
 - Sensors (a simulator's, a bag's): [`scan_to_msg()`][scan_to_msg], [`imu_to_msg()`][imu_to_msg],
   [`odometry_to_msg()`][odometry_to_msg], [`point_to_msg()`][point_to_msg], [`people_to_msg()`][people_to_msg],
