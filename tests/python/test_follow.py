@@ -457,3 +457,26 @@ def test_overtaken_from_behind_is_struck():
     # a contact all the same (every contact counts, ALGORITHM.md §11); "at fault" is the secondary label
     assert m["collisions"] >= 1 and m["collisions_struck"] >= 1 and m["collisions_at_fault"] == 0
     assert m["collisions_people"] == m["collisions"] and not m["success"]
+
+
+def test_after_halt_the_command_ramps_from_standstill_over_one_cycle():
+    """Follower.halt(): the robot was stopped from outside. The next command starts from zero, within accel_max
+    over the last cycle's dt, not over the (long) dt since the last step; without halt it resumes at once."""
+    scan = atstar.Scan(np.full(181, 4.0), -math.pi / 2, math.pi / 180, 0.0, 8.0)
+
+    def at_speed():
+        follower = atstar.Follower("astar")
+        for _ in range(15):
+            cmd = follower.step(scan, 0.0, (2.5, 0.0), odometry=(0.0, 0.0, 0.0), dt=0.1)
+        assert cmd.v == follower.config.v_max
+        return follower
+
+    resumed = at_speed().step(scan, 0.0, (2.5, 0.0), odometry=(0.0, 0.0, 0.0), dt=1.0)
+    assert resumed.v == atstar.FollowerConfig().v_max  # its own last command: no ramp
+    follower = at_speed()
+    follower.halt()
+    first = follower.step(scan, 0.0, (2.5, 0.0), odometry=(0.0, 0.0, 0.0), dt=1.0)
+    second = follower.step(scan, 0.0, (2.5, 0.0), odometry=(0.0, 0.0, 0.0), dt=0.1)
+    accel = follower.config.accel_max
+    assert first.state == "following" and 0 < first.v <= accel * 0.1 + 1e-12
+    assert second.v - first.v <= accel * 0.1 + 1e-12

@@ -343,13 +343,14 @@ class FollowerNode(LifecycleNode):
         delay = max(1e-4, (inputs.deadline - self._now()) / 1e9)
         self._wait_timer = self.create_timer(delay, self._guarded(fire), clock=clock)
 
-    def _fail(self, reason: str, stamp_ns: int | None = None) -> None:
-        """A zero command and state "error" (level ERROR, ``reason`` in the status message); counted."""
+    def _fail(self, reason: str, stamp_ns: int | None = None, counted: bool = False) -> None:
+        """A zero command and state "error" (level ERROR, ``reason`` in the status message), counted in the
+        inputs' ``errors`` unless they did (``counted``: a step that raised)."""
         inputs = self.inputs
         if inputs is not None:
             inputs.stop()
-            if not reason.startswith("Follower.step raised"):
-                inputs.errors += 1  # FollowerInputs counted the step's own
+            if not counted:
+                inputs.errors += 1
                 inputs.last_error = reason
         self.get_logger().error(f"a cycle failed: {reason}; a zero command, the next cycle goes on",
                                 throttle_duration_sec=1.0)
@@ -378,7 +379,7 @@ class FollowerNode(LifecycleNode):
         """Publish a cycle's outcome: the command and what goes with it, or a stop (stale, error)."""
         stamp = self._stamp_now() if cycle.stamp_ns is None else cycle.stamp_ns
         if cycle.state == "error":
-            self._fail(cycle.reason or "error", stamp)
+            self._fail(cycle.reason or "error", stamp, counted=True)
         elif cycle.command is None:
             self._stop(cycle.reason or cycle.state, stamp)
         else:
