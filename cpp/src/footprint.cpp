@@ -146,12 +146,13 @@ double turned(double ux, double uy, double wx, double wy, double sign) {
 
 }  // namespace
 
-SweptFootprint::SweptFootprint(const Footprint& fp, double v, double omega, double margin)
-    : v_(v), omega_(omega), margin_(margin) {
-  // The footprint's boundary as segments (a disc: a polygon is what this is for; a disc is its own
-  // closed form in the safety layer, but answer for it too, as a circle of radius + margin).
+MarginBoundary::MarginBoundary(const Footprint& fp, double margin) : footprint_(&fp), margin_(margin) {
+  if (!(std::isfinite(margin) && margin >= 0)) {
+    throw std::invalid_argument("margin: expected a finite value >= 0, got " + std::to_string(margin));
+  }
   const std::vector<double>& e = fp.edges();
   if (fp.is_polygon()) {
+    circle_radius_ = margin;
     for (std::size_t k = 0; k < e.size(); k += 4) {
       const double ax = e[k], ay = e[k + 1], bx = e[k + 2], by = e[k + 3];
       const double len = std::hypot(bx - ax, by - ay);
@@ -163,6 +164,29 @@ SweptFootprint::SweptFootprint(const Footprint& fp, double v, double omega, doub
         circles_.insert(circles_.end(), {ax, ay});
       }
     }
+    // An offset segment strictly inside the polygon lies inside "within the margin": a point from
+    // outside crosses the boundary before it, so it is never the first contact. A convex polygon holds
+    // a segment whose ends it holds; this keeps each edge's inner side out of the search for a convex
+    // base wider than twice the margin (the usual robot).
+    bool convex = true;
+    double turn = 0.0;
+    for (std::size_t k = 0; k < e.size(); k += 4) {
+      const std::size_t j = (k + 4) % e.size();
+      const double c = (e[k + 2] - e[k]) * (e[j + 3] - e[j + 1]) - (e[k + 3] - e[k + 1]) * (e[j + 2] - e[j]);
+      if (c != 0.0) {
+        if (turn != 0.0 && (c > 0) != (turn > 0)) convex = false;
+        turn = c;
+      }
+    }
+    if (convex) {
+      std::vector<double> kept;
+      for (std::size_t k = 0; k < segments_.size(); k += 4) {
+        const bool inside = fp.distance(segments_[k], segments_[k + 1]) < 0 && fp.distance(segments_[k + 2], segments_[k + 3]) < 0;
+        if (!inside) kept.insert(kept.end(), segments_.begin() + static_cast<std::ptrdiff_t>(k),
+                                 segments_.begin() + static_cast<std::ptrdiff_t>(k + 4));
+      }
+      segments_.swap(kept);
+    }
     xlo_ = ylo_ = kInf;
     xhi_ = yhi_ = -kInf;
     for (std::size_t k = 0; k < e.size(); k += 4) {
@@ -172,6 +196,8 @@ SweptFootprint::SweptFootprint(const Footprint& fp, double v, double omega, doub
       yhi_ = std::max(yhi_, e[k + 1]);
     }
   } else {
+    circle_radius_ = fp.radius() + margin;
+    circles_ = {0.0, 0.0};
     xlo_ = ylo_ = -fp.radius();
     xhi_ = yhi_ = fp.radius();
   }
@@ -179,24 +205,26 @@ SweptFootprint::SweptFootprint(const Footprint& fp, double v, double omega, doub
   ylo_ -= margin;
   xhi_ += margin;
   yhi_ += margin;
+}
+
+SweptFootprint::SweptFootprint(const MarginBoundary& b, double v, double omega) : b_(&b), v_(v), omega_(omega) {
+  const Footprint& fp = *b.footprint_;
   straight_ = std::fabs(omega) <= kStraightOmega || std::fabs(v / omega) > kStraightRadius;
-  if (!straight_) {
-    cy_ = v / omega;
-    // A point comes within reach only at a distance from the centre between the footprint's nearest
-    // (0 when the centre lies within the margin) and farthest, margin included.
-    const double near = std::max(0.0, fp.distance(0.0, cy_) - margin);
-    double far = 0.0;
-    if (fp.is_polygon()) {
-      for (std::size_t k = 0; k < e.size(); k += 4) far = std::max(far, std::hypot(e[k], e[k + 1] - cy_));
-    } else {
-      far = std::fabs(cy_) + fp.radius();
-    }
-    far += margin;
-    ring_lo2_ = near * near;
-    ring_hi2_ = far * far;
+  if (straight_) return;
+  cy_ = v / omega;
+  // A point comes within reach only at a distance from the centre between the footprint's nearest
+  // (0 when the centre lies within the margin) and farthest, margin included.
+  const double near = std::max(0.0, fp.distance(0.0, cy_) - b.margin_);
+  double far = 0.0;
+  if (fp.is_polygon()) {
+    const std::vector<double>& e = fp.edges();
+    for (std::size_t k = 0; k < e.size(); k += 4) far = std::max(far, std::hypot(e[k], e[k + 1] - cy_));
+  } else {
+    far = std::fabs(cy_) + fp.radius();
   }
-  if (!fp.is_polygon()) circles_ = {0.0, 0.0};  // the disc: one circle of radius + margin about the origin
-  disc_radius_ = fp.is_polygon() ? margin : fp.radius() + margin;
+  far += b.margin_;
+  ring_lo2_ = near * near;
+  ring_hi2_ = far * far;
 }
 
 double SweptFootprint::contact_time(double px, double py, double limit) const {
@@ -209,7 +237,7 @@ double SweptFootprint::circle_time(double px, double py, double limit) const {
   const double rho2 = ux * ux + uy * uy;
   if (rho2 < ring_lo2_ || rho2 > ring_hi2_) return kInf;
   // the point travels rho |omega| limit at most: farther than that from the footprint's box, it stays out
-  const double bx = std::max({xlo_ - px, 0.0, px - xhi_}), by = std::max({ylo_ - py, 0.0, py - yhi_});
+  const double bx = std::max({b_->xlo_ - px, 0.0, px - b_->xhi_}), by = std::max({b_->ylo_ - py, 0.0, py - b_->yhi_});
   const double path = std::fabs(omega_) * limit;
   if (bx * bx + by * by > rho2 * path * path) return kInf;
   const double sign = omega_ > 0 ? -1.0 : 1.0;  // fixed points turn against the robot
@@ -223,10 +251,15 @@ double SweptFootprint::circle_time(double px, double py, double limit) const {
       by_ = wy;
     }
   };
-  for (std::size_t k = 0; k < segments_.size(); k += 4) {
-    const double fx = segments_[k] - 0.0, fy = segments_[k + 1] - cy_;
-    const double dx = segments_[k + 2] - segments_[k], dy = segments_[k + 3] - segments_[k + 1];
+  for (std::size_t k = 0; k < b_->segments_.size(); k += 4) {
+    const double fx = b_->segments_[k] - 0.0, fy = b_->segments_[k + 1] - cy_;
+    const double dx = b_->segments_[k + 2] - b_->segments_[k], dy = b_->segments_[k + 3] - b_->segments_[k + 1];
     const double a = dx * dx + dy * dy, b = fx * dx + fy * dy, c = fx * fx + fy * fy - rho2;
+    // |f + lambda d|^2 - rho^2 = a lambda^2 + 2 b lambda + c: a root in [0, 1] needs the ends on two
+    // sides of the circle, or both outside with the nearest point between them inside it
+    const double c1 = a + 2.0 * b + c;
+    if (c < 0 && c1 < 0) continue;
+    if (c > 0 && c1 > 0 && (b >= 0 || b <= -a)) continue;
     const double disc = b * b - a * c;
     if (disc < 0 || !(a > 0)) continue;
     const double root = std::sqrt(disc);
@@ -234,11 +267,13 @@ double SweptFootprint::circle_time(double px, double py, double limit) const {
       if (lambda >= 0.0 && lambda <= 1.0) take(fx + lambda * dx, fy + lambda * dy);
     }
   }
-  const double r = disc_radius_;
-  for (std::size_t k = 0; k < circles_.size(); k += 2) {
-    const double ex = circles_[k], ey = circles_[k + 1] - cy_;
-    const double d2 = ex * ex + ey * ey, d = std::sqrt(d2), rho = std::sqrt(rho2);
-    if (!(d > 0) || d > rho + r || d < std::fabs(rho - r)) continue;
+  const double r = b_->circle_radius_, rho = std::sqrt(rho2);
+  const double outer2 = (rho + r) * (rho + r), inner2 = (rho - r) * (rho - r);
+  for (std::size_t k = 0; k < b_->circles_.size(); k += 2) {
+    const double ex = b_->circles_[k], ey = b_->circles_[k + 1] - cy_;
+    const double d2 = ex * ex + ey * ey;
+    if (d2 > outer2 || d2 < inner2 || !(d2 > 0)) continue;  // the two circles do not meet
+    const double d = std::sqrt(d2);
     const double along = (rho2 - r * r + d2) / (2.0 * d);
     const double h = std::sqrt(std::max(0.0, rho2 - along * along));
     const double cx = ex / d, cyy = ey / d;
@@ -254,24 +289,24 @@ double SweptFootprint::line_time(double px, double py, double limit) const {
   // The point slides along -x at v (the robot drives along +x): q(s) = (px - sigma' s, py), s the travel.
   const double sigma = v_ > 0 ? -1.0 : 1.0;
   const double travel = std::fabs(v_) * limit;
-  if (py < ylo_ || py > yhi_) return kInf;
-  if (sigma < 0 ? (px < xlo_ || px - travel > xhi_) : (px > xhi_ || px + travel < xlo_)) return kInf;
+  if (py < b_->ylo_ || py > b_->yhi_) return kInf;
+  if (sigma < 0 ? (px < b_->xlo_ || px - travel > b_->xhi_) : (px > b_->xhi_ || px + travel < b_->xlo_)) return kInf;
   double best = kInf;
-  for (std::size_t k = 0; k < segments_.size(); k += 4) {
-    const double ax = segments_[k], ay = segments_[k + 1];
-    const double dx = segments_[k + 2] - ax, dy = segments_[k + 3] - ay;
+  for (std::size_t k = 0; k < b_->segments_.size(); k += 4) {
+    const double ax = b_->segments_[k], ay = b_->segments_[k + 1];
+    const double dx = b_->segments_[k + 2] - ax, dy = b_->segments_[k + 3] - ay;
     if (dy == 0.0) continue;  // parallel to the motion: its ends' circles and the other edges meet the point first
     const double lambda = (py - ay) / dy;
     if (lambda < 0.0 || lambda > 1.0) continue;
     const double s = sigma * (ax + lambda * dx - px);
     if (s >= 0.0 && s <= travel) best = std::min(best, s);
   }
-  const double r = disc_radius_;
-  for (std::size_t k = 0; k < circles_.size(); k += 2) {
-    const double dy = py - circles_[k + 1];
+  const double r = b_->circle_radius_;
+  for (std::size_t k = 0; k < b_->circles_.size(); k += 2) {
+    const double dy = py - b_->circles_[k + 1];
     if (std::fabs(dy) > r) continue;
     const double half = std::sqrt(r * r - dy * dy);
-    for (const double x : {circles_[k] - half, circles_[k] + half}) {
+    for (const double x : {b_->circles_[k] - half, b_->circles_[k] + half}) {
       const double s = sigma * (x - px);
       if (s >= 0.0 && s <= travel) best = std::min(best, s);
     }

@@ -16,8 +16,12 @@ constexpr double kStraightOmega = 1e-9;
 constexpr double kStraightRadius = 1e6;
 // A point already within the margin is judged this far (m) or this much turn (rad) ahead: does the
 // motion bring the robot closer?
-constexpr double kSampleDistance = 0.02;
-constexpr double kSampleTurn = 0.02;
+constexpr double kProbeDistance = 0.02;
+constexpr double kProbeTurn = 0.02;
+// The points' grid (PointGrid): its cells (m), and how far (m) the robot goes between two of a
+// candidate's visits.
+constexpr double kGridCell = 0.3;
+constexpr double kGridStep = 0.3;
 // Unsafe candidates whose collision times differ by less than this (s), or predicted gaps by less than
 // this (m), rank alike on that key.
 constexpr double kSlackTie = 0.05;
@@ -158,52 +162,148 @@ void person_at(const PeopleView& p, std::size_t i, std::size_t k, double& x, dou
   r = p.radius[i * p.steps + j];
 }
 
-// Rollout: the command's arc against the points, in closed form (a disc: the centre's circle against each
-// point; a polygon: SweptFootprint).
-double rollout_points(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PointsView& pts) {
-  const double horizon = o.horizon;
-  const double travel = std::max(std::fabs(m.v0), std::fabs(m.v1)) * horizon;
-  const double omega = std::max(std::fabs(m.w0), std::fabs(m.w1));
-  const double far = travel + fp.reach() + o.margin;
-  const double far2 = far * far;
-  double best = kInf;
-  if (fp.is_disc()) {
-    const double rho = fp.reach() + o.margin;
-    for (std::size_t i = 0; i < pts.count; ++i) {
-      const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
-      if (px * px + py * py > far2) continue;
-      best = std::min(best, motion_point_time(m, px, py, rho, std::min(best, horizon)));
-    }
-    return best;
+// One point's first contact under a Motion, in closed form: a disc footprint by its centre's circle
+// (motion_point_time), a polygon by SweptFootprint, piece by piece (the first piece for tau, the
+// second from where it ends). A point already within the margin counts at 0 only if the motion brings
+// the robot closer (a polygon: judged a short step ahead), and is passed over otherwise.
+class PointCheck {
+ public:
+  PointCheck(const MarginBoundary& b, const SafetyOptions& o, const Motion& m)
+      : fp_(b.footprint()), o_(o), m_(m), first_(b, m.v0, m.w0), second_(b, m.v1, m.w1) {
+    const double travel = std::max(std::fabs(m.v0), std::fabs(m.v1)) * o.horizon;
+    const double omega = std::max(std::fabs(m.w0), std::fabs(m.w1));
+    const int n = static_cast<int>(std::ceil(std::max(travel / kProbeDistance, omega * o.horizon / kProbeTurn)));
+    double th;
+    motion_pose(m, o.horizon / std::max(1, n), xp_, yp_, th);
+    cp_ = std::cos(th);
+    sp_ = std::sin(th);
+    tau_ = std::min(m.tau, o.horizon);
+    rho_ = fp_.reach() + o.margin;
+    speed_ = std::max(std::fabs(m.v0), std::fabs(m.v1));
   }
-  // A polygon in closed form, piece by piece (SweptFootprint): the first piece for tau, the second from
-  // where it ends. A point already within the margin counts at 0 only if the motion brings the robot
-  // closer (judged a short step ahead), as for the disc.
-  const int n = static_cast<int>(std::ceil(std::max(travel / kSampleDistance, std::fabs(omega) * horizon / kSampleTurn)));
-  const double probe = horizon / std::max(1, n);
-  double xp, yp, thp;
-  motion_pose(m, probe, xp, yp, thp);
-  const double cp = std::cos(thp), sp = std::sin(thp);
-  const double tau = std::min(m.tau, horizon);
-  const SweptFootprint first(fp, m.v0, m.w0, o.margin), second(fp, m.v1, m.w1, o.margin);
-  const double near = fp.reach() + o.margin, near2 = near * near;
-  for (std::size_t i = 0; i < pts.count; ++i) {
-    const double px = pts.xy[2 * i], py = pts.xy[2 * i + 1];
-    const double r2 = px * px + py * py;
-    if (r2 > far2) continue;
-    if (r2 <= near2) {
-      const double d0 = fp.distance(px, py);
-      if (d0 < o.margin) {
-        if (fp.distance(cp * (px - xp) + sp * (py - yp), -sp * (px - xp) + cp * (py - yp)) < d0) return 0.0;
-        continue;
+
+  // The point's first contact within `limit` (<= horizon), or +inf.
+  double operator()(double px, double py, double limit) const {
+    // the centre travels speed x limit at most: a point farther than that beyond the reach stays out
+    const double bound = speed_ * limit + rho_;
+    if (px * px + py * py > bound * bound) return kInf;
+    if (fp_.is_disc()) return motion_point_time(m_, px, py, rho_, limit);
+    if (px * px + py * py <= rho_ * rho_) {
+      const double d0 = fp_.distance(px, py);
+      if (d0 < o_.margin) {
+        const bool closer = fp_.distance(cp_ * (px - xp_) + sp_ * (py - yp_), -sp_ * (px - xp_) + cp_ * (py - yp_)) < d0;
+        return closer ? 0.0 : kInf;
       }
     }
-    double t = tau > 0 ? first.contact_time(px, py, std::min(tau, best)) : kInf;
-    if (t == kInf && tau < std::min(horizon, best)) {
-      const double qx = m.c1 * (px - m.x1) + m.s1 * (py - m.y1), qy = -m.s1 * (px - m.x1) + m.c1 * (py - m.y1);
-      t = tau + second.contact_time(qx, qy, std::min(horizon, best) - tau);
+    double t = tau_ > 0 ? first_.contact_time(px, py, std::min(tau_, limit)) : kInf;
+    if (t == kInf && tau_ < limit) {
+      const double qx = m_.c1 * (px - m_.x1) + m_.s1 * (py - m_.y1), qy = -m_.s1 * (px - m_.x1) + m_.c1 * (py - m_.y1);
+      t = tau_ + second_.contact_time(qx, qy, limit - tau_);
     }
-    best = std::min(best, t);
+    return t;
+  }
+
+ private:
+  const Footprint& fp_;
+  const SafetyOptions& o_;
+  const Motion& m_;
+  SweptFootprint first_, second_;
+  double xp_ = 0.0, yp_ = 0.0, cp_ = 1.0, sp_ = 0.0, tau_ = 0.0, rho_ = 0.0, speed_ = 0.0;
+};
+
+// The obstacle points on a grid of square cells in the robot frame, built once per check for all of
+// its candidates: a candidate visits only the cells its swept footprint can reach, in time order.
+class PointGrid {
+ public:
+  // The points within `radius` of the origin, on cells of `cell` m.
+  void build(const PointsView& pts, double radius, double cell) {
+    xy_ = pts.xy;
+    cell_ = cell;
+    n_ = std::max(1, static_cast<int>(std::ceil(2.0 * radius / cell)));
+    origin_ = -0.5 * n_ * cell;
+    const std::size_t cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+    start_.assign(cells + 1, 0);
+    seen_.assign(cells, 0);
+    epoch_ = 0;
+    cell_of_.resize(pts.count);
+    const double r2 = radius * radius;
+    for (std::size_t i = 0; i < pts.count; ++i) {
+      const double x = pts.xy[2 * i], y = pts.xy[2 * i + 1];
+      int c = -1;
+      if (x * x + y * y <= r2) {
+        const int cx = std::clamp(static_cast<int>(std::floor((x - origin_) / cell_)), 0, n_ - 1);
+        const int cy = std::clamp(static_cast<int>(std::floor((y - origin_) / cell_)), 0, n_ - 1);
+        c = cy * n_ + cx;
+        ++start_[static_cast<std::size_t>(c) + 1];
+      }
+      cell_of_[i] = c;
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    order_.resize(start_[cells]);
+    fill_ = start_;
+    for (std::size_t i = 0; i < pts.count; ++i) {
+      if (cell_of_[i] >= 0) order_[fill_[static_cast<std::size_t>(cell_of_[i])]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+
+  // A new candidate: every cell unvisited again.
+  void next() {
+    if (++epoch_ == 0) {  // wrapped: clear the marks
+      std::fill(seen_.begin(), seen_.end(), 0u);
+      epoch_ = 1;
+    }
+  }
+
+  // Calls f(x, y) for each point of the cells that the disc of `r` about (x, y) overlaps and that this
+  // candidate has not visited yet.
+  template <class F>
+  void disc(double x, double y, double r, F&& f) {
+    const int x0 = std::max(0, static_cast<int>(std::floor((x - r - origin_) / cell_)));
+    const int x1 = std::min(n_ - 1, static_cast<int>(std::floor((x + r - origin_) / cell_)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((y - r - origin_) / cell_)));
+    const int y1 = std::min(n_ - 1, static_cast<int>(std::floor((y + r - origin_) / cell_)));
+    for (int cy = y0; cy <= y1; ++cy) {
+      for (int cx = x0; cx <= x1; ++cx) {
+        const std::size_t c = static_cast<std::size_t>(cy * n_ + cx);
+        if (seen_[c] == epoch_) continue;
+        seen_[c] = epoch_;
+        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
+          const std::uint32_t i = order_[k];
+          f(xy_[2 * i], xy_[2 * i + 1]);
+        }
+      }
+    }
+  }
+
+ private:
+  const double* xy_ = nullptr;
+  double cell_ = 1.0, origin_ = 0.0;
+  int n_ = 0;
+  std::uint32_t epoch_ = 0;
+  std::vector<std::uint32_t> start_, fill_, order_, seen_;
+  std::vector<int> cell_of_;
+};
+
+// Rollout: the command's arc against the points, each point's first contact in closed form
+// (PointCheck), for the points of the grid's cells that the footprint can sweep before the earliest
+// contact found so far: the motion in steps of kGridStep m, each step's reach a disc about
+// the centre's mid-step position (the footprint's reach, the margin and half the step).
+double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid) {
+  const Footprint& fp = b.footprint();
+  const double horizon = o.horizon;
+  const double speed = std::max(std::fabs(m.v0), std::fabs(m.v1));
+  const PointCheck check(b, o, m);
+  double best = kInf;
+  grid.next();
+  const double step = speed > 0 ? kGridStep / speed : horizon;  // s
+  for (double t0 = 0.0; t0 < std::min(best, horizon); t0 += step) {
+    const double t1 = std::min(t0 + step, horizon);
+    double x, y, th;
+    motion_pose(m, 0.5 * (t0 + t1), x, y, th);
+    grid.disc(x, y, fp.reach() + o.margin + 0.5 * speed * (t1 - t0) + 1e-9, [&](double px, double py) {
+      if (best > 0.0) best = std::min(best, check(px, py, std::min(best, horizon)));
+    });
+    if (best == 0.0) return 0.0;
   }
   return best;
 }
@@ -372,12 +472,12 @@ void check_safety_options(const SafetyOptions& o) {
 
 namespace {
 
-CollisionTimes times_of(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PointsView& points,
-                        const PeopleView& people) {
-  if (o.mode == CheckMode::velocity_obstacle) return vo_times(fp, o, m.v1, m.w1, points, people);
+CollisionTimes times_of(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, const PointsView& points,
+                        const PeopleView& people, PointGrid& grid) {
+  if (o.mode == CheckMode::velocity_obstacle) return vo_times(b.footprint(), o, m.v1, m.w1, points, people);
   CollisionTimes out;
-  out.stop = rollout_points(fp, o, m, points);
-  rollout_people(fp, o, m, people, out);
+  out.stop = rollout_points(b, o, m, grid);
+  rollout_people(b.footprint(), o, m, people, out);
   return out;
 }
 
@@ -385,7 +485,10 @@ CollisionTimes times_of(const Footprint& fp, const SafetyOptions& o, const Motio
 
 CollisionTimes collision_times(const Footprint& fp, const SafetyOptions& o, double v, double omega,
                                const PointsView& points, const PeopleView& people) {
-  return times_of(fp, o, constant(v, omega), points, people);
+  const MarginBoundary b(fp, o.margin);
+  thread_local PointGrid grid;
+  grid.build(points, std::fabs(v) * o.horizon + fp.reach() + o.margin, kGridCell);
+  return times_of(b, o, constant(v, omega), points, people, grid);
 }
 
 void limit_command(const SafetyOptions& o, double v, double omega, double v0, double omega0, double dt, double v_min,
@@ -433,7 +536,12 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   limit_command(o, -1e9, -1e9, v0, omega0, w, v_min, vlo, wlo);
   limit_command(o, 1e9, 1e9, v0, omega0, w, v_min, vhi, whi);
   const double tv0 = std::clamp(v, vlo, vhi), tw0 = std::clamp(omega, wlo, whi);
-  r.times = times_of(fp, o, motion(tv0, tw0), points, people);
+  // The points on a grid once, for every candidate: as far as the fastest of them can reach.
+  const MarginBoundary boundary(fp, o.margin);
+  thread_local PointGrid grid;  // scratch: its buffers are kept from call to call
+  const double fastest = std::max({std::fabs(vlo), std::fabs(vhi), std::fabs(v0)});
+  grid.build(points, fastest * horizon + fp.reach() + o.margin, kGridCell);
+  r.times = times_of(boundary, o, motion(tv0, tw0), points, people, grid);
   r.evaluated = 1;
   double best_slack = slack(tv0, r.times);
   if (best_slack >= 0) return r;
@@ -444,7 +552,7 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
     const double cv = vlo + (vhi - vlo) * i / (o.v_samples - 1);
     for (int j = 0; j < o.omega_samples; ++j) {
       const double cw = wlo + (whi - wlo) * j / (o.omega_samples - 1);
-      const CollisionTimes t = times_of(fp, o, motion(cv, cw), points, people);
+      const CollisionTimes t = times_of(boundary, o, motion(cv, cw), points, people, grid);
       ++r.evaluated;
       const double s = slack(cv, t), c = cost(cv, cw);
       const bool safe = s >= 0;

@@ -64,35 +64,54 @@ class Footprint {
   std::vector<double> edges_;
 };
 
+/// The boundary of "within `margin` of the footprint": each edge offset by `margin` to either
+/// side, a circle of `margin` about each vertex (a disc: one circle of radius + margin), and the
+/// footprint's box grown by the margin. Computed once for a margin, shared by every SweptFootprint.
+class MarginBoundary {
+ public:
+  /// `footprint` must outlive this. \throws std::invalid_argument for a margin not finite and >= 0.
+  MarginBoundary(const Footprint& footprint, double margin);
+
+  const Footprint& footprint() const { return *footprint_; }
+  double margin() const { return margin_; }
+
+ private:
+  friend class SweptFootprint;
+  const Footprint* footprint_;
+  double margin_;
+  double circle_radius_;          // the circles' radius: the margin (a disc footprint: its radius + margin)
+  std::vector<double> segments_;  // (x0, y0, x1, y1) per boundary segment
+  std::vector<double> circles_;   // (x, y) per circle
+  double xlo_, xhi_, ylo_, yhi_;  // the footprint's box grown by the margin
+};
+
 /// The footprint driven at a constant (v, omega) from the base origin, heading 0 (an exact arc,
-/// a line when omega is 0): when a point, fixed where the robot starts, first comes within `margin`
-/// of the footprint, in closed form. In the robot's frame every fixed point turns about the
-/// instantaneous centre of rotation (0, v / omega) (or slides back along x), and "within margin"
-/// is the union of the edges' capsules (an edge swept by a disc of `margin`): the first contact is
-/// the first crossing of the capsules' boundaries (each edge offset by `margin` to either side, a
-/// circle of `margin` about each vertex), a circle (or line) against segments and circles. No
-/// sampling: the cost does not grow with the speed or the horizon.
+/// a line when omega is 0): when a point, fixed where the robot starts, first comes within the
+/// boundary's margin of the footprint, in closed form. In the robot's frame every fixed point
+/// turns about the instantaneous centre of rotation (0, v / omega) (or slides back along x), and
+/// "within margin" is the union of the edges' capsules (an edge swept by a disc of the margin):
+/// the first contact is the first crossing of the capsules' boundaries (MarginBoundary), a circle
+/// (or line) against segments and circles. No sampling: the cost does not grow with the speed or
+/// the horizon.
 class SweptFootprint {
  public:
-  SweptFootprint(const Footprint& footprint, double v, double omega, double margin);
+  /// `boundary` must outlive this.
+  SweptFootprint(const MarginBoundary& boundary, double v, double omega);
 
-  /// First time (s, in [0, limit]) at which the point (px, py) comes within `margin`; +infinity
-  /// when it does not within `limit`. The point must start at least `margin` away (the caller
-  /// decides what a point already within the margin means).
+  /// First time (s, in [0, limit]) at which the point (px, py) comes within the margin; +infinity
+  /// when it does not within `limit`. The point must start at least the margin away (the caller
+  /// decides what a point already within it means).
   double contact_time(double px, double py, double limit) const;
 
  private:
   double circle_time(double px, double py, double limit) const;
   double line_time(double px, double py, double limit) const;
 
-  std::vector<double> segments_;  // (x0, y0, x1, y1) per boundary segment
-  std::vector<double> circles_;   // (x, y) per vertex circle of radius margin_
-  double v_, omega_, margin_;
-  double disc_radius_ = 0.0;     // the circles' radius: the margin (a disc footprint: its radius + margin)
+  const MarginBoundary* b_;
+  double v_, omega_;
   bool straight_;
-  double cy_ = 0.0;               // the centre of rotation (0, cy_)
-  double ring_lo2_ = 0.0, ring_hi2_ = 0.0;  // a point turns into reach only at these squared radii about it
-  double xlo_ = 0.0, xhi_ = 0.0, ylo_ = 0.0, yhi_ = 0.0;  // the footprint's box grown by the margin
+  double cy_ = 0.0;                         // the centre of rotation (0, cy_)
+  double ring_lo2_ = 0.0, ring_hi2_ = 0.0;  // a point comes within reach only at these squared radii about it
 };
 
 }  // namespace atstar
