@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -48,55 +49,79 @@ def _steps(spec: dict[str, Any], dt: float) -> int:
     return int(round(float(spec.get("duration", 30.0)) / dt))
 
 
-def _demo(args: argparse.Namespace) -> int:
-    """The paper's two experiments, static and moving, with AT*, A* (recommended and paper-literal) and VFH."""
-    from .. import plot
-    from ..sim import SimConfig, scenario, simulate
+#: The demo's two scenes: the paper's static target (Fig. 15) and its walking target (Fig. 20).
+DEMO_SCENARIOS = ("static", "moving")
 
-    writable_dir(args.out)
-    cfg = SimConfig()
-    scenarios = ["static", "moving"]
-    planners = DEMO_PLANNERS
-    total = sum(_steps(scenario(s), cfg.dt) for s in scenarios) * len(planners)
-    bar = Progress(total, "simulating", quiet=args.json, unit="cycles")
-    results: dict[str, dict[str, Any]] = {}
-    rows = []
-    runs_by_scenario: dict[str, list[Any]] = {}
+
+def demo_runs(seed: int = 0, *, config: Any = None, scenarios: Sequence[str] = DEMO_SCENARIOS,
+              gif: bool = False, progress: Any = None) -> dict[str, list[Any]]:
+    """What ``atstar demo`` simulates: each scene of ``scenarios`` with every planner of `DEMO_PLANNERS`,
+    seed ``seed``, ``config`` (default ``SimConfig()``) -> {scene: [RunResult per planner]}. With ``gif``
+    the moving AT* run keeps a window every second cycle (for its animation); ``progress(cycles)`` is
+    called once a cycle as the runs go."""
+    from ..sim import SimConfig, simulate
+
+    cfg = config if config is not None else SimConfig()
+    out: dict[str, list[Any]] = {}
     for scen in scenarios:
-        runs = []
-        for planner in planners:
-            run = simulate(scen, planner, seed=args.seed, config=cfg,
-                           snapshot_every=2 if (planner == "atstar" and scen == "moving" and args.gif) else 0,
-                           progress=bar.callback())
-            runs.append(run)
-            results.setdefault(scen, {})[planner] = run.metrics
-            rows.append((scen, planner, run.metrics))
-        runs_by_scenario[scen] = runs
-    gif_run = runs_by_scenario["moving"][0]
-    gif_frames = plot.animation_frames(gif_run, every=4) if args.gif else 0
-    drawing = Progress(len(scenarios) * 2 + 1 + gif_frames, "drawing", quiet=args.json, unit="pictures and frames")
-    for scen, runs in runs_by_scenario.items():
-        for run in runs:
-            _write_run_logs(args.out, run)
-        plot.save_trajectories(os.path.join(args.out, f"trajectories_{scen}.png"), runs,
-                               title=f"{scen}: robot paths (paper Fig. {'18' if scen == 'static' else '23'})")
-        drawing.advance()
-        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs, config=cfg.follower,
-                           title=f"{scen}: desired heading and |Δγ| per cycle (paper Fig. 19)")
-        drawing.advance()
-    # window_replan.png: the first AT* re-plan (recommended AT* first, then the paper's), else its first
-    # thinning, else a window of the moving run
+        out[scen] = [simulate(scen, planner, seed=seed, config=cfg,
+                              snapshot_every=2 if (planner == "atstar" and scen == "moving" and gif) else 0,
+                              progress=progress)
+                     for planner in DEMO_PLANNERS]
+    return out
+
+
+def demo_titles(scen: str) -> tuple[str, str]:
+    """The titles of the demo's trajectory and heading pictures of scene ``scen``."""
+    return (f"{scen}: robot paths (paper Fig. {'18' if scen == 'static' else '23'})",
+            f"{scen}: desired heading and |Δγ| per cycle (paper Fig. 19)")
+
+
+def demo_window(runs_by_scenario: dict[str, list[Any]]) -> tuple[str, str, dict[str, Any], str] | None:
+    """The window ``window_replan.png`` shows: the first AT* re-plan (recommended AT* first, then the
+    paper's), else its first thinning, else a window in the middle of those runs -> (scene, planner,
+    snapshot, title), or None without a window kept."""
     candidates = [(scen, run) for name in ("atstar", "atstar_paper") for scen, runs in runs_by_scenario.items()
                   for run in runs if run.planner == name]
     snaps = [(scen, run.planner, s) for scen, run in candidates for s in run.snapshots]
     pick = (next((x for x in snaps if x[2]["plan"].branch == "connection"), None)
             or next((x for x in snaps if x[2]["plan"].skeleton is not None), None)
             or (snaps[len(snaps) // 2] if snaps else None))
-    if pick is not None:
-        scen, name, snap = pick
-        what = "AT* re-plan (paper Figs. 12 / 17)" if snap["plan"].branch == "connection" else f"{snap['plan'].branch}"
-        plot.save_window(os.path.join(args.out, "window_replan.png"), snap,
-                         title=f"{scen} / {name}, t = {snap['t']:.1f} s: {what}")
+    if pick is None:
+        return None
+    scen, name, snap = pick
+    what = "AT* re-plan (paper Figs. 12 / 17)" if snap["plan"].branch == "connection" else f"{snap['plan'].branch}"
+    return scen, name, snap, f"{scen} / {name}, t = {snap['t']:.1f} s: {what}"
+
+
+def _demo(args: argparse.Namespace) -> int:
+    """The paper's two experiments, static and moving, with AT*, A* (recommended and paper-literal) and VFH."""
+    from .. import plot
+    from ..sim import SimConfig, scenario
+
+    writable_dir(args.out)
+    cfg = SimConfig()
+    total = sum(_steps(scenario(s), cfg.dt) for s in DEMO_SCENARIOS) * len(DEMO_PLANNERS)
+    bar = Progress(total, "simulating", quiet=args.json, unit="cycles")
+    runs_by_scenario = demo_runs(args.seed, config=cfg, gif=args.gif, progress=bar.callback())
+    results = {scen: {run.planner: run.metrics for run in runs} for scen, runs in runs_by_scenario.items()}
+    rows = [(scen, run.planner, run.metrics) for scen, runs in runs_by_scenario.items() for run in runs]
+    gif_run = runs_by_scenario["moving"][0]
+    gif_frames = plot.animation_frames(gif_run, every=4) if args.gif else 0
+    drawing = Progress(len(DEMO_SCENARIOS) * 2 + 1 + gif_frames, "drawing", quiet=args.json,
+                       unit="pictures and frames")
+    for scen, runs in runs_by_scenario.items():
+        for run in runs:
+            _write_run_logs(args.out, run)
+        paths_title, headings_title = demo_titles(scen)
+        plot.save_trajectories(os.path.join(args.out, f"trajectories_{scen}.png"), runs, title=paths_title)
+        drawing.advance()
+        plot.save_headings(os.path.join(args.out, f"headings_{scen}.png"), runs, config=cfg.follower,
+                           title=headings_title)
+        drawing.advance()
+    window = demo_window(runs_by_scenario)
+    if window is not None:
+        plot.save_window(os.path.join(args.out, "window_replan.png"), window[2], title=window[3])
     drawing.advance()
     if args.gif:
         plot.save_animation(os.path.join(args.out, "atstar_moving.gif"), gif_run, every=4,
