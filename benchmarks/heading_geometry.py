@@ -2,9 +2,10 @@
 planner with the paper's grid paths (path_mode="grid", the first release's
 behaviour) against string-pulled paths (path_mode="pulled", the default), over
 the built-in scenes and seeds 0-9, in one run. Prints the distributions and the
-share of window headings that sit on grid angles, and writes a histogram.
+share of window headings that sit on grid angles. (The histogram of docs/guide/atstar.md is
+drawn by tools/figures.py from a smaller run of the same loop: AT* and A*, seed 0.)
 
-    python benchmarks/heading_geometry.py [--out docs/figures/dgamma_hist.png] [--seeds 10]
+    python benchmarks/heading_geometry.py [--seeds 10]
 """
 
 from __future__ import annotations
@@ -49,7 +50,6 @@ def collect(seeds: int) -> dict[tuple[str, str], dict[str, np.ndarray]]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--out", default="docs/figures/dgamma_hist.png")
     args = ap.parse_args()
     data = collect(args.seeds)
     print(f"\n{len(sim.SCENARIOS)} scenes x {args.seeds} seeds; per-cycle |Δγ| in degrees")
@@ -66,27 +66,6 @@ def main() -> None:
         print(f"{label:<16}{mode:<8}{len(dg):>8}{dg.mean():>7.2f}{np.percentile(dg, 95):>7.1f}{dg.max():>7.1f}"
               f"{band:>7.1f}%{int((dg > 30).sum()):>6}{zero:>11.1f}%{grid:>11.1f}%{np.median(d['max']):>9.1f}"
               f"{int((d['coll'] > 0).sum()):>14}")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, len(PLANNERS), figsize=(4.2 * len(PLANNERS), 3.6), sharey=True)
-    bins = np.arange(0, 62, 2.0)
-    for ax, label in zip(axes, PLANNERS):
-        for mode, colour in zip(MODES, ("#d62728", "#1f77b4")):
-            dg = np.clip(data[label, mode]["dgamma"], 0, 60)
-            ax.hist(dg, bins=bins, histtype="step", lw=1.6, color=colour,
-                    label=f"{mode} (mean {data[label, mode]['dgamma'].mean():.2f}°)")
-        ax.set_yscale("log")
-        ax.set_title(label)
-        ax.set_xlabel("|Δγ| per cycle (°; > 60 in the last bin)")
-        ax.legend(fontsize=8)
-    axes[0].set_ylabel("cycles")
-    fig.suptitle(f"per-cycle heading change, built-in scenes x seeds 0-{args.seeds - 1}: grid paths vs string pulling")
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
-    print(f"\nwrote {args.out}")
 
 
 if __name__ == "__main__":
