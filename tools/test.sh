@@ -18,14 +18,15 @@ cd "$(dirname "$0")/.."
 PY=${PYTHON:-python3}
 VENV=${ATSTAR_VENV:-.venv}
 BUILD=build/ci
-STAGE_START=$SECONDS
+STAGE_START=
 stage() {  # the time the last stage took, then the next stage's title
-  [ "$SECONDS" -gt 0 ] && echo "   ($((SECONDS - STAGE_START)) s)"
+  [ -n "$STAGE_START" ] && echo "   ($((SECONDS - STAGE_START)) s)"
   STAGE_START=$SECONDS
   echo "== $1"
 }
 
 if [ ! -x "$VENV/bin/python" ]; then
+  stage "a virtual environment in $VENV"
   "$PY" -m venv "$VENV"
 fi
 VENV=$(cd "$VENV" && pwd)
