@@ -592,7 +592,7 @@ def test_ros2_sim_checks_its_arguments_before_ros(capsys):
     assert "say which: atstar ros2 follow or atstar ros2 sim" in capsys.readouterr().err
 
 
-def test_set_target_waits_for_a_follower_that_can_switch():
+def test_set_target_waits_for_a_follower_that_can_switch_and_a_first_cycle():
     from atstar.ros.inputs import choose_nearest_ahead, nearest_ahead
 
     class P:
@@ -601,7 +601,9 @@ def test_set_target_waits_for_a_follower_that_can_switch():
 
     people = [P(1, (2.5, 1.0)), P(2, (1.0, 0.5)), P(3, (-0.5, 0.0)), P(4, (3.5, 0.0))]
     assert nearest_ahead(people).id == 2 and nearest_ahead([P(3, (-0.5, 0.0))]) is None
-    ok, text = choose_nearest_ahead(atstar.Follower("astar"), None)
+    ok, text = choose_nearest_ahead(atstar.Follower("astar"), None)  # before the node's first cycle
+    assert not ok and text == "no cycle yet: nobody tracked (call again after the first scan)"
+    ok, text = choose_nearest_ahead(object(), None)
     assert not ok and "cannot switch" in text
 
     class Switching:

@@ -84,9 +84,12 @@ def choose_nearest_ahead(follower: Any, command: Any) -> tuple[bool, str]:
     choose = getattr(follower, CHOOSE_TRACK, None)
     if follower is None:
         return False, "the node is not configured"
-    if choose is None or not hasattr(command, "people"):
-        return False, ("this follower tracks one person and cannot switch (it has no "
-                       f"Follower.{CHOOSE_TRACK} and no Command.people)")
+    if choose is None:
+        return False, f"this follower tracks one person and cannot switch (it has no Follower.{CHOOSE_TRACK})"
+    if command is None:
+        return False, "no cycle yet: nobody tracked (call again after the first scan)"
+    if not hasattr(command, "people"):
+        return False, "this follower's commands carry no people (Command.people): nobody to choose from"
     person = nearest_ahead(command.people)
     if person is None:
         return False, f"no tracked person ahead within {SET_TARGET_RANGE:g} m"
