@@ -45,13 +45,7 @@ CTEST="$VENV/bin/ctest"
 [ -x "$CTEST" ] || CTEST=ctest
 "$CTEST" --test-dir "$BUILD" --output-on-failure
 
-stage "C++ unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (ctest)"
-"$CMAKE" -S . -B build/sanitize -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DATSTAR_BUILD_PYTHON=OFF -DATSTAR_BUILD_TESTS=ON -DATSTAR_SANITIZE=ON -DPython_EXECUTABLE="$VPY" >/dev/null
-"$CMAKE" --build build/sanitize -j 2
-"$CTEST" --test-dir build/sanitize --output-on-failure
-
-stage "libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, from the corpus in tests/fuzz/corpus"
+stage "C++ unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (ctest), and the libFuzzer targets, one clang build"
 if ! command -v clang++ >/dev/null 2>&1; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang >/dev/null
@@ -60,13 +54,18 @@ if ! command -v clang++ >/dev/null 2>&1; then
     exit 1
   fi
 fi
-"$CMAKE" -S . -B build/fuzz -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_COMPILER=clang++ -DATSTAR_BUILD_PYTHON=OFF -DATSTAR_BUILD_TESTS=OFF -DATSTAR_FUZZ=ON \
-  -DPython_EXECUTABLE="$VPY" >/dev/null
-"$CMAKE" --build build/fuzz -j 2
+# One build for both: the core, the unit tests and the fuzz targets under ASan + UBSan (the core also
+# carries the fuzzer's coverage instrumentation, which the unit tests do not mind).
+"$CMAKE" -S . -B build/checked -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++ -DATSTAR_BUILD_PYTHON=OFF -DATSTAR_BUILD_TESTS=ON -DATSTAR_SANITIZE=ON \
+  -DATSTAR_FUZZ=ON -DPython_EXECUTABLE="$VPY" >/dev/null
+"$CMAKE" --build build/checked -j 2
+"$CTEST" --test-dir build/checked --output-on-failure
+
+stage "libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, from the corpus in tests/fuzz/corpus"
 for target in astar thinning; do
   fresh=$(mktemp -d)  # new inputs go here; the corpus in the repo stays as it is
-  build/fuzz/tests/fuzz/fuzz_$target -max_total_time="${ATSTAR_FUZZ_SECONDS:-60}" -print_final_stats=1 \
+  build/checked/tests/fuzz/fuzz_$target -max_total_time="${ATSTAR_FUZZ_SECONDS:-60}" -print_final_stats=1 \
     "$fresh" tests/fuzz/corpus/$target 2>&1 | grep -E "^(Done|stat::number_of_executed_units)|ERROR|SUMMARY" || true
   test "${PIPESTATUS[0]}" -eq 0 || { echo "fuzz_$target found a failure" >&2; exit 1; }
   rm -rf "$fresh"
