@@ -35,6 +35,7 @@ import numpy as np
 
 import atstar.sim as sim
 from atstar.follow import FollowerConfig
+from atstar.frames import arc_pose
 from atstar.sim.runner import SimConfig
 
 PEDESTRIANS = os.environ.get("ATSTAR_PEDESTRIANS", "/work/shared/pedestrians")
@@ -118,12 +119,7 @@ def encounter(job: tuple[int, str]) -> dict[str, Any]:
         v, w = r.v, r.omega
         for sub in range(4):  # the motion of the cycle in pieces, contact tested at each
             h = dt / 4
-            if abs(w) > 1e-9:
-                x += v / w * (np.sin(th + w * h) - np.sin(th))
-                y -= v / w * (np.cos(th + w * h) - np.cos(th))
-            else:
-                x, y = x + v * h * np.cos(th), y + v * h * np.sin(th)
-            th += w * h
+            x, y, th = arc_pose(v, w, h, (x, y, th))
             pw = w0 + wv * (n * dt + (sub + 1) * h)
             gap = min(gap, float(np.hypot(pw[0] - x, pw[1] - y)) - 0.55)
     return {"collisions": int(gap < 0), "people": int(gap < 0), "gap": gap, "stops": stops, "success": gap >= 0,

@@ -10,17 +10,20 @@ metres, the robot frame, window cells and headings meet.
   ``(row, col)`` extend that to fractions of cells. Window headings are
   ``atan2(d_row, d_col)``: the same angles as robot-frame headings, 0 straight
   ahead.
+- Motion: the unicycle's exact arc, [`arc_pose()`][arc_pose], the one formula the follower,
+  the simulator and the contacts move by (the C++ safety core's ``arc_pose`` is the same).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Window", "robot_to_world", "world_to_robot", "wrap"]
+__all__ = ["STRAIGHT_OMEGA", "Window", "arc_pose", "robot_to_world", "world_to_robot", "wrap"]
 
 Array = npt.NDArray[np.float64]
 
@@ -33,6 +36,43 @@ def wrap(angle: float | Array) -> float | Array:
     w = np.mod(np.asarray(angle, dtype=float) + np.pi, 2 * np.pi) - np.pi
     w = np.where(w == -np.pi, np.pi, w)
     return float(w) if np.ndim(w) == 0 else w
+
+
+#: Below this turn rate (rad/s, in magnitude) an arc is driven as the straight line it tends to
+#: (the C++ core's ``kStraightOmega``, ``cpp/src/safety.cpp``).
+STRAIGHT_OMEGA = 1e-9
+
+
+def arc_pose(v: float, omega: float, t: float | Array,
+             start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> tuple[Any, Any, Any]:
+    """Where a unicycle driving ``v`` (m/s), ``omega`` (rad/s) from ``start`` (x, y, theta) is after
+    ``t`` s: the exact arc
+
+        x = x0 + v / omega (sin(theta0 + omega t) - sin theta0)
+        y = y0 - v / omega (cos(theta0 + omega t) - cos theta0)
+        theta = theta0 + omega t   (not wrapped)
+
+    and, for ``|omega| <=`` [`STRAIGHT_OMEGA`][STRAIGHT_OMEGA], its limit omega -> 0, the straight
+    line ``x0 + v t cos theta0``, ``y0 + v t sin theta0``. From the origin (the default ``start``)
+    this is the robot's motion in its own frame, ``v / omega sin(omega t)``,
+    ``v / omega (1 - cos(omega t))``, as the C++ safety core's ``arc_pose`` computes it.
+
+    ``t`` a number: floats (``math``, the same libm as the C++ core); an array of times: arrays
+    of its shape (numpy). Returns (x, y, theta).
+    """
+    x0, y0, theta0 = start
+    if isinstance(t, (int, float)):
+        if abs(omega) > STRAIGHT_OMEGA:
+            r = v / omega
+            th = theta0 + omega * t
+            return x0 + r * (math.sin(th) - math.sin(theta0)), y0 - r * (math.cos(th) - math.cos(theta0)), th
+        return x0 + v * t * math.cos(theta0), y0 + v * t * math.sin(theta0), theta0 + omega * t
+    times = np.asarray(t, dtype=float)
+    if abs(omega) > STRAIGHT_OMEGA:
+        r = v / omega
+        th = theta0 + omega * times
+        return x0 + r * (np.sin(th) - math.sin(theta0)), y0 - r * (np.cos(th) - math.cos(theta0)), th
+    return x0 + v * times * math.cos(theta0), y0 + v * times * math.sin(theta0), theta0 + omega * times
 
 
 def world_to_robot(points: npt.ArrayLike, pose: tuple[float, float, float]) -> Array:

@@ -15,7 +15,7 @@ import numpy.typing as npt
 from .._baselines import BiasedAStarPlanner, HeadingPenaltyPlanner, HomotopyPlanner, HysteresisPlanner
 from .._convert import as_reals
 from .._planning import AStarPlanner, ATStarPlanner, Plan, VFHPlanner, select_goal
-from ..frames import wrap
+from ..frames import arc_pose, wrap
 from .config import FollowerConfig
 from .control import Controller
 from .perception import Perception
@@ -215,11 +215,7 @@ class Follower:
         if odometry is not None:
             dx, dy, _ = odometry
         else:  # its own last command, executed for dt (an exact arc)
-            v, w = self._command
-            if abs(w) > 1e-9:
-                dx, dy = v / w * math.sin(w * dt), v / w * (1.0 - math.cos(w * dt))
-            else:
-                dx, dy = v * dt, 0.0
+            dx, dy, _ = arc_pose(*self._command, dt)
         return (dx, dy, dyaw)
 
     def set_target(self, track_id: int) -> bool:

@@ -33,6 +33,7 @@ import numpy.typing as npt
 
 from .. import _core
 from ..follow.footprint import Footprint
+from ..frames import arc_pose
 
 __all__ = ["APPEARED", "MOVING", "SUBSTEPS", "Contact", "Contacts"]
 
@@ -68,15 +69,6 @@ class Contact:
     at_fault: bool
     speed: float
     person: bool
-
-
-def _arc(x: float, y: float, theta: float, v: float, omega: float, times: Array) -> Array:
-    """Unicycle positions (k, 2) after each of ``times`` (s) on the exact arc."""
-    if abs(omega) > 1e-9:
-        th = theta + omega * times
-        return np.stack([x + v / omega * (np.sin(th) - math.sin(theta)),
-                         y - v / omega * (np.cos(th) - math.cos(theta))], axis=1)
-    return np.stack([x + v * times * math.cos(theta), y + v * times * math.sin(theta)], axis=1)
 
 
 def _into(pose: Array | tuple[float, ...], point: Array) -> tuple[float, float]:
@@ -149,7 +141,7 @@ class Contacts:
         w, r, dt = self.world, self.radius, self.dt
         h = dt / SUBSTEPS
         taus: Array = np.arange(SUBSTEPS + 1, dtype=np.float64) * h
-        robot = _arc(pose[0], pose[1], pose[2], v, omega, taus)  # (S + 1, 2)
+        robot = np.stack(arc_pose(v, omega, taus, pose)[:2], axis=1)  # (S + 1, 2) on the exact arc
         dist = {}  # body -> least distance to its surface over each piece (S,)
         self._onset = {}  # body -> when in each piece it comes within reach
         # static polygons near the swept path
@@ -206,8 +198,9 @@ class Contacts:
         n = max(SUBSTEPS, int(math.ceil(travel / _SPACING)))
         h = dt / n
         taus: Array = np.arange(n + 1, dtype=np.float64) * h
-        xy = _arc(pose[0], pose[1], pose[2], v, omega, taus)
-        poses = np.column_stack([xy, pose[2] + omega * taus])  # (n + 1, 3)
+        x, y, theta = arc_pose(v, omega, taus, pose)  # on the exact arc
+        xy = np.stack([x, y], axis=1)
+        poses = np.column_stack([xy, theta])  # (n + 1, 3)
         self._person = (t0, np.asarray(person0, dtype=float), np.asarray(person1, dtype=float))
         gaps = self.polygon_gaps(t0, poses, taus)
         self._onset = {body: np.ones(n) for body in gaps}  # a contact begins at the instant that shows it

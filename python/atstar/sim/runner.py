@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from .._files import open_replacing, replacing
 from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
-from ..frames import wrap
+from ..frames import arc_pose, wrap
 from ..stats import heading_change_stats
 from .contacts import Contacts
 from .detector import Detection, Detector, DetectorStream
@@ -397,17 +397,6 @@ def _clearance(world: Any, x: float, y: float) -> float:
     return float(min(world.clearance(x, y), math.hypot(world.person.x - x, world.person.y - y) - world.person.radius))
 
 
-def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -> tuple[float, float, float]:
-    """Unicycle kinematics, an exact arc."""
-    if abs(omega) > 1e-9:
-        x += v / omega * (math.sin(theta + omega * dt) - math.sin(theta))
-        y -= v / omega * (math.cos(theta + omega * dt) - math.cos(theta))
-    else:
-        x += v * dt * math.cos(theta)
-        y += v * dt * math.sin(theta)
-    return x, y, float(wrap(theta + omega * dt))
-
-
 #: Cycles of odometry the adapter keeps to move a late detection into the present.
 _MOTION_KEPT = 50
 
@@ -571,7 +560,8 @@ class Simulation:
         self.odometry = self.sensors.odometry(v, omega)
         self.moved.append(self.odometry)
         person_before = (world.person.x, world.person.y)
-        self.x, self.y, self.theta = _move(x, y, theta, v, omega, cfg.dt)
+        self.x, self.y, theta1 = arc_pose(v, omega, cfg.dt, (x, y, theta))  # unicycle kinematics, an exact arc
+        self.theta = float(wrap(theta1))
         world.step(cfg.dt)
         self.contacts.step(t, (x, y, theta), v, omega, person_before, (world.person.x, world.person.y))
         self.k += 1

@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ..frames import arc_pose
+
 __all__ = ["crowd_scenario", "door_scenario", "office_door_scenario", "walk"]
 
 Array = npt.NDArray[np.float64]
@@ -44,11 +46,10 @@ def walk(points: Array, speed: float, times: Array) -> Array:
 
 
 def _arc_path(centre: Array, heading: float, curvature: float, s: Array) -> Array:
-    """Points at arc lengths ``s`` (m, negative before) along a path of constant curvature through ``centre``."""
-    if abs(curvature) < 1e-9:
-        return centre + s[:, None] * np.array([math.cos(heading), math.sin(heading)])
-    th = heading + curvature * s
-    return centre + np.stack([np.sin(th) - math.sin(heading), -(np.cos(th) - math.cos(heading))], axis=1) / curvature
+    """Points at arc lengths ``s`` (m, negative before) along a path of constant curvature through ``centre``:
+    the unicycle's arc at 1 m/s turning ``curvature`` rad/s, ``s`` seconds from ``centre``."""
+    x, y, _ = arc_pose(1.0, curvature, s, (float(centre[0]), float(centre[1]), heading))
+    return np.stack([x, y], axis=1)
 
 
 def crowd_scenario(index: int, *, duration: float = 25.0) -> dict[str, Any]:
