@@ -115,7 +115,7 @@ class Contacts:
         self._onset: dict[tuple[str, int], Array] = {}  # body -> when in each piece it comes within reach
         self._before: Array | None = None  # a polygon footprint: its pose at the start of the last cycle
         self._poses: Array = np.zeros((1, 3))  # ... and at this cycle's instants
-        seg, ends = world._geometry(False)
+        seg, ends = world.polygon_edges(False)
         self._segments, self._ends = seg, ends
         starts = np.concatenate([[0], ends[:-1]]).astype(int) if len(ends) else np.zeros(0, dtype=int)
         self._polygons = [(np.ascontiguousarray(seg[a:b]), np.array([b - a], dtype=np.int32))

@@ -208,7 +208,7 @@ def _people(world: World) -> tuple[Array, Array]:
     if not world.discs:
         return np.array([[p.x, p.y]]), np.array([p.radius])
     xy, present = world.disc_states(world.t)
-    table = world._table()
+    table = world.disc_arrays()
     keep = np.flatnonzero(present & table.person)
     centres = np.empty((len(keep) + 1, 2))
     centres[0] = (p.x, p.y)

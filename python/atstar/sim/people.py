@@ -91,7 +91,7 @@ class Gait:
 
     def __init__(self, model: PeopleModel, world: World) -> None:
         self.model = model
-        table = world._table() if world.discs else None
+        table = world.disc_arrays() if world.discs else None
         self._people = np.nonzero(table.person)[0] if table is not None else np.zeros(0, dtype=np.intp)
         others = np.nonzero(~table.person)[0] if table is not None else np.zeros(0, dtype=np.intp)
         # the discs that are not people: static ones are fixed rows, moving ones are placed each time
@@ -160,7 +160,7 @@ class Gait:
         parts = [self._fixed] if len(self._fixed) else []
         if len(self._moving):
             keep = self._moving[on[self._moving]]
-            parts.append(np.column_stack([states[keep], world._table().radius[keep]]))
+            parts.append(np.column_stack([states[keep], world.disc_arrays().radius[keep]]))
         present = self._present
         present[2:] = np.repeat(on[self._people], 2)
         parts.append(rows[present])

@@ -385,7 +385,7 @@ def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
     if not world.discs:
         return math.inf
     xy, present = world.disc_states(world.t)
-    table = world._table()
+    table = world.disc_arrays()
     people = present & table.person
     if not people.any():
         return math.inf
@@ -582,7 +582,7 @@ class Simulation:
         pts = np.array([[world.person.x, world.person.y]])
         if world.discs:
             xy, present = world.disc_states(world.t)
-            idx = np.flatnonzero(present & world._table().person)
+            idx = np.flatnonzero(present & world.disc_arrays().person)
             keys += idx.tolist()
             pts = np.vstack([pts, xy[idx]])
         c, s = math.cos(theta), math.sin(theta)

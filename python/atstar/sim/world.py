@@ -225,9 +225,10 @@ class World:
     gait: Gait | None = None
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False, compare=False)
 
-    def _geometry(self, tall_only: bool) -> tuple[Array, npt.NDArray[np.int32]]:
-        """The polygons' edges (k, 4) and where each polygon's edges end; cached while the
-        polygon list stays the same (polygons do not move)."""
+    def polygon_edges(self, tall_only: bool = False) -> tuple[Array, npt.NDArray[np.int32]]:
+        """The polygons' edges (k, 4: x0, y0, x1, y1; tall ones only with ``tall_only``) and where
+        each polygon's edges end (cumulative counts, int32); cached while the polygon list stays
+        the same (polygons do not move)."""
         key = (tall_only, tuple((id(p), p.low) for p in self.polygons))
         hit = self._cache.get(tall_only)
         if hit is None or hit[0] != key:
@@ -240,7 +241,7 @@ class World:
 
     def segments(self, tall_only: bool = False) -> Array:
         """(k, 4) edges (x0, y0, x1, y1) of the polygons (tall ones only with ``tall_only``)."""
-        return self._geometry(tall_only)[0]
+        return self.polygon_edges(tall_only)[0]
 
     def circles(self, tall_only: bool = False, static_only: bool = False,
                 extra: tuple[float, float, float] | None = None, present_at: float | None = None) -> Array:
@@ -274,7 +275,7 @@ class World:
         """Distance from (x, y) to the nearest obstacle surface (negative inside a polygon or disc;
         a map's cells within 2 m count, 0 inside one); ``static_only`` leaves the moving discs out,
         ``present_at`` the discs that were absent at that time."""
-        seg, ends = self._geometry(False)
+        seg, ends = self.polygon_edges(False)
         circles = self.circles(static_only=static_only, present_at=present_at)
         best = float(_core.signed_clearance(float(x), float(y), seg, ends, np.ascontiguousarray(circles)))
         if self.map is not None:
@@ -295,6 +296,11 @@ class World:
             del recent[next(iter(recent))]  # the oldest
         recent[t] = states
         return states
+
+    def disc_arrays(self) -> DiscArrays:
+        """Every disc's radius, flags and presence window as arrays, in the order of ``discs``
+        (read-only; made once while the list stays the same)."""
+        return self._table()
 
     def _table(self) -> _DiscTable:
         d = self.discs  # the list and its ends: a new list, or one grown, shrunk or with new ends, is seen
@@ -326,22 +332,37 @@ class World:
             self.gait.advance(self, dt)
 
 
-class _DiscTable:
+class DiscArrays:
+    """A world's discs as arrays (what [`World.disc_arrays()`][atstar.sim.world.World.disc_arrays] gives),
+    one entry per disc in the order of ``World.discs``, read-only: ``radius`` (m), ``low``,
+    ``static``, ``person`` ([`Disc.is_person`][atstar.sim.world.Disc.is_person]), ``appear`` and
+    ``disappear`` (s)."""
+
+    def __init__(self, discs: list[Disc]) -> None:
+        def column(values: list[Any], dtype: type) -> npt.NDArray[Any]:
+            a: npt.NDArray[Any] = np.array(values, dtype=dtype)
+            a.flags.writeable = False  # shared by every caller while the discs stay the same
+            return a
+
+        self.radius: Array = column([d.r for d in discs], float)
+        self.low: npt.NDArray[np.bool_] = column([d.low for d in discs], bool)
+        self.static: npt.NDArray[np.bool_] = column([d.static for d in discs], bool)
+        self.person: npt.NDArray[np.bool_] = column([d.is_person for d in discs], bool)
+        self.appear: Array = column([d.appear for d in discs], float)
+        self.disappear: Array = column([d.disappear for d in discs], float)
+
+
+class _DiscTable(DiscArrays):
     """The discs' motion as arrays: start and velocity for the straight-line ones, and every
     track resampled on the union of all tracks' sample times (exact: no track bends between
     two consecutive union times)."""
 
     def __init__(self, discs: list[Disc]) -> None:
+        super().__init__(discs)
         m = len(discs)
         self.start = np.array([(d.x, d.y) for d in discs], dtype=float).reshape(m, 2)
         self.velocity = np.array([d.velocity if d.track is None else (0.0, 0.0) for d in discs],
                                  dtype=float).reshape(m, 2)
-        self.radius = np.array([d.r for d in discs], dtype=float)
-        self.low = np.array([d.low for d in discs], dtype=bool)
-        self.static = np.array([d.static for d in discs], dtype=bool)
-        self.person = np.array([d.is_person for d in discs], dtype=bool)
-        self.appear = np.array([d.appear for d in discs], dtype=float)
-        self.disappear = np.array([d.disappear for d in discs], dtype=float)
         self.tracked = np.array([d.track is not None for d in discs], dtype=bool)
         tracks = [d.track for d in discs if d.track is not None]
         self.times = np.unique(np.concatenate([tr[:, 0] for tr in tracks])) if tracks else np.zeros(0)
