@@ -2,9 +2,10 @@
 (ALGORITHM.md §10): the world, the sensors and the kinematics around an
 [`atstar.Follower`][atstar.Follower], metrics and scenarios."""
 
+from .config import SimConfig
 from .detector import Detection, Detector
 from .people import PeopleModel
-from .runner import METRIC_KEYS, PLANNERS, Cycle, RunResult, SimConfig, Simulation, make_planner, simulate
+from .runner import METRIC_KEYS, PLANNERS, Cycle, RunResult, Simulation, make_planner, simulate
 from .scenarios import SCENARIOS, build_world, check_scenario, load_scenario, scenario, scenario_config
 from .sensors import Camera, Compass, Laser, cast_rays, cast_rays_grid
 from .world import Disc, Person, Polygon, World

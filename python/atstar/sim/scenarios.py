@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .config import SimConfig
 from .people import Gait, PeopleModel
 from .schema import ScenarioError, validate
 from .world import Disc, MapWorld, Person, Polygon, World, polygon_distance, track_position
@@ -214,7 +215,6 @@ def scenario_config(spec: dict[str, Any], base: Any = None) -> Any:
     from dataclasses import replace
 
     from ..follow import FollowerConfig
-    from .runner import SimConfig
     from .sensors import Camera, Laser
 
     cfg = base if base is not None else SimConfig()
