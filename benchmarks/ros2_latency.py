@@ -5,7 +5,7 @@
    before it (sensors out of phase), and times each scan's publish to the cmd_vel that answers it (one
    clock, this process's). The robot stands 2 m behind a person, a wall on its right, so every cycle plans.
 2. Lockstep: ``atstar ros2 sim --lockstep`` against ``atstar ros2 follow`` on "moving" (200 cycles),
-   against the same run in process (``simulate(..., as_messages=True)``).
+   against the same run in process (``simulate(..., link=MessageLink)``).
 
     python benchmarks/ros2_latency.py [--scans 400]        (needs atstar[ros2]; prints Markdown tables)
 
@@ -124,6 +124,7 @@ def latency(rate: float, scans: int, domain: int, cwd: str) -> tuple[list[float]
 def lockstep(domain: int, cwd: str) -> tuple[float, float, int]:
     """(seconds over ROS 2, seconds in process, cycles) of "moving"."""
     from atstar import sim
+    from atstar.ros.simio import MessageLink
 
     follower = start(["ros2", "follow", "--ros-args", "-p", "qos:=reliable", "-p", "use_sim_time:=true"], domain, cwd)
     began = time.perf_counter()
@@ -135,7 +136,7 @@ def lockstep(domain: int, cwd: str) -> tuple[float, float, int]:
     if done.returncode:
         raise RuntimeError(done.stderr[-2000:])
     began = time.perf_counter()
-    run = sim.simulate("moving", "atstar", seed=0, as_messages=True)
+    run = sim.simulate("moving", "atstar", seed=0, link=MessageLink)
     return over_ros, time.perf_counter() - began, run.metrics["cycles"]
 
 
@@ -159,7 +160,7 @@ def main() -> int:
         print("| moving, 200 cycles (20 s simulated) | seconds | cycles/s | x real time |")
         print("|---|---|---|---|")
         for what, s in (("atstar ros2 sim --lockstep + atstar ros2 follow (wall time of the sim command)", over_ros),
-                        ("simulate(..., as_messages=True), in process", in_process)):
+                        ("simulate(..., link=MessageLink), in process", in_process)):
             print(f"| {what} | {s:.2f} | {cycles / s:.0f} | {cycles * 0.1 / s:.1f} |")
     return 0
 

@@ -16,7 +16,9 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
         "from the python/ folder of a checkout. Original error: " + str(exc)
     ) from exc
 
-from . import follow, maps, ros
+# atstar.ros (messages, bags, the nodes) is a layer above: ``import atstar.ros`` or ``from atstar import ros``
+# when it is wanted (docs/contributing/layout.md)
+from . import follow, maps
 from ._astar import AStar, PreparedGrid, astar, inflate, obstacle_distance, path_length
 from ._baselines import BiasedAStarPlanner, HeadingPenaltyPlanner, HomotopyPlanner, HysteresisPlanner
 from ._planning import (
@@ -72,7 +74,6 @@ __all__ = [
     "maps",
     "obstacle_distance",
     "path_length",
-    "ros",
     "thin",
     "zhang_suen_table",
 ]

@@ -350,8 +350,8 @@ def test_sensor_messages_integrate_the_wheel_odometry():
 @pytest.mark.parametrize("scene", ["static", "moving"])
 def test_a_run_through_messages_is_the_run_up_to_their_rounding(scene):
     plain = sim.simulate(scene, "atstar", seed=3)
-    through = sim.simulate(scene, "atstar", seed=3, as_messages=True)
-    again = sim.simulate(scene, "atstar", seed=3, as_messages=True)
+    through = sim.simulate(scene, "atstar", seed=3, link=MessageLink)
+    again = sim.simulate(scene, "atstar", seed=3, link=MessageLink)
     for key in ("robot_x", "robot_y", "v", "omega"):
         assert np.array_equal(through.log[key], again.log[key])  # deterministic
         assert np.allclose(through.log[key], plain.log[key], atol=0.05)  # float32 ranges, quaternions: near
@@ -369,7 +369,7 @@ def test_a_rear_laser_goes_through_messages_as_its_own_scan_topic():
     assert msgs["scan"]["header"]["frame_id"] == "laser" and msgs["scan_1"]["header"]["frame_id"] == "laser_1"
     assert len(msgs["scan_1"]["ranges"]) == len(simulation.config.lasers[1].angles)
     plain = sim.simulate(spec, "atstar", seed=2)
-    through = sim.simulate(spec, "atstar", seed=2, as_messages=True)
+    through = sim.simulate(spec, "atstar", seed=2, link=MessageLink)
     for key in ("robot_x", "robot_y", "v", "omega"):
         assert np.allclose(through.log[key], plain.log[key], atol=0.05), key
     assert through.metrics["success"] == plain.metrics["success"]

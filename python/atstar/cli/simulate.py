@@ -141,8 +141,13 @@ def _run(args: argparse.Namespace) -> int:
 
         require_rosbags()
         _new_bag_folder(args.bag)
+    link = None
+    if args.as_messages:  # the in-process twin of a run over ROS 2
+        from ..ros.simio import MessageLink
+
+        link = MessageLink
     run = simulate(spec, args.planner, seed=args.seed, config=cfg, snapshot_every=2 if args.gif else 0,
-                   progress=bar.callback(), record_inputs=bool(args.bag), as_messages=args.as_messages)
+                   progress=bar.callback(), record_inputs=bool(args.bag), link=link)
     result = write_run_outputs(args.out, run, scenario_config(spec, cfg), gif=args.gif, quiet=args.json)
     if args.bag:
         from ..ros.bag import write_run_bag

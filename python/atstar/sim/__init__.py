@@ -5,7 +5,7 @@
 from .config import SimConfig
 from .detector import Detection, Detector
 from .people import PeopleModel
-from .runner import METRIC_KEYS, PLANNERS, Cycle, RunResult, Simulation, make_planner, simulate
+from .runner import METRIC_KEYS, PLANNERS, Cycle, Link, RunResult, Simulation, make_planner, simulate
 from .scenarios import SCENARIOS, build_world, check_scenario, load_scenario, scenario, scenario_config
 from .sensors import Camera, Compass, Laser, cast_rays, cast_rays_grid
 from .world import Disc, Person, Polygon, World
@@ -21,6 +21,7 @@ __all__ = [
     "Detector",
     "Disc",
     "Laser",
+    "Link",
     "PeopleModel",
     "Person",
     "Polygon",

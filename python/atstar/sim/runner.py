@@ -17,7 +17,7 @@ import math
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -31,7 +31,7 @@ from .contacts import Contacts
 from .detector import Detection, Detector, DetectorStream
 from .scenarios import build_world, check_scenario, scenario, scenario_config
 
-__all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "RunResult", "SimConfig", "Simulation",
+__all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "Link", "RunResult", "SimConfig", "Simulation",
            "detected_people", "detector_inputs", "make_planner", "simulate"]
 
 METRIC_KEYS = (
@@ -550,6 +550,13 @@ class Simulation:
                          track_frames=self.track_frames)
 
 
+class Link(Protocol):
+    """A way from a cycle's sensor readings (what [`Simulation.sense()`][atstar.sim.Simulation.sense]
+    gives) to the follower's [`atstar.Command`][atstar.Command]: ``simulate(..., link=...)``."""
+
+    def step(self, readings: dict[str, Any]) -> Any: ...
+
+
 def simulate(
     spec: str | dict[str, Any],
     planner: str | Any = "atstar",
@@ -559,7 +566,7 @@ def simulate(
     snapshot_every: int = 0,
     progress: Callable[[int, int], None] | None = None,
     record_inputs: bool = False,
-    as_messages: bool = False,
+    link: Callable[[Follower, SimConfig], Link] | None = None,
 ) -> RunResult:
     """Run one scenario with one planner; seeded and deterministic.
 
@@ -568,18 +575,18 @@ def simulate(
     plan and pose of every n-th cycle and of every thinning re-plan (for
     pictures and animations). ``progress(cycle, total)`` is called per cycle.
     ``record_inputs`` keeps the follower's inputs per cycle (``RunResult.inputs``).
-    ``as_messages`` sends the sensors to the follower as the ROS 2 messages
-    ``atstar ros2 sim`` publishes, read back as ``atstar ros2 follow`` reads
-    them (float32 ranges, quaternions, odometry poses; see
-    [`atstar.ros.simio.MessageLink`][atstar.ros.simio.MessageLink]): the in-process twin of a run over ROS 2.
+    ``link`` is the way the readings reach the follower: ``link(follower, config)`` makes a
+    [`Link`][Link], whose ``step(readings)`` returns the follower's [`atstar.Command`][atstar.Command];
+    None calls ``Follower.step`` with the readings. [`atstar.ros.simio.MessageLink`][atstar.ros.simio.MessageLink]
+    is one: it sends them as the ROS 2 messages
+    ``atstar ros2 sim`` publishes, read back as ``atstar ros2 follow`` reads them (float32 ranges,
+    quaternions, odometry poses): the in-process twin of a run over ROS 2 (``atstar run --as-messages``).
     """
     sim = Simulation(spec, seed=seed, config=config, snapshot_every=snapshot_every, record_inputs=record_inputs)
     follower = Follower(planner, sim.config.follower)
     pname = planner if isinstance(planner, str) else follower.planner_name
-    if as_messages:
-        from ..ros.simio import MessageLink
-
-        step: Callable[[dict[str, Any]], Any] = MessageLink(follower, sim.config).step
+    if link is not None:
+        step: Callable[[dict[str, Any]], Any] = link(follower, sim.config).step
     else:
         def step(inp: dict[str, Any]) -> Any:
             return follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
