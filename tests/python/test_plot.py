@@ -29,21 +29,21 @@ def test_map_image_gives_each_cell_kind_its_own_shade():
 
 def test_large_maps_are_cropped_around_the_path():
     path = np.array([[300, 400], [420, 610]])
-    r0, r1, c0, c1 = plot._crop_box((2000, 2400), [path], max_cells=660)
+    r0, r1, c0, c1 = plot._maps._crop_box((2000, 2400), [path], max_cells=660)
     assert r0 <= 300 and r1 > 420 and c0 <= 400 and c1 > 610 and (r1 - r0) < 400 and (c1 - c0) < 400
-    assert plot._crop_box((200, 300), [path[:1] // 10], max_cells=660) == (0, 200, 0, 300)  # small: whole
-    assert plot._crop_box((2000, 2400), [], max_cells=660) == (0, 2000, 0, 2400)  # nothing to crop around
+    assert plot._maps._crop_box((200, 300), [path[:1] // 10], max_cells=660) == (0, 200, 0, 300)  # small: whole
+    assert plot._maps._crop_box((2000, 2400), [], max_cells=660) == (0, 2000, 0, 2400)  # nothing to crop around
 
 
 def test_map_axes_are_metres_from_the_origin():
     grid = maps.GridMap(free=np.ones((4, 6), bool), resolution=0.5, origin=(-2.0, -1.0, 0.0))
-    axes = plot._MapAxes(grid, "m")
+    axes = plot._maps._MapAxes(grid, "m")
     x, y = axes.xy([(3, 0), (0, 5)])
     assert np.allclose(x, grid.cell_to_world([(3, 0), (0, 5)])[:, 0])
     assert np.allclose(y, grid.cell_to_world([(3, 0), (0, 5)])[:, 1])
     assert axes.extent(0, 4, 0, 6) == [-2.0, 1.0, -1.0, 1.0]
     with pytest.raises(ValueError, match="units"):
-        plot._MapAxes(grid, "feet")
+        plot._maps._MapAxes(grid, "feet")
 
 
 def test_pictures_are_written(tmp_path):
@@ -61,7 +61,7 @@ def test_pictures_are_written(tmp_path):
     a = sim.simulate(spec, "astar", seed=0, snapshot_every=5)
     b = sim.simulate(spec, "astar", seed=0)
     c = sim.simulate(spec, "vfh", seed=0)
-    assert plot._twins([a, b, c]) == [None, "astar", None]
+    assert plot._runs._twins([a, b, c]) == [None, "astar", None]
     plot.save_trajectories(str(tmp_path / "t.png"), [a, b, c], title="crossing")
     plot.save_headings(str(tmp_path / "h.png"), [a, b, c], title="crossing")
     calls = []
@@ -88,13 +88,13 @@ def test_sweep_plots_with_no_collisions(tmp_path):
 def figures(monkeypatch):
     """The figures the plot helpers write, kept for a look at their artists."""
     kept = []
-    write = plot._finish
+    write = plot._base.finish
 
     def keep(fig, filename, dpi=None):
         kept.append(fig)
         return write(fig, filename, dpi)
 
-    monkeypatch.setattr(plot, "_finish", keep)
+    monkeypatch.setattr(plot._base, "finish", keep)  # every picture is written by it
     return kept
 
 
@@ -230,7 +230,7 @@ def test_run_pictures_draw_the_map_and_people_as_people(tmp_path, figures):
     assert "obstacle" not in labels  # the walker is not a static obstacle (the map's walls are "map wall")
     assert any(lab.startswith("map") for lab in labels), labels
     # the GIF's world panel: the map, the corridor at y = 3.5 m in view, labelled axes, the walker where it is
-    fig, ax = plot._pyplot().subplots()
+    fig, ax = plot._base.pyplot().subplots()
     snap = run.snapshots[-1]
     plot.draw_run_world(ax, run, snap)
     lo, hi = ax.get_ylim()
