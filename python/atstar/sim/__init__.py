@@ -8,7 +8,7 @@ from .people import PeopleModel
 from .runner import METRIC_KEYS, PLANNERS, Cycle, Link, RunResult, Simulation, make_planner, simulate
 from .scenarios import SCENARIOS, build_world, check_scenario, load_scenario, scenario, scenario_config
 from .sensors import Camera, Compass, Laser, cast_rays, cast_rays_grid
-from .world import Disc, Person, Polygon, World
+from .world import Disc, DiscArrays, Person, Polygon, World
 
 __all__ = [
     "METRIC_KEYS",
@@ -20,6 +20,7 @@ __all__ = [
     "Detection",
     "Detector",
     "Disc",
+    "DiscArrays",
     "Laser",
     "Link",
     "PeopleModel",
