@@ -205,3 +205,19 @@ def test_no_module_reaches_into_another_modules_objects():
             if node.attr not in owned:
                 wrong.append(f"{path.relative_to(PACKAGE.parent)}:{node.lineno}: {ast.unparse(node)}")
     assert not wrong, "private state of another module's objects:\n" + "\n".join(wrong)
+
+
+def test_the_layout_page_places_every_module():
+    """docs/contributing/layout.md's table names every top-level module and subpackage in its layer's rows."""
+    page = (PACKAGE.parents[1] / "docs" / "contributing" / "layout.md").read_text(encoding="utf-8")
+    rows: dict[str, str] = {}
+    current = ""
+    for line in page.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")] if line.startswith("|") else []
+        if len(cells) == 3 and cells[0] not in ("layer", "---"):
+            current = cells[0] or current
+            rows[current] = rows.get(current, "") + " " + cells[1]
+    assert set(rows) == set(LAYERS), "one group of rows per layer"
+    missing = [f"{name} ({place})" for name, place in PLACES.items()
+               if not any(f"`{name}{end}" in rows[place] for end in ("`", "/`"))]
+    assert not missing, f"docs/contributing/layout.md: not in their layer's rows: {missing}"
