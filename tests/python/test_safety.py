@@ -13,6 +13,7 @@ import pytest
 
 import atstar.sim as sim
 from atstar.follow import ACTIONS, Follower, FollowerConfig, PredictedPeople, Safety, Scan
+from atstar.frames import arc_pose
 from atstar.sim.runner import SimConfig
 from atstar.sim.safety_scenes import crowd_scenario, door_scenario, office_door_scenario, walk
 from atstar.sim.scenarios import check_scenario, person_path_problem
@@ -157,12 +158,7 @@ def test_an_approaching_walker_from_behind_is_avoided_with_its_prediction():
         vel = np.array([c * 1.8, -sn * 1.8])
         r = s.step((0.6, 0.0), (v, w), np.zeros((0, 2)), person(*rel, *vel), 0.1)
         v, w = r.v, r.omega
-        if abs(w) > 1e-9:
-            rx += v / w * (math.sin(th + w * 0.1) - math.sin(th))
-            ry -= v / w * (math.cos(th + w * 0.1) - math.cos(th))
-        else:
-            rx, ry = rx + v * 0.1 * c, ry + v * 0.1 * sn
-        th += w * 0.1
+        rx, ry, th = arc_pose(v, w, 0.1, (rx, ry, th))
         wx += 1.8 * 0.1
         gaps.append(math.hypot(wx - rx, ry) - 0.55)
     assert min(gaps) > 0.0  # it got out of the way (without the prediction the walker runs into it)
