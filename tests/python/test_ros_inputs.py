@@ -52,6 +52,9 @@ class Recorder:
         return self.inner.step(scan if not isinstance(scan, list) else scan[0], heading, target, bearing=bearing,
                                odometry=odometry, dt=dt)
 
+    def halt(self):
+        self.inner.halt()
+
     def _step_with_detections(self, scan, heading, target=None, *, bearing=None, odometry=None, dt=0.1,
                               detections=None):
         cmd = Recorder.step(self, scan, heading, target, bearing=bearing, odometry=odometry, dt=dt)
@@ -232,8 +235,35 @@ def test_scans_step_with_odometry_interpolated_to_their_stamps():
     assert inp.dropped["scan"] == 1
 
 
+def test_a_scan_early_for_its_odometry_waits_for_it_at_most_odom_wait():
+    rec, inp = fed(odom_wait_s=0.05)
+    inp.on_imu(imu_msg(0), 0)
+    assert inp.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0) is None
+    assert inp.on_scan(scan_msg(50 * MS), 52 * MS) is None and inp.deadline == 102 * MS  # no odometry after 50 ms
+    assert inp.poll(101 * MS) is None and not rec.calls
+    cycle = inp.on_odom(odom_msg(100 * MS, (1.0, 0.0, 0.0)), 101 * MS)  # it covers the scan: the scan goes on
+    assert cycle.stamp_ns == 50 * MS and cycle.command is not None and rec.calls[0]["odometry"] is None
+    assert inp.on_scan(scan_msg(150 * MS), 150 * MS) is None  # waits; nothing comes
+    assert inp.poll(199 * MS) is None
+    cycle = inp.poll(200 * MS)  # waited 50 ms: on with the latest pose, counted
+    assert cycle.stamp_ns == 150 * MS and inp.odom_late == 1 and inp.held is None
+    assert rec.calls[1]["odometry"] == pytest.approx((0.5, 0.0, 0.0))  # from 0.5 m (interpolated) to the latest
+    assert inp.on_scan(scan_msg(250 * MS), 250 * MS) is None
+    cycle = inp.on_scan(scan_msg(350 * MS), 351 * MS)  # a newer scan: the waiting one goes on, this one waits
+    assert cycle.stamp_ns == 250 * MS and inp.held[0] == 350 * MS and inp.odom_late == 1
+    assert inp.on_scan(scan_msg(340 * MS), 352 * MS) is None and inp.dropped["scan"] == 1  # older than the waiting
+    assert inp.on_odom(odom_msg(400 * MS, (1.0, 0.0, 0.0)), 360 * MS).stamp_ns == 350 * MS
+    _, at_once = fed(odom_wait_s=0.0)
+    at_once.on_imu(imu_msg(0), 0)
+    at_once.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0)
+    assert at_once.on_scan(scan_msg(50 * MS), 50 * MS).command is not None  # 0: no waiting
+    for bad in (-0.1, math.nan, "0.1", True):
+        with pytest.raises(ValueError, match="odom_wait_s: expected seconds >= 0"):
+            FollowerInputs(Recorder(), odom_wait_s=bad)
+
+
 def test_a_person_is_used_once_and_carried_by_odometry():
-    rec, inp = fed()
+    rec, inp = fed(odom_wait_s=0.0)  # scans go on with the latest pose at once (waiting: tested below)
     inp.on_imu(imu_msg(0), 0)
     inp.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0)
     inp.on_odom(odom_msg(100 * MS, (0.5, 0.0, 0.0)), 100 * MS)
@@ -277,10 +307,44 @@ def test_staleness_by_receive_time():
     assert inp.stale(501 * MS).startswith("no scan for 0.50")
     inp.on_imu(imu_msg(0), 0)
     cycle = inp.on_scan(scan_msg(600 * MS), 600 * MS)  # the heading is 0.6 s old
-    assert cycle.stale == "heading 0.60 s old" and cycle.command is None and not rec.calls
+    assert (cycle.state, cycle.reason) == ("stale", "heading 0.60 s old") and cycle.command is None
+    assert (cycle.v, cycle.omega) == (0.0, 0.0) and not rec.calls
     inp.on_imu(imu_msg(650 * MS), 650 * MS)
     assert inp.stale(700 * MS) is None and inp.on_scan(scan_msg(700 * MS), 700 * MS).command is not None
     assert inp.stale(1201 * MS).startswith("no scan for 0.50")
+
+
+def _following(inp, ks, heading=True):
+    """Cycles ``ks`` (100 ms apart) with the person 2.5 m ahead, the IMU too unless ``heading`` is False."""
+    cycles = []
+    for k in ks:
+        t = k * 100 * MS
+        if heading:
+            inp.on_imu(imu_msg(t), t)
+            inp.on_person(ros.point_to_msg((2.5, 0.0), "base_link", stamp(t)), t)
+        cycles.append(inp.on_scan(scan_msg(t), t))
+    return cycles
+
+
+@pytest.mark.parametrize("dropout", ["heading", "scans"])
+def test_after_a_stop_the_command_ramps_from_zero_within_the_limits(dropout):
+    """The follower at full speed; then 1 s of stale cycles (no IMU) or no scans at all (the node's watchdog
+    publishes zero). The first command after is within accel_max of zero over one cycle, and the next ones
+    within it of the one before; the tracker still gets the whole gap as dt."""
+    rec, inp = fed()
+    cfg = rec.inner.config
+    before = _following(inp, range(15))
+    assert before[-1].v == cfg.v_max  # at full speed
+    if dropout == "heading":
+        stale = _following(inp, range(15, 25), heading=False)
+        assert [c.state for c in stale[-5:]] == ["stale"] * 5 and all(c.v == 0.0 for c in stale[-5:])
+    after = _following(inp, range(25, 32))
+    assert rec.calls[len(before) + (5 if dropout == "heading" else 0)]["dt"] == pytest.approx(
+        0.6 if dropout == "heading" else 1.1)  # the time since the last step
+    v = [0.0] + [c.v for c in after]
+    steps = np.diff(v)
+    assert after[0].state == "following" and 0 < after[0].v <= cfg.accel_max * 0.1 + 1e-12
+    assert np.all(np.abs(steps) <= cfg.accel_max * 0.1 + 1e-12), v
 
 
 def test_a_dropped_scan_is_counted_never_raised():
@@ -292,10 +356,41 @@ def test_a_dropped_scan_is_counted_never_raised():
     assert inp.on_scan(scan_msg(10 * MS, ranges=np.full(181, np.nan)), 10 * MS).command is not None
 
 
+def test_a_step_that_raises_is_an_error_cycle_and_the_next_goes_on():
+    rec, inp = fed()
+    inp.on_imu(imu_msg(0), 0)
+    real = rec.step
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("a bug in the follower")
+
+    rec.step = broken
+    cycle = inp.on_scan(scan_msg(0), 0)
+    assert (cycle.state, cycle.v, cycle.omega, cycle.command) == ("error", 0.0, 0.0, None)
+    assert cycle.reason == "Follower.step raised ZeroDivisionError: a bug in the follower" == inp.last_error
+    assert inp.errors == 1
+    rec.step = real
+    assert inp.on_scan(scan_msg(100 * MS), 100 * MS).command is not None
+
+
+def test_odometry_whose_difference_overflows_is_dropped_at_the_check():
+    rec, inp = fed()
+    for k, x in enumerate((1e308, -1e308, 1e9 + 1.0)):  # each finite; 1e308 - -1e308 is not
+        t = k * 100 * MS
+        inp.on_imu(imu_msg(t), t)
+        inp.on_odom(odom_msg(t, (x, 0.0, 0.0)), t)
+        assert inp.on_scan(scan_msg(t), t).command is not None
+    assert inp.dropped["odom"] == 3 and "farther than 1e+09 m" in inp.last_drop and inp.errors == 0
+    assert [c["odometry"] for c in rec.calls] == [None] * 3
+    with pytest.raises(ValueError, match=r"odom.pose.pose.position.x: 1e\+308 m is farther than"):
+        ros.check_odometry(odom_msg(0, (1e308, 0.0, 0.0)))
+    assert ros.check_odometry(odom_msg(0, (5e8, -1e7, 0.0)))[:2] == (5e8, -1e7)  # UTM-sized: taken
+
+
 def test_several_lasers_go_in_as_a_list_in_order():
     rec, inp = fed(lasers=2)
     inp.on_imu(imu_msg(0), 0)
-    assert inp.on_scan(scan_msg(0), 0).stale.startswith("no scan of laser 1")
+    assert inp.on_scan(scan_msg(0), 0).reason.startswith("no scan of laser 1")
     inp.on_scan(scan_msg(5 * MS, ranges=np.full(181, 2.0)), 5 * MS, laser=1)
     inp.on_scan(scan_msg(10 * MS), 10 * MS)
     scans = rec.calls[0]["scan"]

@@ -21,6 +21,10 @@ lifecycle, the clock and the watchdog.
   ``use_sim_time``): no scan for ``stale_timeout`` or a heading that old
   publishes a zero command and state "stale". Deactivation and shutdown
   publish a zero command.
+- No callback lets an exception out (one would end the node): a cycle that
+  raises, in the step or anywhere in a callback, publishes a zero command and
+  state "error" (level ERROR, the exception named in the status message and in
+  ``last_error``, counted in ``errors``), and the next message is taken as usual.
 """
 
 from __future__ import annotations
@@ -50,7 +54,7 @@ from visualization_msgs.msg import MarkerArray
 
 from ..follow import Follower
 from . import messages as m
-from .inputs import FollowerInputs, choose_nearest_ahead, choose_track
+from .inputs import FollowerInputs, choose_nearest_ahead, choose_track, describe
 from .params import follower_config, mounts, parameters
 from .rosmsg import to_ros
 
@@ -100,6 +104,7 @@ class FollowerNode(LifecycleNode):
         self._pubs: dict[str, Any] = {}
         self._subs: list[Any] = []
         self._timer: Any = None
+        self._wait_timer: Any = None  # a scan waits for its odometry until it fires
         self._service: Any = None
         self._active = False
         self._last: Any = None  # the last cycle's command
@@ -124,6 +129,9 @@ class FollowerNode(LifecycleNode):
             v = values[name]
             if not (isinstance(v, float) and math.isfinite(v) and v > 0):
                 raise ValueError(f"{name}: expected a number > 0, got {v!r}")
+        wait = values["odom_wait"]
+        if not (isinstance(wait, float) and math.isfinite(wait) and wait >= 0):
+            raise ValueError(f"odom_wait: expected seconds >= 0, got {wait!r}")
         if not values["scan_topics"] or not all(isinstance(t, str) and t for t in values["scan_topics"]):
             raise ValueError(f"scan_topics: expected one or more topic names, got {values['scan_topics']!r}")
         mounts(values["laser_poses"], len(values["scan_topics"]))
@@ -150,7 +158,7 @@ class FollowerNode(LifecycleNode):
         values = self.values()
         changed, self._changed, self._rebuild = self._changed, set(), False
         self._values.update({k: values[k] for k in changed})
-        if changed - {"stale_timeout", "person_max_range", "publish_window", "publish_markers"}:
+        if changed - {"stale_timeout", "person_max_range", "odom_wait", "publish_window", "publish_markers"}:
             self._build(self._values)
             self.inputs.reset_clock(self._now())  # type: ignore[union-attr]
             self.get_logger().info(f"{', '.join(sorted(changed))} changed: a new follower")
@@ -158,6 +166,7 @@ class FollowerNode(LifecycleNode):
             inputs = self.inputs
             assert inputs is not None
             inputs.stale_ns = int(self._values["stale_timeout"] * 1e9)
+            inputs.odom_wait_ns = int(round(self._values["odom_wait"] * 1e9))
             inputs.person_max_range = self._values["person_max_range"]
 
     def _build(self, values: dict[str, Any]) -> None:
@@ -165,9 +174,12 @@ class FollowerNode(LifecycleNode):
         self.follower = Follower(values["planner"], config)
         inputs = FollowerInputs(self.follower, lasers=len(values["scan_topics"]), heading=values["heading_source"],
                                 base_frame=values["base_frame"], odom_frame=values["odom_frame"],
-                                stale_s=values["stale_timeout"], person_max_range=values["person_max_range"])
+                                stale_s=values["stale_timeout"], person_max_range=values["person_max_range"],
+                                odom_wait_s=values["odom_wait"])
         if self.inputs is not None:
             inputs.dropped, inputs.received = self.inputs.dropped, self.inputs.received
+            inputs.errors, inputs.last_error = self.inputs.errors, self.inputs.last_error
+            inputs.odom_late = self.inputs.odom_late
         self.inputs = inputs
         self._rebuild = False
 
@@ -206,23 +218,23 @@ class FollowerNode(LifecycleNode):
         inputs = self.inputs
         assert inputs is not None
         inputs.reset_clock(self._now())
+        feed = self._feed
         self._subs = [
-            self.create_subscription(Odometry, values["odom_topic"], lambda msg: inputs.on_odom(msg, self._now()), qos),
-            self.create_subscription(Imu, values["imu_topic"], lambda msg: inputs.on_imu(msg, self._now()), qos),
+            self.create_subscription(Odometry, values["odom_topic"], feed("on_odom"), qos),
+            self.create_subscription(Imu, values["imu_topic"], feed("on_imu"), qos),
             self.create_subscription(PointStamped if values["person_type"] == "point" else PoseStamped,
-                                     values["person_topic"], lambda msg: inputs.on_person(msg, self._now()), qos),
-            self.create_subscription(Float64, values["person_bearing_topic"],
-                                     lambda msg: inputs.on_bearing(msg, self._now()), qos),
-            self.create_subscription(Float32MultiArray, values["people_similarity_topic"],
-                                     lambda msg: inputs.on_similarities(msg, self._now()), qos),
-            self.create_subscription(PoseArray, values["people_topic"], lambda msg: inputs.on_people(msg, self._now()),
+                                     values["person_topic"], feed("on_person"), qos),
+            self.create_subscription(Float64, values["person_bearing_topic"], feed("on_bearing"), qos),
+            self.create_subscription(Float32MultiArray, values["people_similarity_topic"], feed("on_similarities"),
                                      qos),
-            self.create_subscription(Int32, "~/target_id", self._on_target_id, 10),
+            self.create_subscription(PoseArray, values["people_topic"], feed("on_people"), qos),
+            self.create_subscription(Int32, "~/target_id", self._guarded(self._on_target_id), 10),
         ]
         for i, topic in enumerate(values["scan_topics"]):  # last: see the module's docstring
-            self._subs.append(self.create_subscription(LaserScan, topic, partial(self._on_scan, laser=i), qos))
+            self._subs.append(self.create_subscription(LaserScan, topic,
+                                                       self._guarded(partial(self._on_scan, laser=i)), qos))
         clock = self.get_clock() if self._sim_time() else self._steady
-        self._timer = self.create_timer(WATCHDOG_S, self._watchdog, clock=clock)
+        self._timer = self.create_timer(WATCHDOG_S, self._guarded(self._watchdog), clock=clock)
         result = super().on_activate(state)
         self._active = True
         self._publish_state(self._stamp_now(), "stale", "activated: no scan yet", m.STALE)
@@ -250,9 +262,10 @@ class FollowerNode(LifecycleNode):
         for sub in self._subs:
             self.destroy_subscription(sub)
         self._subs = []
-        if self._timer is not None:
-            self.destroy_timer(self._timer)
-            self._timer = None
+        for timer in (self._timer, self._wait_timer):
+            if timer is not None:
+                self.destroy_timer(timer)
+        self._timer = self._wait_timer = None
 
     def _teardown_outputs(self) -> None:
         for pub in self._pubs.values():
@@ -276,6 +289,79 @@ class FollowerNode(LifecycleNode):
 
     # -- the cycle ----------------------------------------------------------
 
+    def _guarded(self, callback: Any) -> Any:
+        """``callback`` that never raises into the executor: an exception is a failed cycle (see `_fail()`)."""
+        def run(*args: Any) -> Any:
+            try:
+                return callback(*args)
+            except Exception as exc:  # one bad cycle must not end the node
+                name = getattr(callback, "__name__", None) or getattr(getattr(callback, "func", None), "__name__", "")
+                self._fail(f"{name.lstrip('_') or 'a callback'} raised {describe(exc)}")
+                return None
+
+        return run
+
+    def _feed(self, method: str) -> Any:
+        """A subscription's callback: the message to the inputs' ``method`` (looked up at each message: a new
+        follower has new inputs) with its receive time, guarded; a scan that waited for odometry and goes on
+        now (``on_odom`` returns its cycle) is published."""
+        def take(msg: Any) -> None:
+            began = time.perf_counter()
+            self._poll()
+            inputs = self.inputs
+            if inputs is None or not self._active:
+                return
+            cycle = getattr(inputs, method)(msg, self._now())
+            if cycle is not None:
+                self._answer(cycle, began)
+
+        take.__name__ = method
+        return self._guarded(take)
+
+    def _poll(self) -> None:
+        """A scan that has waited odom_wait for its odometry goes on now."""
+        inputs = self.inputs
+        if inputs is not None and inputs.held is not None and self._active:
+            began = time.perf_counter()
+            cycle = inputs.poll(self._now())
+            if cycle is not None:
+                self._answer(cycle, began)
+
+    def _arm(self) -> None:
+        """A one-shot timer at the waiting scan's deadline (the odometry may come first: then it finds none)."""
+        inputs = self.inputs
+        if inputs is None or inputs.deadline is None or self._wait_timer is not None:
+            return
+        clock = self.get_clock() if self._sim_time() else self._steady
+
+        def fire() -> None:
+            self.destroy_timer(self._wait_timer)
+            self._wait_timer = None
+            self._poll()
+            self._arm()  # a newer scan may wait now
+
+        delay = max(1e-4, (inputs.deadline - self._now()) / 1e9)
+        self._wait_timer = self.create_timer(delay, self._guarded(fire), clock=clock)
+
+    def _fail(self, reason: str, stamp_ns: int | None = None, counted: bool = False) -> None:
+        """A zero command and state "error" (level ERROR, ``reason`` in the status message), counted in the
+        inputs' ``errors`` unless they did (``counted``: a step that raised)."""
+        inputs = self.inputs
+        if inputs is not None:
+            inputs.stop()
+            if not counted:
+                inputs.errors += 1
+                inputs.last_error = reason
+        self.get_logger().error(f"a cycle failed: {reason}; a zero command, the next cycle goes on",
+                                throttle_duration_sec=1.0)
+        if not self._pubs:
+            return
+        stamp = self._stamp_now() if stamp_ns is None else stamp_ns
+        try:
+            self._publish_twist((0.0, 0.0), stamp)
+        finally:
+            self._publish_state(stamp, "error", reason, m.ERROR)
+
     def _on_scan(self, msg: Any, laser: int) -> None:
         began = time.perf_counter()
         if self._rebuild:
@@ -283,23 +369,34 @@ class FollowerNode(LifecycleNode):
         inputs = self.inputs
         if inputs is None or not self._active:
             return
+        self._poll()
         cycle = inputs.on_scan(msg, self._now(), laser)
-        if cycle is None:
-            return
-        if cycle.stale is not None:
-            self._stop(cycle.stale, cycle.stamp_ns)
-            return
-        self._publish(cycle.stamp_ns, cycle.command, cycle.inputs, began)
+        if cycle is not None:
+            self._answer(cycle, began)
+        self._arm()
+
+    def _answer(self, cycle: Any, began: float) -> None:
+        """Publish a cycle's outcome: the command and what goes with it, or a stop (stale, error)."""
+        stamp = self._stamp_now() if cycle.stamp_ns is None else cycle.stamp_ns
+        if cycle.state == "error":
+            self._fail(cycle.reason or "error", stamp, counted=True)
+        elif cycle.command is None:
+            self._stop(cycle.reason or cycle.state, stamp)
+        else:
+            self._publish(stamp, cycle.command, cycle.inputs, began)
 
     def _watchdog(self) -> None:
         if self.inputs is None or not self._active:
             return
+        self._poll()
         reason = self.inputs.stale(self._now())
         if reason is not None:
             self._stop(reason)
 
     def _stop(self, reason: str, stamp_ns: int | None = None) -> None:
         """A zero command and state "stale" (the reason in the status message)."""
+        if self.inputs is not None:
+            self.inputs.stop()
         if not self._pubs:
             return
         stamp = self._stamp_now() if stamp_ns is None else stamp_ns
@@ -363,6 +460,10 @@ class FollowerNode(LifecycleNode):
             values.update({f"dropped_{k}": n for k, n in sorted(inputs.dropped.items())})
             if inputs.dropped:
                 values["last_dropped"] = getattr(inputs, "last_drop", "")
+            values["odom_late"] = inputs.odom_late
+            values["errors"] = inputs.errors
+            if inputs.errors:
+                values["last_error"] = inputs.last_error
         self._pubs["state"].publish(to_ros(DiagnosticArray, m.state_to_msg(
             values, _stamp(stamp_ns), name=self.get_fully_qualified_name(), level=level, message=message)))
 
@@ -371,7 +472,10 @@ class FollowerNode(LifecycleNode):
         (self.get_logger().info if ok else self.get_logger().warning)(f"~/target_id: {text}")
 
     def _on_set_target(self, request: Any, response: Any) -> Any:
-        ok, text = choose_nearest_ahead(self.follower, self._last)
+        try:
+            ok, text = choose_nearest_ahead(self.follower, self._last)
+        except Exception as exc:  # answered, never raised into the executor
+            ok, text = False, f"set_target raised {describe(exc)}"
         response.success, response.message = ok, text
         return response
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .inputs import FollowerInputs
-from .messages import imu_to_msg, odometry_to_msg, people_to_msg, point_to_msg, scan_to_msg
+from .writing import imu_to_msg, odometry_to_msg, people_to_msg, point_to_msg, scan_to_msg
 
 __all__ = ["SIM_T0_NS", "Frames", "MessageLink", "SensorMessages", "cycle_from_state", "cycle_stamp_ns", "laser_frame",
            "scan_topics"]
@@ -120,7 +120,7 @@ class MessageLink:
         cycle = inp.on_scan(msgs["scan"], t)
         if cycle is None or cycle.command is None:
             raise RuntimeError(f"the message link dropped the cycle at {t} ns: {dict(inp.dropped)} "
-                               f"{cycle.stale if cycle else ''}")
+                               f"{cycle.reason if cycle else ''}")
         self.last = (cycle.command.v, cycle.command.omega)
         return cycle.command
 
