@@ -17,21 +17,21 @@ import math
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
 
 import numpy as np
 import numpy.typing as npt
 
 from .._files import open_replacing, replacing
 from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
-from ..frames import wrap
+from ..frames import arc_pose, wrap
 from ..stats import heading_change_stats
+from .config import SimConfig
 from .contacts import Contacts
 from .detector import Detection, Detector, DetectorStream
 from .scenarios import build_world, check_scenario, scenario, scenario_config
-from .sensors import REAR_MOUNT, Camera, Compass, Laser
 
-__all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "RunResult", "SimConfig", "Simulation",
+__all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "Link", "RunResult", "SimConfig", "Simulation",
            "detected_people", "detector_inputs", "make_planner", "simulate"]
 
 METRIC_KEYS = (
@@ -73,71 +73,6 @@ SUCCESS_MARGIN = 1.0
 #: The adapter takes the detection most like the followed person, if its similarity is at least
 #: this: midway between the default detector's means for the person (0.64) and anyone else (0.30).
 REID_THRESHOLD = 0.47
-
-
-@dataclass(frozen=True)
-class SimConfig:
-    """The simulated world around the follower (defaults: ALGORITHM.md §10).
-
-    ``follower`` owns every parameter of the robot's loop (radius, speeds,
-    margins, tracker, planner, the lasers' mounts); the rest is the world's:
-    the control period ``dt``, the sensors, and the wheel odometry's noise
-    (relative noise on the distance travelled, and rad per sqrt(s) on the
-    turn) that the follower receives. Each laser casts from its mount:
-    ``laser`` from the follower's first mount (``laser_pose``), ``rear_laser``
-    (None: no rear laser) from its second; a follower with one mount is given
-    `REAR_MOUNT` as the second when a rear laser is
-    set. ``detector``: a [`Detector`][atstar.sim.detector.Detector] (the default:
-    misses, false positives, noise growing with range, latency, an appearance
-    score) or ``"ideal"``, the oracle ``camera`` (the followed person alone,
-    their bearing and a coarse range from their apparent size, at once).
-    ``camera_range`` gives the follower the detection's range (its ``target``);
-    without it only the bearing goes in (the paper's method: the range comes
-    from the laser). ``latency``: the wheels apply each command this many
-    cycles late (0: in the cycle it is sent); the odometry measures the motion
-    applied.
-    """
-
-    dt: float = 0.1
-    follower: FollowerConfig = field(default_factory=FollowerConfig)
-    laser: Laser = field(default_factory=Laser)
-    rear_laser: Laser | None = None
-    compass: Compass = field(default_factory=Compass)
-    camera: Camera = field(default_factory=Camera)
-    camera_range: bool = True
-    detector: Detector | str = field(default_factory=Detector)
-    odometry_noise: float = 0.02
-    odometry_turn_noise: float = 0.02
-    latency: int = 0
-
-    def __post_init__(self) -> None:
-        if isinstance(self.latency, bool) or not isinstance(self.latency, int) or self.latency < 0:
-            raise ValueError(f"latency: expected a whole number of cycles >= 0, got {self.latency!r}")
-        if not (isinstance(self.dt, (int, float)) and math.isfinite(self.dt) and self.dt > 0):
-            raise ValueError(f"dt: expected a finite value > 0, got {self.dt!r}")
-        for name in ("odometry_noise", "odometry_turn_noise"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name}: expected a finite value >= 0, got {v!r}")
-        if not isinstance(self.follower, FollowerConfig):
-            raise TypeError(f"follower: expected a FollowerConfig, got {type(self.follower).__name__}")
-        if not (isinstance(self.detector, Detector) or self.detector == "ideal"):
-            raise ValueError(f"detector: expected a Detector or 'ideal', got {self.detector!r}")
-        if self.rear_laser is not None and not isinstance(self.rear_laser, Laser):
-            raise TypeError(f"rear_laser: expected a Laser or None, got {type(self.rear_laser).__name__}")
-        mounts = self.follower.mounts
-        if self.rear_laser is not None and len(mounts) == 1:
-            from dataclasses import replace
-
-            object.__setattr__(self, "follower", replace(self.follower, lasers=(mounts[0], REAR_MOUNT)))
-        if len(self.follower.mounts) != len(self.lasers):
-            raise ValueError(f"follower.lasers: {len(self.follower.mounts)} mounts for {len(self.lasers)} simulated "
-                             "lasers (laser, rear_laser)")
-
-    @property
-    def lasers(self) -> tuple[Laser, ...]:
-        """The simulated lasers, in the order of the follower's mounts."""
-        return (self.laser,) if self.rear_laser is None else (self.laser, self.rear_laser)
 
 
 @dataclass
@@ -385,7 +320,7 @@ def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
     if not world.discs:
         return math.inf
     xy, present = world.disc_states(world.t)
-    table = world._table()
+    table = world.disc_arrays()
     people = present & table.person
     if not people.any():
         return math.inf
@@ -395,17 +330,6 @@ def _people_gap(world: Any, x: float, y: float, radius: float) -> float:
 def _clearance(world: Any, x: float, y: float) -> float:
     """Distance (m) from (x, y) to the nearest obstacle surface or the person's body (negative inside)."""
     return float(min(world.clearance(x, y), math.hypot(world.person.x - x, world.person.y - y) - world.person.radius))
-
-
-def _move(x: float, y: float, theta: float, v: float, omega: float, dt: float) -> tuple[float, float, float]:
-    """Unicycle kinematics, an exact arc."""
-    if abs(omega) > 1e-9:
-        x += v / omega * (math.sin(theta + omega * dt) - math.sin(theta))
-        y -= v / omega * (math.cos(theta + omega * dt) - math.cos(theta))
-    else:
-        x += v * dt * math.cos(theta)
-        y += v * dt * math.sin(theta)
-    return x, y, float(wrap(theta + omega * dt))
 
 
 #: Cycles of odometry the adapter keeps to move a late detection into the present.
@@ -586,7 +510,8 @@ class Simulation:
         self.odometry = self.sensors.odometry(v, omega)
         self.moved.append(self.odometry)
         person_before = (world.person.x, world.person.y)
-        self.x, self.y, self.theta = _move(x, y, theta, v, omega, cfg.dt)
+        self.x, self.y, theta1 = arc_pose(v, omega, cfg.dt, (x, y, theta))  # unicycle kinematics, an exact arc
+        self.theta = float(wrap(theta1))
         world.step(cfg.dt)
         self.contacts.step(t, (x, y, theta), v, omega, person_before, (world.person.x, world.person.y))
         self.k += 1
@@ -607,7 +532,7 @@ class Simulation:
         pts = np.array([[world.person.x, world.person.y]])
         if world.discs:
             xy, present = world.disc_states(world.t)
-            idx = np.flatnonzero(present & world._table().person)
+            idx = np.flatnonzero(present & world.disc_arrays().person)
             keys += idx.tolist()
             pts = np.vstack([pts, xy[idx]])
         c, s = math.cos(theta), math.sin(theta)
@@ -640,6 +565,13 @@ class Simulation:
                          track_frames=self.track_frames)
 
 
+class Link(Protocol):
+    """A way from a cycle's sensor readings (what [`Simulation.sense()`][atstar.sim.Simulation.sense]
+    gives) to the follower's [`atstar.Command`][atstar.Command]: ``simulate(..., link=...)``."""
+
+    def step(self, readings: dict[str, Any]) -> Any: ...
+
+
 def simulate(
     spec: str | dict[str, Any],
     planner: str | Any = "atstar",
@@ -649,7 +581,7 @@ def simulate(
     snapshot_every: int = 0,
     progress: Callable[[int, int], None] | None = None,
     record_inputs: bool = False,
-    as_messages: bool = False,
+    link: Callable[[Follower, SimConfig], Link] | None = None,
 ) -> RunResult:
     """Run one scenario with one planner; seeded and deterministic.
 
@@ -658,18 +590,18 @@ def simulate(
     plan and pose of every n-th cycle and of every thinning re-plan (for
     pictures and animations). ``progress(cycle, total)`` is called per cycle.
     ``record_inputs`` keeps the follower's inputs per cycle (``RunResult.inputs``).
-    ``as_messages`` sends the sensors to the follower as the ROS 2 messages
-    ``atstar ros2 sim`` publishes, read back as ``atstar ros2 follow`` reads
-    them (float32 ranges, quaternions, odometry poses; see
-    [`atstar.ros.simio.MessageLink`][atstar.ros.simio.MessageLink]): the in-process twin of a run over ROS 2.
+    ``link`` is the way the readings reach the follower: ``link(follower, config)`` makes a
+    [`Link`][Link], whose ``step(readings)`` returns the follower's [`atstar.Command`][atstar.Command];
+    None calls ``Follower.step`` with the readings. [`atstar.ros.simio.MessageLink`][atstar.ros.simio.MessageLink]
+    is one: it sends them as the ROS 2 messages
+    ``atstar ros2 sim`` publishes, read back as ``atstar ros2 follow`` reads them (float32 ranges,
+    quaternions, odometry poses): the in-process twin of a run over ROS 2 (``atstar run --as-messages``).
     """
     sim = Simulation(spec, seed=seed, config=config, snapshot_every=snapshot_every, record_inputs=record_inputs)
     follower = Follower(planner, sim.config.follower)
     pname = planner if isinstance(planner, str) else follower.planner_name
-    if as_messages:
-        from ..ros.simio import MessageLink
-
-        step: Callable[[dict[str, Any]], Any] = MessageLink(follower, sim.config).step
+    if link is not None:
+        step: Callable[[dict[str, Any]], Any] = link(follower, sim.config).step
     else:
         def step(inp: dict[str, Any]) -> Any:
             return follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
