@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
+#include "atstar/arc.hpp"
 #include "atstar/safety.hpp"
 
 namespace atstar_bind {
@@ -101,6 +102,15 @@ class PySafety {
 }  // namespace
 
 void init_safety(py::module_& m) {
+  m.def(
+      "arc_pose",
+      [](double v, double omega, double t) {
+        double x, y, th;
+        atstar::arc_pose(v, omega, t, x, y, th);
+        return py::make_tuple(x, y, th);
+      },
+      py::arg("v"), py::arg("omega"), py::arg("t"),
+      "The pose (x, y, theta) after t s of (v, omega) from the origin, heading 0: the core's arc (arc.hpp).");
   // The options as a struct with the core's defaults (as TrackerCore's and PerceptionCore's keyword
   // arguments fill theirs): atstar.follow.Safety sets the fields FollowerConfig owns, by name.
   py::class_<atstar::SafetyOptions>(m, "SafetyOptions")

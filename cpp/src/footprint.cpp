@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "atstar/arc.hpp"
 #include "atstar/types.hpp"
 
 namespace atstar {
@@ -123,10 +124,6 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Below this turn rate (rad/s), or a turning radius above this (m), the motion is a straight line (as the
-// safety layer's arcs: over 3 m of travel a radius of 1e6 m strays 5 µm from the line).
-constexpr double kStraightOmega = 1e-9;
-constexpr double kStraightRadius = 1e6;
 
 // How far a point turns, in the direction `sign` (+1 counter-clockwise), from the direction u to the
 // direction w (both about the same centre), as a "diamond angle" in [0, 4): not the angle, but in the

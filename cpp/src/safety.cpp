@@ -5,15 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "atstar/arc.hpp"
+
 namespace atstar {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTwoPi = 6.283185307179586;
-// Below this turn rate (rad/s), or a radius above this (m), an arc is a straight line.
-constexpr double kStraightOmega = 1e-9;
-constexpr double kStraightRadius = 1e6;
 // A point already within the margin is judged this far (m) or this much turn (rad) ahead: does the
 // motion bring the robot closer?
 constexpr double kProbeDistance = 0.02;
@@ -46,18 +45,6 @@ void positive(double v, const char* name) {
 void nonnegative(double v, const char* name) {
   if (!(std::isfinite(v) && v >= 0)) {
     throw std::invalid_argument(std::string(name) + ": expected a finite value >= 0, got " + std::to_string(v));
-  }
-}
-
-// The robot's pose after t seconds of (v, omega) from the origin, heading 0 (an exact arc).
-void arc_pose(double v, double omega, double t, double& x, double& y, double& th) {
-  th = omega * t;
-  if (std::fabs(omega) > kStraightOmega) {
-    x = v / omega * std::sin(th);
-    y = v / omega * (1.0 - std::cos(th));
-  } else {
-    x = v * t;
-    y = 0.0;
   }
 }
 

@@ -371,6 +371,8 @@ def grid_clearance(
     reach: float,
 ) -> float: ...
 
+def arc_pose(v: float, omega: float, t: float) -> tuple[float, float, float]: ...
+
 class SafetyOptions:
     mode: int
     horizon: float

@@ -55,7 +55,8 @@ def arc_pose(v: float, omega: float, t: float | Array,
     and, for ``|omega| <=`` [`STRAIGHT_OMEGA`][STRAIGHT_OMEGA], its limit omega -> 0, the straight
     line ``x0 + v t cos theta0``, ``y0 + v t sin theta0``. From the origin (the default ``start``)
     this is the robot's motion in its own frame, ``v / omega sin(omega t)``,
-    ``v / omega (1 - cos(omega t))``, as the C++ safety core's ``arc_pose`` computes it.
+    ``v / omega (1 - cos(omega t))``, as the C++ core's one arc (``cpp/include/atstar/arc.hpp``,
+    ``atstar._core.arc_pose``) computes it, bit for bit.
 
     ``t`` a number: floats (``math``, the same libm as the C++ core); an array of times: arrays
     of its shape (numpy). Returns (x, y, theta).

@@ -114,3 +114,15 @@ def test_the_safety_cores_rollout_agrees(v, omega):
         point = np.array([[x + ahead * math.cos(th), y + ahead * math.sin(th)]])
         stop, _ = safety.times(v, omega, point, PredictedPeople.none())
         assert stop == pytest.approx(t_star, abs=1e-9)
+
+
+def test_the_python_arc_is_the_cores_bit_for_bit():
+    """atstar.frames.arc_pose from the origin and the core's arc (cpp/include/atstar/arc.hpp, the one
+    C++ copy the safety layer and the swept footprint use): the same numbers, bit for bit."""
+    from atstar import _core
+
+    rng = np.random.default_rng(32)
+    cases = [(1.0, 0.0, 2.0), (-0.7, 1e-9, 1.5), (0.5, 2e-9, 1.0), (0.0, 1.2, 0.4), (1.5, -1.5, 2.0)]
+    cases += [tuple(x) for x in rng.uniform(-2.0, 2.0, (200, 3))]
+    for v, omega, t in cases:
+        assert arc_pose(float(v), float(omega), float(t)) == _core.arc_pose(float(v), float(omega), float(t))
