@@ -311,3 +311,28 @@ def test_rosbags_messages_in_and_out(rosbags_stores, store):
     assert ros.pose2d_from_msg(odom) == pytest.approx((2.0, 1.0, 0.3))
     imu = through_bytes({"orientation": quat(-1.1)}, "sensor_msgs/msg/Imu")
     assert ros.yaw_from_msg(imu) == pytest.approx(-1.1)
+
+
+def test_fields_are_read_by_key_from_any_mapping_and_by_attribute_from_anything_else():
+    """The message layer reads a field by key from a Mapping (a dict, an OrderedDict, a mapping
+    proxy) and by attribute from anything else (rclpy's and rosbags' message classes), each type
+    asked once; a missing part is missing, whatever the type."""
+    import collections
+    import types
+
+    from atstar.ros.fields import _MISSING, _field
+
+    class Message:
+        def __init__(self, **kw):
+            self.__dict__.update(kw)
+
+        def get(self, key, default=None):  # a method named get does not make it a Mapping
+            return "not a field"
+
+    inner = Message(x=1.5)
+    for msg in ({"pose": {"position": inner}}, collections.OrderedDict(pose={"position": inner}),
+                types.MappingProxyType({"pose": types.MappingProxyType({"position": inner})}),
+                Message(pose=Message(position=inner))):
+        assert _field(msg, "pose.position.x") == 1.5
+        assert _field(msg, "pose.position.y") is _MISSING
+        assert _field(msg, "pose.orientation.x") is _MISSING

@@ -15,14 +15,24 @@ __all__ = ["float32", "quaternion_from_yaw", "stamp_to_msg", "yaw_from_quaternio
 _MISSING = object()
 
 
+_PATHS: dict[str, tuple[str, ...]] = {}  # "a.b" -> ("a", "b"), split once
+_MAPPING: dict[type, bool] = {dict: True}  # whether a type is a Mapping, asked once per type
+
+
 def _field(msg: Any, path: str) -> Any:
-    """``msg.a.b`` (or ``msg["a"]["b"]``) for ``path = "a.b"``; ``_MISSING`` where a part is absent."""
+    """``msg.a.b`` (or ``msg["a"]["b"]``) for ``path = "a.b"``; ``_MISSING`` where a part is absent.
+    A message class (rclpy's, rosbags') is read by attribute, a Mapping by key; which one a type is
+    is asked once (``isinstance(x, Mapping)`` goes through the ABC machinery every time)."""
+    keys = _PATHS.get(path)
+    if keys is None:
+        keys = _PATHS[path] = tuple(path.split("."))
     value = msg
-    for key in path.split("."):
-        if isinstance(value, Mapping):
-            value = value.get(key, _MISSING)
-        else:
-            value = getattr(value, key, _MISSING)
+    for key in keys:
+        kind = type(value)
+        mapping = _MAPPING.get(kind)
+        if mapping is None:
+            mapping = _MAPPING[kind] = isinstance(value, Mapping)
+        value = value.get(key, _MISSING) if mapping else getattr(value, key, _MISSING)
         if value is _MISSING:
             return _MISSING
     return value
