@@ -298,7 +298,7 @@ class Follower:
         t4 = time.perf_counter()
         heading_w = plan.heading if plan is not None and plan.heading is not None else None
         self._note_travel(dx, dt)
-        may_reverse = self._sees_behind(scans, reading.beams) or sum(self._travel) >= cfg.backoff_speed * dt
+        may_reverse = sum(self._travel) >= cfg.backoff_speed * dt or self._sees_behind(scans, reading.beams)
         self.controller.may_reverse = may_reverse
         self.controller.crowded = self._crowded(view.points, view.nearest)
         v_d, w_d, state = self.controller.step(estimate, heading_w, self.tracker.ever_seen, dt)
