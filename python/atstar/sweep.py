@@ -339,7 +339,7 @@ def read_rows(path: str) -> list[dict[str, Any]]:
                 row[k] = v
             elif k in ("task", "seed"):
                 row[k] = int(v)
-            elif k == "success":
+            elif k in ("success", "timeout"):
                 row[k] = None if v in ("", "None") else v == "True"
             else:
                 row[k] = None if v in ("", "None") else float(v)

@@ -157,3 +157,31 @@ def test_lost_target_stops_after_the_timeout():
                          "astar", seed=0)
     assert never.end_reason == "no_target since t = 0.0 s" and never.metrics["path_length_m"] == 0
     assert never.metrics["max_heading_change_deg"] is None  # undefined, but present
+
+
+def test_the_robots_own_motion_and_the_fields_measures():
+    """Issue 33's robot-level metrics, from the applied command (after latency) as the log holds it:
+    angular jerk, left-right swings of omega, time at the omega limit, speed / acceleration / jerk,
+    stalled time, time-out, the least time before collision, the cycles the safety layer changed and
+    the heading measures over the cycles it left alone."""
+    from atstar.sim.runner import OMEGA_LIMIT_SHARE, SWING_OMEGA, _swings
+
+    assert _swings(np.array([0.0, 0.3, 0.1, -0.3, -0.1, 0.25, 0.3, 0.15, -0.19]), 0.2) == 2  # +, -, +; -0.19 inside
+    assert _swings(np.zeros(5), 0.2) == 0
+    run = sim.simulate(sim.scenario("crossing"), "atstar", seed=3)
+    log, m, dt = run.log, run.metrics, 0.1
+    va, wa = log["v_applied"], log["omega_applied"]
+    assert m["angular_jerk_applied_mean"] == pytest.approx(np.abs(np.diff(wa, 2)).mean() / dt**2, abs=1e-4)
+    side = [1 if w > SWING_OMEGA else -1 for w in wa if abs(w) > SWING_OMEGA]
+    assert m["omega_swings"] == sum(a != b for a, b in zip(side, side[1:]))
+    cfg = sim.SimConfig().follower
+    assert m["omega_limit_s"] == pytest.approx(np.sum(np.abs(wa) >= OMEGA_LIMIT_SHARE * cfg.omega_max) * dt)
+    assert m["speed_max_mps"] == pytest.approx(np.abs(va).max(), abs=1e-4) and m["speed_max_mps"] <= cfg.v_max
+    assert m["accel_max_mps2"] <= cfg.decel_max + 1e-6  # the vehicle limits hold at the wheels
+    changed = log["safety_changed"].astype(bool)
+    assert m["safety_changed_ratio"] == pytest.approx(changed.mean(), abs=1e-4)
+    assert changed.any()  # a crossing walker: the safety layer acts in this scene
+    assert m["min_ttc_s"] is None or m["min_ttc_s"] >= 0
+    assert m["max_heading_change_unchanged_deg"] <= m["max_heading_change_deg"] + 1e-9
+    assert m["timeout"] == (not m["success"] and m["collisions"] == 0)
+    assert 0 <= m["stalled_s"] <= len(va) * dt

@@ -64,8 +64,33 @@ METRIC_KEYS = (
     "target_id_switches",
     "jerk_mean",
     "angular_jerk_mean",
+    # the robot's own motion (the applied command, after latency) and the field's measures
+    "angular_jerk_applied_mean",
+    "omega_swings",
+    "omega_limit_s",
+    "speed_mean_mps",
+    "speed_max_mps",
+    "accel_mean_mps2",
+    "accel_max_mps2",
+    "jerk_applied_mean",
+    "jerk_applied_max",
+    "stalled_s",
+    "timeout",
+    "min_ttc_s",
+    "safety_changed_ratio",
+    "max_heading_change_unchanged_deg",
+    "p95_heading_change_unchanged_deg",
 )
 
+#: A left-right swing: the applied turn rate goes from beyond +this to beyond -this (rad/s), or back.
+SWING_OMEGA = 0.2
+#: The turn rate counts as at its limit from this share of omega_max on.
+OMEGA_LIMIT_SHARE = 0.98
+#: Stalled: the robot stands (|v|, |omega| below these, m/s and rad/s) while the person is farther than
+#: the following distance plus STALL_MARGIN (m) — it should be following.
+STALL_V = 0.05
+STALL_OMEGA = 0.05
+STALL_MARGIN = 0.5
 #: Another person's disc this close (m) to the robot's disc is an intrusion (Follow-Bench's personal space).
 INTRUSION = 0.45
 #: A run succeeds when it ends with the person within the following distance plus this (m).
@@ -157,6 +182,16 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
     states = log["state"]
     stops = int(np.sum((states[1:] == "emergency_stop") & (states[:-1] != "emergency_stop"))) + int(
         len(states) > 0 and states[0] == "emergency_stop")
+    va, wa = log["v_applied"].astype(float), log["omega_applied"].astype(float)
+    accel = np.abs(np.diff(va)) / dt
+    jerk_v = np.abs(np.diff(va, 2)) / dt**2
+    changed = log["safety_changed"].astype(bool) if "safety_changed" in log else np.zeros(n, dtype=bool)
+    ttc = log["ttc"].astype(float) if "ttc" in log else np.full(n, math.inf)
+    g = log["desired_heading"].astype(float)
+    left_alone = np.isfinite(g[1:]) & np.isfinite(g[:-1]) & ~changed[1:] & ~changed[:-1]
+    dg_alone = np.degrees(np.abs(wrap(np.diff(g))))[left_alone] if n > 1 else np.zeros(0)
+    succeeded = bool(not counted and dist[-1] <= follow + SUCCESS_MARGIN and unseen_run <= follower.lost_timeout) \
+        if n else None
     return {
         **heading_change_stats(log["desired_heading"], follower.heading_threshold_deg),
         "robot_heading_change_max_deg": f(dth.max()) if len(dth) else None,
@@ -176,8 +211,7 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
         "planner_ms_p99": f(np.percentile(ms, 99)) if len(ms) else None,
         "thinning_replans": int(np.sum(log["thinned"])),
         "cycles": int(n),
-        "success": (bool(not counted and dist[-1] <= follow + SUCCESS_MARGIN and unseen_run <= follower.lost_timeout)
-                    if n else None),
+        "success": succeeded,
         "target_visible_ratio": f(seen.mean()) if n else None,
         "following_zone_ratio": f((np.abs(dist - follow) <= 0.5).mean()) if n else None,
         "intrusion_s": f((log["people_gap"] < INTRUSION).sum() * dt) if n else None,
@@ -185,7 +219,31 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
         "target_id_switches": switches,
         "jerk_mean": jerk(log["v"]),
         "angular_jerk_mean": jerk(log["omega"]),
+        "angular_jerk_applied_mean": jerk(wa),
+        "omega_swings": _swings(wa, SWING_OMEGA),
+        "omega_limit_s": f((np.abs(wa) >= OMEGA_LIMIT_SHARE * follower.omega_max).sum() * dt) if n else None,
+        "speed_mean_mps": f(np.abs(va).mean()) if n else None,
+        "speed_max_mps": f(np.abs(va).max()) if n else None,
+        "accel_mean_mps2": f(accel.mean()) if len(accel) else None,
+        "accel_max_mps2": f(accel.max()) if len(accel) else None,
+        "jerk_applied_mean": f(jerk_v.mean()) if len(jerk_v) else None,
+        "jerk_applied_max": f(jerk_v.max()) if len(jerk_v) else None,
+        "stalled_s": f(((np.abs(va) < STALL_V) & (np.abs(wa) < STALL_OMEGA) & (dist > follow + STALL_MARGIN)).sum()
+                       * dt) if n else None,
+        "timeout": (not succeeded and not counted) if n else None,
+        "min_ttc_s": f(ttc.min()) if n else None,
+        "safety_changed_ratio": f(changed.mean()) if n else None,
+        "max_heading_change_unchanged_deg": f(dg_alone.max()) if len(dg_alone) else None,
+        "p95_heading_change_unchanged_deg": f(np.percentile(dg_alone, 95)) if len(dg_alone) else None,
     }
+
+
+def _swings(omega: npt.NDArray[np.float64], threshold: float) -> int:
+    """Left-right swings of a turn-rate series: how often it goes from beyond +``threshold`` to beyond
+    -``threshold`` or back (the excursions in between, within the band, do not count)."""
+    side = np.sign(omega) * (np.abs(omega) > threshold)
+    beyond = side[side != 0]
+    return int(np.count_nonzero(beyond[1:] != beyond[:-1]))
 
 
 class _Sensors:
@@ -338,7 +396,7 @@ _MOTION_KEPT = 50
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
              "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults", "safety", "target_id",
-             "v_applied", "omega_applied")
+             "safety_changed", "ttc", "v_applied", "omega_applied")
 
 
 @dataclass(frozen=True)
@@ -358,7 +416,9 @@ class Cycle:
     ``stamp_ns`` is the scan's stamp (ns) and ``inputs`` what the follower was
     given, when messages went in; `stop()` makes the cycle of a robot that
     stands without a step (a zero command): ``state`` "stale" or "error",
-    ``reason`` why.
+    ``reason`` why. ``safety_changed``: the safety layer changed the command
+    (the check did not pass the desired one, or the monitor acted); ``ttc``:
+    the monitor's time before collision of the command it was given (s).
     """
 
     v: float
@@ -379,6 +439,8 @@ class Cycle:
     stamp_ns: int | None = None
     reason: str | None = None
     inputs: dict[str, Any] = field(default_factory=dict)
+    safety_changed: bool = False
+    ttc: float = math.inf
 
     @classmethod
     def of(cls, cmd: Any, prev_heading: float | None = None, *, stamp_ns: int | None = None,
@@ -392,7 +454,9 @@ class Cycle:
                    plan is not None and plan.skeleton is not None,
                    "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading,
                    -1 if cmd.estimate is None else getattr(cmd.estimate, "id", -1), stamp_ns, None,
-                   {} if inputs is None else inputs)
+                   {} if inputs is None else inputs,
+                   cmd.safety is not None and (not cmd.safety.passed or cmd.safety.action != "none"),
+                   math.inf if cmd.safety is None else float(cmd.safety.time_to_collision))
 
     @classmethod
     def stop(cls, stamp_ns: int | None, state: str, reason: str) -> Cycle:
@@ -496,7 +560,8 @@ class Simulation:
                           goal[0] if goal else -1, goal[1] if goal else -1, cycle.desired_heading,
                           cycle.window_heading, cycle.v, cycle.omega, cycle.planner_ms, clearance,
                           people_gap, cycle.branch, cycle.state, cycle.seen, cycle.thinned,
-                          self.sensors.faults, cycle.safety, cycle.target_id) + self._apply(cycle))
+                          self.sensors.faults, cycle.safety, cycle.target_id, cycle.safety_changed, cycle.ttc)
+                         + self._apply(cycle))
         cmd = cycle.command
         self._note_people(x, y, theta, cmd)
         plan = None if cmd is None else cmd.plan
