@@ -15,9 +15,10 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-import atstar
+from conftest import REPO
 
-PACKAGE = Path(atstar.__file__).parent
+#: The sources (not the installed copy: the documentation page lies beside them).
+PACKAGE = REPO / "python" / "atstar"
 
 #: The layers, lowest first.
 LAYERS = ("core", "follow", "sim", "ros", "cli")
@@ -209,7 +210,7 @@ def test_no_module_reaches_into_another_modules_objects():
 
 def test_the_layout_page_places_every_module():
     """docs/contributing/layout.md's table names every top-level module and subpackage in its layer's rows."""
-    page = (PACKAGE.parents[1] / "docs" / "contributing" / "layout.md").read_text(encoding="utf-8")
+    page = (REPO / "docs" / "contributing" / "layout.md").read_text(encoding="utf-8")
     rows: dict[str, str] = {}
     current = ""
     for line in page.splitlines():
