@@ -65,9 +65,13 @@ fi
 stage "libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, from the corpus in tests/fuzz/corpus"
 for target in astar thinning; do
   fresh=$(mktemp -d)  # new inputs go here; the corpus in the repo stays as it is
+  # the fuzzer's own status decides (under pipefail a `|| true` would leave PIPESTATUS at that of `true`)
+  rc=0
   build/checked/tests/fuzz/fuzz_$target -max_total_time="${ATSTAR_FUZZ_SECONDS:-60}" -print_final_stats=1 \
-    "$fresh" tests/fuzz/corpus/$target 2>&1 | grep -E "^(Done|stat::number_of_executed_units)|ERROR|SUMMARY" || true
-  test "${PIPESTATUS[0]}" -eq 0 || { echo "fuzz_$target found a failure" >&2; exit 1; }
+    "$fresh" tests/fuzz/corpus/$target > "$fresh.log" 2>&1 || rc=$?
+  grep -E "^(Done|stat::number_of_executed_units)|ERROR|SUMMARY" "$fresh.log" || true
+  [ "$rc" -eq 0 ] || { echo "fuzz_$target found a failure (exit $rc): see $fresh.log" >&2; exit 1; }
+  rm -f "$fresh.log"
   rm -rf "$fresh"
 done
 

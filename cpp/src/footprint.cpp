@@ -284,6 +284,7 @@ double SweptFootprint::circle_time(double px, double py, double limit) const {
 
 double SweptFootprint::line_time(double px, double py, double limit) const {
   // The point slides along -x at v (the robot drives along +x): q(s) = (px - sigma' s, py), s the travel.
+  if (v_ == 0.0) return kInf;  // a turn slower than kStraightOmega in place: nothing moves
   const double sigma = v_ > 0 ? -1.0 : 1.0;
   const double travel = std::fabs(v_) * limit;
   if (py < b_->ylo_ || py > b_->yhi_) return kInf;

@@ -21,6 +21,8 @@ constexpr double kProbeTurn = 0.02;
 // candidate's visits.
 constexpr double kGridCell = 0.3;
 constexpr double kGridStep = 0.3;
+// At most this many cells a side (a horizon or speed that reaches farther gets coarser cells).
+constexpr double kGridMaxCells = 256.0;
 // Unsafe candidates whose collision times differ by less than this (s), or predicted gaps by less than
 // this (m), rank alike on that key.
 constexpr double kSlackTie = 0.05;
@@ -161,9 +163,13 @@ class PointCheck {
     const double omega = std::max(std::fabs(m.w0), std::fabs(m.w1));
     const int n = static_cast<int>(std::ceil(std::max(travel / kProbeDistance, omega * o.horizon / kProbeTurn)));
     double th;
-    motion_pose(m, o.horizon / std::max(1, n), xp_, yp_, th);
+    const double probe = o.horizon / std::max(1, n);
+    motion_pose(m, probe, xp_, yp_, th);
     cp_ = std::cos(th);
     sp_ = std::sin(th);
+    arc_pose(m.v1, m.w1, probe, xq_, yq_, th);  // the same short step into the second piece, from where it starts
+    cq_ = std::cos(th);
+    sq_ = std::sin(th);
     tau_ = std::min(m.tau, o.horizon);
     rho_ = fp_.reach() + o.margin;
     speed_ = std::max(std::fabs(m.v0), std::fabs(m.v1));
@@ -175,18 +181,24 @@ class PointCheck {
     const double bound = speed_ * limit + rho_;
     if (px * px + py * py > bound * bound) return kInf;
     if (fp_.is_disc()) return motion_point_time(m_, px, py, rho_, limit);
+    const double qx = m_.c1 * (px - m_.x1) + m_.s1 * (py - m_.y1), qy = -m_.s1 * (px - m_.x1) + m_.c1 * (py - m_.y1);
     if (px * px + py * py <= rho_ * rho_) {
       const double d0 = fp_.distance(px, py);
       if (d0 < o_.margin) {
-        const bool closer = fp_.distance(cp_ * (px - xp_) + sp_ * (py - yp_), -sp_ * (px - xp_) + cp_ * (py - yp_)) < d0;
-        return closer ? 0.0 : kInf;
+        // within the margin already: the first piece's motion brings the robot closer, or (as for the
+        // disc) the second's does from where the first leaves it still within the margin
+        if (fp_.distance(cp_ * (px - xp_) + sp_ * (py - yp_), -sp_ * (px - xp_) + cp_ * (py - yp_)) < d0) return 0.0;
+        if (!(tau_ < limit)) return kInf;
+        const double d1 = fp_.distance(qx, qy);
+        if (d1 < o_.margin) {
+          const bool closer = fp_.distance(cq_ * (qx - xq_) + sq_ * (qy - yq_), -sq_ * (qx - xq_) + cq_ * (qy - yq_)) < d1;
+          return closer ? tau_ : kInf;
+        }
+        return tau_ + second_.contact_time(qx, qy, limit - tau_);  // out of it by then: the second piece from there
       }
     }
     double t = tau_ > 0 ? first_.contact_time(px, py, std::min(tau_, limit)) : kInf;
-    if (t == kInf && tau_ < limit) {
-      const double qx = m_.c1 * (px - m_.x1) + m_.s1 * (py - m_.y1), qy = -m_.s1 * (px - m_.x1) + m_.c1 * (py - m_.y1);
-      t = tau_ + second_.contact_time(qx, qy, limit - tau_);
-    }
+    if (t == kInf && tau_ < limit) t = tau_ + second_.contact_time(qx, qy, limit - tau_);
     return t;
   }
 
@@ -196,6 +208,7 @@ class PointCheck {
   const Motion& m_;
   SweptFootprint first_, second_;
   double xp_ = 0.0, yp_ = 0.0, cp_ = 1.0, sp_ = 0.0, tau_ = 0.0, rho_ = 0.0, speed_ = 0.0;
+  double xq_ = 0.0, yq_ = 0.0, cq_ = 1.0, sq_ = 0.0;
 };
 
 // The obstacle points on a grid of square cells in the robot frame, built once per check for all of
@@ -205,8 +218,8 @@ class PointGrid {
   // The points within `radius` of the origin, on cells of `cell` m.
   void build(const PointsView& pts, double radius, double cell) {
     xy_ = pts.xy;
-    cell_ = cell;
-    n_ = std::max(1, static_cast<int>(std::ceil(2.0 * radius / cell)));
+    cell_ = std::max(cell, 2.0 * radius / kGridMaxCells);  // coarser cells for a long reach: a bounded grid
+    n_ = std::max(1, static_cast<int>(std::ceil(2.0 * radius / cell_)));
     origin_ = -0.5 * n_ * cell;
     const std::size_t cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
     start_.assign(cells + 1, 0);
@@ -387,8 +400,11 @@ CollisionTimes vo_times(const Footprint& fp, const SafetyOptions& o, double v, d
   return out;
 }
 
-// The stopping requirement (s): the command holds for the reaction time, then the robot brakes at decel_max.
-double stop_time(const SafetyOptions& o, double v) { return o.reaction + std::fabs(v) / (2.0 * o.decel_max); }
+// The stopping requirement (s): the command holds for the reaction time, then the robot brakes at decel_max;
+// a polygon also has to stop turning (at alpha_max: turning in place sweeps its corners), a disc does not.
+double stop_time(const SafetyOptions& o, double v, double turning = 0.0) {
+  return o.reaction + std::max(std::fabs(v) / (2.0 * o.decel_max), std::fabs(turning) / (2.0 * o.alpha_max));
+}
 
 // The largest speed (m/s) from which the robot stops (reaction, then decel_max) within `distance` m.
 double stoppable_speed(const SafetyOptions& o, double distance) {
@@ -510,8 +526,9 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
     const double ramp = std::max(std::fabs(tv - v0) / rate, std::fabs(tw - omega0) / o.alpha_max);
     return at(v0, omega0, delay + 0.5 * ramp, tv, tw);
   };
-  auto slack = [&](double cv, const CollisionTimes& t) {
-    return std::min(std::min(t.stop, horizon) - stop_time(o, cv), std::min(t.people, horizon) - o.people_time);
+  auto slack = [&](double cv, double cw, const CollisionTimes& t) {
+    return std::min(std::min(t.stop, horizon) - stop_time(o, cv, fp.is_polygon() ? cw : 0.0),
+                    std::min(t.people, horizon) - o.people_time);
   };
   auto cost = [&](double cv, double cw) {
     const double dv = (cv - v) / o.v_max, dw = (cw - omega) / o.omega_max;
@@ -530,7 +547,7 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   grid.build(points, fastest * horizon + fp.reach() + o.margin, kGridCell);
   r.times = times_of(boundary, o, motion(tv0, tw0), points, people, grid);
   r.evaluated = 1;
-  double best_slack = slack(tv0, r.times);
+  double best_slack = slack(tv0, tw0, r.times);
   if (best_slack >= 0) return r;
   r.passed = false;
   double best_cost = cost(tv0, tw0), best_gap = r.times.gap, best_v = tv0, best_w = tw0;
@@ -541,7 +558,7 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
       const double cw = wlo + (whi - wlo) * j / (o.omega_samples - 1);
       const CollisionTimes t = times_of(boundary, o, motion(cv, cw), points, people, grid);
       ++r.evaluated;
-      const double s = slack(cv, t), c = cost(cv, cw);
+      const double s = slack(cv, cw, t), c = cost(cv, cw);
       const bool safe = s >= 0;
       bool better;
       if (safe) {

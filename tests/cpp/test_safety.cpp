@@ -262,6 +262,59 @@ TEST(the_polygon_check_meets_the_disc_closed_form_for_a_many_sided_disc) {
   CHECK(met > 100);
 }
 
+TEST(a_polygon_standing_within_the_margin_of_a_point_may_not_move_into_it) {
+  // From a standstill the command's first piece (the ramp's first half) does not move, so a point
+  // already within the margin is judged on the second piece, as the disc's is (a review found the
+  // polygon passed these: the body drove, or turned, into the point).
+  const std::vector<double> box = {-0.3, -0.25, 0.3, -0.25, 0.3, 0.25, -0.3, 0.25};
+  const Footprint fp(box.data(), 4);
+  SafetyOptions o;
+  o.margin = 0.1;
+  const std::vector<double> ahead = {0.35, 0.0};
+  CheckResult r = check_command(fp, o, 0.5, 0.0, 0.0, 0.0, 0.1, 0.0, view(ahead), PeopleView{});
+  CHECK(!r.passed);  // what it sends instead can stop before it touches
+  CHECK(r.times.stop >= o.reaction + std::fabs(r.v) / (2.0 * o.decel_max) - 1e-12);
+  const std::vector<double> corner = {0.34, 0.15};  // 4 cm off the front face, beside its left corner
+  r = check_command(fp, o, 0.0, -1.5, 0.0, 0.0, 0.1, 0.0, view(corner), PeopleView{});
+  CHECK(!r.passed);  // turning in place sweeps the corner into it: the turn has to be stoppable too
+  // leaving it is allowed: backing away from the point ahead
+  r = check_command(fp, o, -0.3, 0.0, 0.0, 0.0, 0.1, -0.3, view(ahead), PeopleView{});
+  CHECK(r.passed);
+}
+
+TEST(many_points_at_once_give_the_least_of_their_times) {
+  // The grid visits a candidate's cells in time order and stops past the earliest contact: the time
+  // of a whole scan equals the least of its points' times taken one at a time (each of which the
+  // oracle test checks), discs and polygons, lines and arcs.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<double> box = {-0.2, -0.28, 0.6, -0.28, 0.6, 0.28, -0.2, 0.28};
+  const Footprint poly(box.data(), 4), disc(0.4);
+  int hits = 0;
+  for (int scene = 0; scene < 60; ++scene) {
+    SafetyOptions o;
+    o.margin = 0.05 * u(rng);
+    const double v = -1.5 + 3.0 * u(rng), omega = scene % 4 == 0 ? 0.0 : -1.5 + 3.0 * u(rng);
+    std::vector<double> xy;
+    for (int i = 0; i < 80; ++i) {
+      const double r = 0.7 + 3.5 * u(rng), a = u(rng) * 6.283185307179586;
+      xy.push_back(r * std::cos(a));
+      xy.push_back(r * std::sin(a));
+    }
+    for (const Footprint* fp : {&poly, &disc}) {
+      const double all = collision_times(*fp, o, v, omega, view(xy), PeopleView{}).stop;
+      double least = kInf;
+      for (std::size_t i = 0; i < xy.size(); i += 2) {
+        const std::vector<double> one = {xy[i], xy[i + 1]};
+        least = std::min(least, collision_times(*fp, o, v, omega, view(one), PeopleView{}).stop);
+      }
+      CHECK_EQ(all, least);
+      if (least < kInf) ++hits;
+    }
+  }
+  CHECK(hits > 30);
+}
+
 TEST(people_in_time_rollout_and_velocity_obstacle) {
   SafetyOptions o = options();
   const Footprint fp(0.25);
