@@ -49,8 +49,13 @@ def require_ros2() -> None:
 
 
 def new_domain() -> int:
-    """A ROS_DOMAIN_ID for one test (1..100, spread by process id so that parallel runs rarely meet)."""
-    return 1 + (os.getpid() * 7 + next(_domains)) % 100
+    """A ROS_DOMAIN_ID for one test (1..100): each pytest-xdist worker in a band of its own (two workers
+    never share a domain), spread within it by process id so that parallel runs rarely meet."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "")  # gw0, gw1, ...
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1") or 1)
+    index = int(worker[2:]) if worker.startswith("gw") and worker[2:].isdigit() else 0
+    band = max(1, 100 // max(1, workers))
+    return 1 + (index % max(1, workers)) * band + (os.getpid() * 7 + next(_domains)) % band
 
 
 def ros_env(domain: int) -> dict[str, str]:

@@ -249,10 +249,31 @@ def test_a_scan_early_for_its_odometry_waits_for_it_at_most_odom_wait():
     assert cycle.stamp_ns == 150 * MS and inp.odom_late == 1 and inp.held is None
     assert rec.calls[1]["odometry"] == pytest.approx((0.5, 0.0, 0.0))  # from 0.5 m (interpolated) to the latest
     assert inp.on_scan(scan_msg(250 * MS), 250 * MS) is None
-    cycle = inp.on_scan(scan_msg(350 * MS), 351 * MS)  # a newer scan: the waiting one goes on, this one waits
-    assert cycle.stamp_ns == 250 * MS and inp.held[0] == 350 * MS and inp.odom_late == 1
+    cycle = inp.on_scan(scan_msg(350 * MS), 351 * MS)  # a newer scan: the waiting one goes on, late, this one waits
+    assert cycle.stamp_ns == 250 * MS and inp.held[0] == 350 * MS and inp.odom_late == 2
     assert inp.on_scan(scan_msg(340 * MS), 352 * MS) is None and inp.dropped["scan"] == 1  # older than the waiting
     assert inp.on_odom(odom_msg(400 * MS, (1.0, 0.0, 0.0)), 360 * MS).stamp_ns == 350 * MS
+    # 10 Hz odometry 70 ms after each 10 Hz scan, fed in stamp order as a replay feeds a bag: with the
+    # node's 50 ms every scan goes on late, and is counted; waiting 0.1 s none does
+    from atstar.ros.replay import replay_cycles
+
+    class Stream:
+        def __init__(self, items):
+            self.items = items
+
+        def in_stamp_order(self):
+            return iter(self.items)
+
+    items = [(0, "heading", imu_msg(0)), (0, "odom", odom_msg(0, (0.0, 0.0, 0.0)))]
+    for k in range(1, 11):
+        items += [(100 * k * MS, "scan", scan_msg(100 * k * MS)),
+                  (100 * k * MS + 70 * MS, "odom", odom_msg(100 * k * MS + 70 * MS, (0.1 * k, 0.0, 0.0))),
+                  (100 * k * MS + 80 * MS, "heading", imu_msg(100 * k * MS + 80 * MS))]
+    for wait, late in ((0.1, 0), (0.05, 10)):
+        _, replayed = fed(odom_wait_s=wait)
+        cycles = list(replay_cycles(Stream(items), replayed))
+        assert [c.stamp_ns for c in cycles] == [100 * k * MS for k in range(1, 11)]
+        assert replayed.odom_late == late
     _, at_once = fed(odom_wait_s=0.0)
     at_once.on_imu(imu_msg(0), 0)
     at_once.on_odom(odom_msg(0, (0.0, 0.0, 0.0)), 0)

@@ -125,6 +125,42 @@ def test_a_step_that_raises_is_a_zero_command_and_an_error_then_the_node_goes_on
     assert after["state"] not in ("error", "stale")  # stepped: the next cycle goes on
 
 
+def test_a_callback_that_raises_outside_the_step_is_an_error_and_the_node_goes_on(bench):
+    """The node's own guard (not the inputs' step guard): a subscription callback that raises — here the
+    odometry's — gives a zero command and an ERROR naming it, and the next messages go on; so does a
+    failure whose zero command cannot be published."""
+    b = bench()
+    t0 = 5 * 10**9
+    b.cycle(t0)
+    b.test.spin_until(lambda: b.twists, 5, "a command")
+    inputs = b.node.inputs
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the odometry callback broke")
+
+    inputs.on_odom = broken
+    b.states.clear()
+    b.twists.clear()
+    b.send("odom", ros.odometry_to_msg((0.0, 0.0, 0.0), "odom", "base_link", {"sec": 5, "nanosec": 100 * MS}))
+    state = b.wait_state("the error state", lambda s: s["state"] == "error")
+    assert "RuntimeError: the odometry callback broke" in state["_message"] and state["_level"] == messages.ERROR
+    b.test.spin_until(lambda: b.twists, 5, "the zero command")
+    assert (b.twists[-1].linear.x, b.twists[-1].angular.z) == (0.0, 0.0)
+    real_twist = b.node._publish_twist
+
+    def no_twist(*args, **kwargs):
+        raise OSError("the publisher is gone")
+
+    b.node._publish_twist = no_twist  # the zero command itself fails: logged, the node still stands
+    b.send("odom", ros.odometry_to_msg((0.0, 0.0, 0.0), "odom", "base_link", {"sec": 5, "nanosec": 150 * MS}))
+    b.node._publish_twist = real_twist
+    del inputs.on_odom
+    b.states.clear()
+    b.cycle(t0 + 300 * MS)
+    after = b.wait_state("stepped cycle")
+    assert after["state"] not in ("error", "stale")
+
+
 def test_odometry_whose_difference_overflows_is_dropped_and_the_node_goes_on(bench):
     b = bench()
     t0 = 5 * 10**9

@@ -73,11 +73,13 @@ def test_one_footprint_type_from_the_config_to_the_core():
     from atstar.follow import Footprint
 
     headers = sorted((REPO / "cpp" / "include").rglob("*.hpp"))
-    defined = [h.name for h in headers if "class Footprint " in h.read_text() or "struct Footprint " in h.read_text()]
+    import re
+
+    defined = [h.name for h in headers if re.search(r"\b(class|struct)\s+Footprint\b\s*[{:]", h.read_text())]
     assert defined == ["footprint.hpp"]
     box = Footprint([[-0.25, -0.33], [0.9, -0.33], [0.9, 0.33], [-0.25, 0.33]])
     safety = Safety(FollowerConfig(footprint=box))
-    assert safety.footprint is FollowerConfig(footprint=box).footprint or safety.footprint == box
+    assert safety.footprint == box and Safety(FollowerConfig(robot_radius=0.3)).footprint == Footprint(0.3)
     pts = np.array([[1.2, 0.0], [0.0, 0.5], [0.1, 0.1], [-0.6, 0.4]])
     assert [safety._core.clearance(x, y) for x, y in pts] == box.distance(pts).tolist()
     with pytest.raises(TypeError):

@@ -67,6 +67,8 @@ class Footprint {
 /// The boundary of "within `margin` of the footprint": each edge offset by `margin` to either
 /// side, a circle of `margin` about each vertex (a disc: one circle of radius + margin), and the
 /// footprint's box grown by the margin. Computed once for a margin, shared by every SweptFootprint.
+/// A convex polygon's inner offsets that lie strictly inside it are left out (a point from outside
+/// crosses the outer boundary first).
 class MarginBoundary {
  public:
   /// `footprint` must outlive this. \throws std::invalid_argument for a margin not finite and >= 0.

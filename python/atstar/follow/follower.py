@@ -399,8 +399,8 @@ class Follower:
 
     def _sees_behind(self, scans: list[Scan], beams: tuple[npt.NDArray[np.int64], ...]) -> bool:
         """Space straight behind the robot was seen free this cycle: some laser's field of view
-        covers straight behind (a rear laser, a 360° scanner), and of its beams within
-        ``_REAR_SECTOR`` of straight behind at least ``_REAR_SEEN`` returned beyond the footprint
+        covers straight behind (a rear laser, a 360° scanner) and at least half of the sector within
+        ``_REAR_SECTOR`` of straight behind, and of its beams there at least ``_REAR_SEEN`` returned beyond the footprint
         (``beams``: each scan's beams that gave a point) or saw nothing within range (+inf). A
         beam that ends on the robot's own body, or reads nothing (NaN, an error code), saw nothing
         behind it: a 360° scanner whose rear is hidden by the robot's frame does not see behind."""
@@ -413,7 +413,10 @@ class Follower:
                 back = float((math.pi - yaw - first) % (2 * math.pi))
                 covers = span >= 2 * math.pi - 2 * abs(inc) or back <= span
                 off = np.abs(wrap(yaw + lo + inc * np.arange(n) - math.pi))  # each beam from straight behind
-                self._rear.append(np.flatnonzero(off <= _REAR_SECTOR) if covers else np.zeros(0, dtype=np.intp))
+                rear = np.flatnonzero(off <= _REAR_SECTOR) if covers else np.zeros(0, dtype=np.intp)
+                if len(rear) < 0.5 * 2 * _REAR_SECTOR / abs(inc):  # a field of view that just reaches behind
+                    rear = np.zeros(0, dtype=np.intp)
+                self._rear.append(rear)
         for scan, rear, hit in zip(scans, self._rear, beams):
             if len(rear) == 0:
                 continue

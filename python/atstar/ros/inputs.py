@@ -326,7 +326,12 @@ class FollowerInputs:
         if self.stale(now_ns) is not None and self.scans[0] is not None:
             self.stop()  # a scan stream silent for stale_s: the watchdog stopped the robot meanwhile
         self.scans[0] = (now_ns, scan)
-        released = self._release() if self.held is not None else None  # a newer scan: the waiting one goes on
+        released = None
+        if self.held is not None:  # a newer scan: the waiting one goes on, with the latest pose if no odometry covers it
+            newest = self.odom.newest
+            if newest is None or newest < self.held[0]:
+                self.odom_late += 1
+            released = self._release()
         newest = self.odom.newest
         self.held = (t, scan, msg, now_ns)
         if released is not None or (newest is not None and newest < t and self.odom_wait_ns > 0):

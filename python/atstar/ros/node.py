@@ -53,6 +53,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from ..follow import Follower
+from ..sim import Cycle
 from . import messages as m
 from .inputs import FollowerInputs, choose_nearest_ahead, choose_track, describe
 from .params import follower_config, mounts, parameters
@@ -346,21 +347,27 @@ class FollowerNode(LifecycleNode):
     def _fail(self, reason: str, stamp_ns: int | None = None, counted: bool = False) -> None:
         """A zero command and state "error" (level ERROR, ``reason`` in the status message), counted in the
         inputs' ``errors`` unless they did (``counted``: a step that raised)."""
-        inputs = self.inputs
-        if inputs is not None:
-            inputs.stop()
-            if not counted:
-                inputs.errors += 1
-                inputs.last_error = reason
-        self.get_logger().error(f"a cycle failed: {reason}; a zero command, the next cycle goes on",
-                                throttle_duration_sec=1.0)
-        if not self._pubs:
-            return
-        stamp = self._stamp_now() if stamp_ns is None else stamp_ns
-        try:
-            self._publish_twist((0.0, 0.0), stamp)
-        finally:
-            self._publish_state(stamp, "error", reason, m.ERROR)
+        try:  # it runs in the guard's except: nothing here may raise into the executor either
+            inputs = self.inputs
+            if inputs is not None:
+                inputs.stop()
+                if not counted:
+                    inputs.errors += 1
+                    inputs.last_error = reason
+            self.get_logger().error(f"a cycle failed: {reason}; a zero command, the next cycle goes on",
+                                    throttle_duration_sec=1.0)
+            if not self._pubs:
+                return
+            stamp = self._stamp_now() if stamp_ns is None else stamp_ns
+            try:
+                self._publish_twist((0.0, 0.0), stamp)
+            finally:
+                self._publish_state(stamp, "error", reason, m.ERROR)
+        except Exception as exc:
+            try:
+                self.get_logger().error(f"a cycle failed ({reason}) and so did its zero command: {describe(exc)}")
+            except Exception:  # the logger itself: nothing more to do
+                pass
 
     def _on_scan(self, msg: Any, laser: int) -> None:
         began = time.perf_counter()
@@ -434,6 +441,7 @@ class FollowerNode(LifecycleNode):
             "people": len(getattr(cmd, "people", ())),
             "thinned": plan is not None and plan.skeleton is not None,
             "safety": "none" if cmd.safety is None else cmd.safety.action,
+            **dict(zip(("safety_changed", "ttc"), Cycle.safety_of(cmd))),
             "planner_ms": cmd.timings["planning"] / 1e3 if plan is not None else math.nan,
             **{f"{k}_us": float(v) for k, v in cmd.timings.items()},
             "scan_to_cmd_us": to_cmd_us,

@@ -142,4 +142,6 @@ def cycle_from_state(values: dict[str, str], v: float, omega: float) -> Any:
     return Cycle(v, omega, values["state"], values["branch"], target, goal, number("desired_heading"),
                  number("window_heading"), number("planner_ms"), values.get("seen") == "True",
                  values.get("thinned") == "True", values.get("safety", "none"),
-                 target_id=int(values["target_id"]) if values.get("target_id") else -1)
+                 target_id=int(values["target_id"]) if values.get("target_id") else -1,
+                 safety_changed=values.get("safety_changed") == "True",
+                 ttc=float(values["ttc"]) if values.get("ttc") else math.inf)

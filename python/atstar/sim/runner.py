@@ -454,9 +454,16 @@ class Cycle:
                    plan is not None and plan.skeleton is not None,
                    "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading,
                    -1 if cmd.estimate is None else getattr(cmd.estimate, "id", -1), stamp_ns, None,
-                   {} if inputs is None else inputs,
-                   cmd.safety is not None and (not cmd.safety.passed or cmd.safety.action != "none"),
-                   math.inf if cmd.safety is None else float(cmd.safety.time_to_collision))
+                   {} if inputs is None else inputs, *cls.safety_of(cmd))
+
+    @staticmethod
+    def safety_of(cmd: Any) -> tuple[bool, float]:
+        """What the safety layer did to a Command: whether it changed it (the check did not pass the
+        desired command, or the monitor acted) and the monitor's time before collision (s)."""
+        safety = cmd.safety
+        if safety is None:
+            return False, math.inf
+        return bool(not safety.passed or safety.action != "none"), float(safety.time_to_collision)
 
     @classmethod
     def stop(cls, stamp_ns: int | None, state: str, reason: str) -> Cycle:
