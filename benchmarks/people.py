@@ -119,7 +119,6 @@ def report(rows: list[dict]) -> None:
         contact = sum(int(r["collisions"]) > 0 for r in g)
         drove = sum(int(r["drove_into"]) > 0 for r in g)
         success = sum(str(r["success"]) == "True" for r in g)
-        mota, idf1 = _num(g, "mota"), _num(g, "idf1")
 
         def mean(key: str) -> str:
             v = _num(g, key)
@@ -128,8 +127,7 @@ def report(rows: list[dict]) -> None:
         print(f"| {fam} | {variant} | {planner} | {n} | {contact} ({100 * contact / n:.1f} %) | {drove} | "
               f"{success} ({100 * success / n:.1f} %) | {mean('following_zone_ratio')} | "
               f"{mean('max_dgamma')} / {mean('p95_dgamma')} | {mean('target_error_m')} | "
-              f"{mean('target_id_switches')} | {f'{mota.mean():.3f}' if len(mota) else '-'} | "
-              f"{f'{idf1.mean():.3f}' if len(idf1) else '-'} |")
+              f"{mean('target_id_switches')} | {mean('mota')} | {mean('idf1')} |")
 
 
 def main() -> None:

@@ -150,8 +150,14 @@ MarginBoundary::MarginBoundary(const Footprint& fp, double margin) : footprint_(
   const std::vector<double>& e = fp.edges();
   if (fp.is_polygon()) {
     circle_radius_ = margin;
+    xlo_ = ylo_ = kInf;
+    xhi_ = yhi_ = -kInf;
     for (std::size_t k = 0; k < e.size(); k += 4) {
       const double ax = e[k], ay = e[k + 1], bx = e[k + 2], by = e[k + 3];
+      xlo_ = std::min(xlo_, ax);
+      xhi_ = std::max(xhi_, ax);
+      ylo_ = std::min(ylo_, ay);
+      yhi_ = std::max(yhi_, ay);
       const double len = std::hypot(bx - ax, by - ay);
       if (!(len > 0)) continue;
       const double nx = (by - ay) / len * margin, ny = -(bx - ax) / len * margin;  // a normal, margin long
@@ -183,14 +189,6 @@ MarginBoundary::MarginBoundary(const Footprint& fp, double margin) : footprint_(
                                  segments_.begin() + static_cast<std::ptrdiff_t>(k + 4));
       }
       segments_.swap(kept);
-    }
-    xlo_ = ylo_ = kInf;
-    xhi_ = yhi_ = -kInf;
-    for (std::size_t k = 0; k < e.size(); k += 4) {
-      xlo_ = std::min(xlo_, e[k]);
-      xhi_ = std::max(xhi_, e[k]);
-      ylo_ = std::min(ylo_, e[k + 1]);
-      yhi_ = std::max(yhi_, e[k + 1]);
     }
   } else {
     circle_radius_ = fp.radius() + margin;
@@ -233,23 +231,22 @@ double SweptFootprint::circle_time(double px, double py, double limit) const {
   const double ux = px, uy = py - cy_;  // the point about the centre of rotation
   const double rho2 = ux * ux + uy * uy;
   if (rho2 < ring_lo2_ || rho2 > ring_hi2_) return kInf;
-  // the point travels rho |omega| limit at most: farther than that from the footprint's box, it stays out
-  const double bx = std::max({b_->xlo_ - px, 0.0, px - b_->xhi_}), by = std::max({b_->ylo_ - py, 0.0, py - b_->yhi_});
-  const double path = std::fabs(omega_) * limit;
-  if (bx * bx + by * by > rho2 * path * path) return kInf;
-  const double sign = omega_ > 0 ? -1.0 : 1.0;  // fixed points turn against the robot
   const double reach = std::fabs(omega_) * limit;  // the most the point turns (rad)
-  double best = kInf, bx_ = 0.0, by_ = 0.0;  // the least turn (diamond angle) and where it ends
+  // so it travels rho x reach at most: farther than that from the footprint's box, it stays out
+  const double bx = std::max({b_->xlo_ - px, 0.0, px - b_->xhi_}), by = std::max({b_->ylo_ - py, 0.0, py - b_->yhi_});
+  if (bx * bx + by * by > rho2 * reach * reach) return kInf;
+  const double sign = omega_ > 0 ? -1.0 : 1.0;  // fixed points turn against the robot
+  double best = kInf, end_x = 0.0, end_y = 0.0;  // the least turn (diamond angle) and where it ends
   auto take = [&](double wx, double wy) {
     const double a = diamond(ux, uy, wx, wy, sign);
     if (a < best) {
       best = a;
-      bx_ = wx;
-      by_ = wy;
+      end_x = wx;
+      end_y = wy;
     }
   };
   for (std::size_t k = 0; k < b_->segments_.size(); k += 4) {
-    const double fx = b_->segments_[k] - 0.0, fy = b_->segments_[k + 1] - cy_;
+    const double fx = b_->segments_[k], fy = b_->segments_[k + 1] - cy_;
     const double dx = b_->segments_[k + 2] - b_->segments_[k], dy = b_->segments_[k + 3] - b_->segments_[k + 1];
     const double a = dx * dx + dy * dy, b = fx * dx + fy * dy, c = fx * fx + fy * fy - rho2;
     // |f + lambda d|^2 - rho^2 = a lambda^2 + 2 b lambda + c: a root in [0, 1] needs the ends on two
@@ -278,7 +275,7 @@ double SweptFootprint::circle_time(double px, double py, double limit) const {
     take(along * cx + h * cyy, along * cyy - h * cx);
   }
   if (best == kInf) return kInf;
-  const double a = turned(ux, uy, bx_, by_, sign);
+  const double a = turned(ux, uy, end_x, end_y, sign);
   return a <= reach ? a / std::fabs(omega_) : kInf;
 }
 

@@ -4,9 +4,10 @@ Leigh et al., ICRA 2015), and, for a following recording, the share of annotated
 target lies within the gate of the followed person.
 
 Frames are lists, one item per scan: a mapping ``{id: (x, y)}`` of the people there (any
-frame, the same for truth and hypotheses, metres). From the simulator, [`simulation_frames()`][simulation_frames]
-makes them from a run (truth: every person present in some laser's field of view and range;
-hypotheses: the confirmed tracks of ``Command.people``); for a recording, annotate each scan's
+frame, the same for truth and hypotheses, metres). From the simulator, a run's
+``RunResult.truth_frames`` and ``track_frames`` are them (truth: every person present in some
+laser's field of view and range; hypotheses: the confirmed tracks of ``Command.people``;
+``RunResult.mot()`` scores them); for a recording, annotate each scan's
 people in the robot's frame and take each step's ``Command.people``.
 
 Needs the ``mot`` extra (``pip install atstar[mot]``: motmetrics).

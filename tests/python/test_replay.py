@@ -27,8 +27,9 @@ from rosbag_helpers import (  # noqa: E402
 
 import atstar  # noqa: E402
 from atstar import cli  # noqa: E402
-from atstar.ros.bag import REORDER_S, BagReader, heading_change_stats, replay_cycles  # noqa: E402
+from atstar.ros.bag import REORDER_S, BagReader, replay_cycles  # noqa: E402
 from atstar.ros.inputs import FollowerInputs  # noqa: E402
+from atstar.stats import heading_change_stats  # noqa: E402
 
 TOPICS = ["--scan", "/scan", "--heading", "/heading", "--target", "/target"]
 

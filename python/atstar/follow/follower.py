@@ -183,9 +183,9 @@ class Follower:
         self._no_people = PredictedPeople.none(steps, cfg.check_step)
         self._people_t = np.arange(steps) * cfg.check_step
         self._people_xy = np.zeros((1, steps, 2))
-        self._followed_person = PredictedPeople(self._people_xy, (cfg.person_radius + cfg.people_spread * self._people_t)
-                                                [None, :].copy(), np.ones(1, dtype=bool), cfg.check_step)
         self._spread = cfg.person_radius + cfg.people_spread * self._people_t
+        self._followed_person = PredictedPeople(self._people_xy, self._spread[None, :].copy(), np.ones(1, dtype=bool),
+                                                cfg.check_step)
         window = self.config.window
         self._robot, self._cell, self._half = window.robot_cell, window.cell, window.cells // 2
         self.reset()
@@ -370,12 +370,13 @@ class Follower:
         footprint (the polygon's own distance when ``config.footprint`` is one, else the disc's) and
         came nearer since the last step while the robot stood (a body closing in on it), else None."""
         cfg = self.config
-        fp = cfg.footprint
-        if fp is not None and fp.polygon is not None:
+        fp = self.safety.footprint
+        polygon = fp.polygon is not None
+        if polygon:
             gaps = fp.distance(points) if len(points) else np.zeros(0)
             gap = float(gaps.min()) if len(gaps) else math.inf
         else:
-            gap = nearest - self.safety.footprint.reach
+            gap = nearest - fp.reach
         history = self._nearest
         history.append(gap)
         del history[:-_CLOSING_CYCLES]
@@ -383,7 +384,7 @@ class Follower:
         closing = len(history) == _CLOSING_CYCLES and gap < history[0] - _CLOSING
         if not (standing and closing and gap < cfg.people_margin) or not len(points):
             return None
-        if fp is not None and fp.polygon is not None:
+        if polygon:
             k = int(np.argmin(gaps))
         else:
             k = int(np.argmin(np.einsum("ij,ij->i", points, points)))

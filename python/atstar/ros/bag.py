@@ -14,7 +14,6 @@ ROS 2 sqlite3 and mcap. The one import for all of it, made of three modules:
 from __future__ import annotations
 
 from .._extras import MissingExtra
-from ..stats import heading_change_stats as heading_change_stats
 from .bagfile import REORDER_S, TOPIC_TYPES, BagError, BagReader, CommandBag, require_rosbags, to_rosbags, write_run_bag
 from .replay import STALE_S, replay, replay_cycles, replay_steps
 

@@ -234,7 +234,7 @@ class BagReader:
             while heap and heap[0][0] + horizon < received:  # due before this one comes in
                 yield self._pop(heap)
             for role in roles_of[topic]:
-                heapq.heappush(heap, (key, _ROLE_ORDER.index(role), seq, role, msg))
+                heapq.heappush(heap, (key, _ROLE_RANK[role], seq, role, msg))
                 seq += 1
         while heap:
             yield self._pop(heap)
@@ -248,6 +248,7 @@ class BagReader:
 
 #: The order of a cycle's messages at one stamp: the scan last (as the node and ``atstar ros2 sim`` order them).
 _ROLE_ORDER = ("odom", "heading", "target", "bearing", "people", "scan")
+_ROLE_RANK = {role: rank for rank, role in enumerate(_ROLE_ORDER)}
 
 
 def _has_header(msg: Any) -> bool:

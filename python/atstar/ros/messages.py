@@ -1,5 +1,5 @@
 """ROS messages in and out, without a ROS installation: the one import for all of them
-(``from atstar.ros import messages``, or ``atstar.ros.*``), made of three modules:
+(``from atstar.ros import messages``, or ``atstar.ros.*``), made of four modules:
 
 - [`atstar.ros.reading`][atstar.ros.reading]: messages in and their checks (headings, positions,
   odometry poses, scans, grids, detections, mount poses; the checks a node drops a bad message by).
@@ -7,6 +7,8 @@
   and what a node shows: the window, markers and its diagnostics).
 - [`atstar.ros.odometry`][atstar.ros.odometry]: poses in time (the odometry buffer, the motion between
   two poses, a point carried from one pose to another).
+- [`atstar.ros.fields`][atstar.ros.fields]: what every message is made of (fields by path, checked
+  numbers, yaw and quaternions, stamps and headers).
 
 Everything works on anything shaped like the messages (duck typing):
 ROS 2 (rclpy) and ROS 1 (rospy) message objects, the message classes of the

@@ -32,10 +32,9 @@ from .._files import open_replacing
 from .._paths import writable_dir
 from ..sim import Cycle
 from ..stats import heading_change_stats
-from . import inputs as _inputs
 from .bagfile import BagError, BagReader, CommandBag, _remove_path, require_rosbags
 from .fields import stamp_to_msg
-from .inputs import FollowerInputs
+from .inputs import STALE_S, FollowerInputs  # STALE_S: the node's rule, the same here
 from .reading import frame_of
 from .replay_figures import save_figures
 from .writing import path_to_msg, twist_to_msg
@@ -43,8 +42,6 @@ from .writing import path_to_msg, twist_to_msg
 __all__ = ["GIF_FRAMES", "OUTPUT_FILES", "STALE_S", "ReplayWriter", "Step", "replay", "replay_cycles", "replay_steps"]
 
 
-#: A target or bearing this much older (seconds) than the scan it belongs to counts as not seen (the node's rule).
-STALE_S = _inputs.STALE_S
 #: At most this many frames in the GIF of the windows (every n-th scan).
 GIF_FRAMES = 100
 

@@ -4,9 +4,9 @@ everything the robot does in [`atstar.Follower`][atstar.Follower]:
     sensors (laser, compass, detector, wheel odometry) -> Follower.step -> unicycle kinematics -> world.step
 
 The detector gives a list of [`Detection`][atstar.sim.detector.Detection] per
-cycle (every person it sees, with their age); until the follower takes that
-list (issue 22's ``Follower.step(..., detections=...)``), `detector_inputs()`
-is the one adapter that turns it into today's ``target`` / ``bearing``.
+cycle (every person it sees, with their age): the one most like the followed
+person becomes ``target`` / ``bearing`` (`detector_inputs()`), everyone else goes
+to ``Follower.step(..., detections=...)`` (`detected_people()`).
 """
 
 from __future__ import annotations
@@ -24,12 +24,14 @@ import numpy.typing as npt
 
 from .._files import open_replacing, replacing
 from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
-from ..frames import arc_pose, wrap
+from ..frames import arc_pose, robot_to_world, wrap
+from ..mot import GATE as MOT_GATE
 from ..stats import heading_change_stats
 from .config import SimConfig
 from .contacts import Contacts
 from .detector import Detection, Detector, DetectorStream
 from .scenarios import build_world, check_scenario, scenario, scenario_config
+from .sensors import mounted
 
 __all__ = ["METRIC_KEYS", "PLANNERS", "REID_THRESHOLD", "Cycle", "Link", "RunResult", "SimConfig", "Simulation",
            "detected_people", "detector_inputs", "make_planner", "simulate"]
@@ -129,7 +131,7 @@ class RunResult:
     truth_frames: list[dict[Any, tuple[float, float]]] = field(default_factory=list)
     track_frames: list[dict[int, tuple[float, float]]] = field(default_factory=list)
 
-    def mot(self, gate: float = 0.75) -> Any:
+    def mot(self, gate: float = MOT_GATE) -> Any:
         """The run's tracking scored as the field scores it (`atstar.mot.clear_mot()`: MOTA, MOTP,
         IDF1, identity switches at a ``gate`` m match), computed now, after the run."""
         from ..mot import clear_mot
@@ -175,7 +177,7 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
     n = len(dist)
     err = np.hypot(log["target_x"] - log["person_x"], log["target_y"] - log["person_y"])
     err = err[np.isfinite(err)]  # the follower's target against the true person, where it had one
-    ids = log["target_id"][log["target_id"] >= 0] if "target_id" in log else np.zeros(0)
+    ids = log["target_id"][log["target_id"] >= 0]
     switches = int(np.sum(ids[1:] != ids[:-1]))  # the followed track's identity changed
     counted = contacts.counted
     at_fault = sum(c.at_fault for c in counted)
@@ -185,8 +187,8 @@ def _metrics(log: dict[str, npt.NDArray[Any]], follower: FollowerConfig, contact
     va, wa = log["v_applied"].astype(float), log["omega_applied"].astype(float)
     accel = np.abs(np.diff(va)) / dt
     jerk_v = np.abs(np.diff(va, 2)) / dt**2
-    changed = log["safety_changed"].astype(bool) if "safety_changed" in log else np.zeros(n, dtype=bool)
-    ttc = log["ttc"].astype(float) if "ttc" in log else np.full(n, math.inf)
+    changed = log["safety_changed"].astype(bool)
+    ttc = log["ttc"].astype(float)
     g = log["desired_heading"].astype(float)
     left_alone = np.isfinite(g[1:]) & np.isfinite(g[:-1]) & ~changed[1:] & ~changed[:-1]
     dg_alone = np.degrees(np.abs(wrap(np.diff(g))))[left_alone] if n > 1 else np.zeros(0)
@@ -314,8 +316,8 @@ class _Sensors:
 
 def detector_inputs(detections: list[Detection], motion: Sequence[tuple[float, float, float]], dt: float,
                     threshold: float = REID_THRESHOLD) -> tuple[tuple[float, float] | None, float | None]:
-    """The one adapter from a cycle's detections to today's ``Follower.step`` inputs (``target``,
-    ``bearing``), until the follower takes the detections themselves (issue 22).
+    """A cycle's detections as ``Follower.step``'s ``target`` and ``bearing``: the followed person's
+    (the others reach the follower through `detected_people()`).
 
     The detection most like the followed person (the highest ``similarity``, at least
     ``threshold``) is the person: nothing else is known of who is who. A late detection (``age``
@@ -525,7 +527,7 @@ class Simulation:
 
     def sense(self) -> dict[str, Any]:
         """This cycle's sensor readings as the follower takes them: ``scan``, ``heading``, ``target``
-        and ``bearing`` (from the cycle's detections through `detector_inputs()`: the robot-frame
+        and ``bearing`` (from the cycle's detections as `detector_inputs()` takes them: the robot-frame
         position and the bearing of the one most like the followed person, or None), ``odometry``
         (the wheel odometry of the last step, None at the first cycle), ``dt``, and ``detections``
         (everyone the detector reported this cycle, with their ages)."""
@@ -607,10 +609,9 @@ class Simulation:
             idx = np.flatnonzero(present & world.disc_arrays().person)
             keys += idx.tolist()
             pts = np.vstack([pts, xy[idx]])
-        c, s = math.cos(theta), math.sin(theta)
         visible = np.zeros(len(pts), dtype=bool)
         for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
-            lx, ly = x + c * mx - s * my, y + s * mx + c * my
+            lx, ly, _ = mounted((x, y, theta), (mx, my, myaw))
             d = np.hypot(pts[:, 0] - lx, pts[:, 1] - ly)
             bearing = np.abs(wrap(np.arctan2(pts[:, 1] - ly, pts[:, 0] - lx) - theta - myaw))
             visible |= (d <= lz.max_range) & (bearing <= math.radians(lz.fov_deg) / 2)
@@ -619,9 +620,8 @@ class Simulation:
         people_now = getattr(cmd, "people", None) if cmd is not None else None
         if people_now is not None and len(people_now):
             keep = people_now.confirmed
-            rel = people_now.xy[keep]
-            wx, wy = x + c * rel[:, 0] - s * rel[:, 1], y + s * rel[:, 0] + c * rel[:, 1]
-            tracks = {int(t): (float(a), float(b)) for t, a, b in zip(people_now.ids[keep], wx, wy)}
+            world_xy = robot_to_world(people_now.xy[keep], (x, y, theta))
+            tracks = {int(t): (float(a), float(b)) for t, (a, b) in zip(people_now.ids[keep], world_xy)}
         self.truth_frames.append(truth)
         self.track_frames.append(tracks)
 
