@@ -61,7 +61,8 @@ class PyTracker {
                           detection ? detection->data() : nullptr, o, m, det, k);
     }
     if (!e) return py::none();
-    return py::make_tuple(e->x, e->y, e->vx, e->vy, e->seen, e->age, e->first, e->last, e->id);
+    return py::make_tuple(e->x, e->y, e->vx, e->vy, e->seen, e->age, e->first, e->last, e->id, e->gap_first,
+                          e->gap_last);
   }
 
   atstar::Tracker& tracker() { return tracker_; }

@@ -531,8 +531,33 @@ struct PersonGeometry {
     y = sy / static_cast<double>(b - a);
   }
   bool leg(std::size_t i) const { return cl.width[i] <= o.leg_width; }
-  // The leg-like cluster beside i (i - 1 or i + 1, the same laser, centroids within leg_pair_distance;
-  // the nearer of two), or -1; `free` says which clusters may be taken.
+  // The clusters strictly between lo and hi (the same laser) are the background seen through the gap
+  // between two legs: each of their points lies beyond the line through the legs' centroids, along its
+  // beam, by more than a leg's radius. True when there are none.
+  bool seen_between(std::size_t lo, std::size_t hi) const {
+    const auto a = static_cast<std::size_t>(cl.stop[lo]), b = static_cast<std::size_t>(cl.start[hi]);
+    if (a >= b) return true;
+    const ScanSegment& s = segs[laser_of(lo)];
+    double ax, ay, bx, by;
+    centroid(lo, ax, ay);
+    centroid(hi, bx, by);
+    ax -= s.origin_x;
+    ay -= s.origin_y;
+    const double ex = bx - s.origin_x - ax, ey = by - s.origin_y - ay;
+    const double across = ax * ey - ay * ex;
+    for (std::size_t k = a; k < b; ++k) {
+      const double qx = xy[2 * k] - s.origin_x, qy = xy[2 * k + 1] - s.origin_y;
+      const double den = qx * ey - qy * ex;
+      if (den == 0.0) return false;
+      const double t = across / den;  // the beam meets the line at t x q
+      if (!(t > 0.0) || !(std::hypot(qx, qy) * (1.0 - t) > o.leg_radius)) return false;
+    }
+    return true;
+  }
+  // The leg-like cluster beside i, or -1: on either side the first leg-like cluster of the same laser
+  // (not `taken`) with its centroid within leg_pair_distance of i's, either next to i in beam order or
+  // with only the background seen between the legs in between (seen_between: beams that pass between
+  // a walking person's legs return from behind them); the nearer of the two sides.
   long partner(std::size_t i, const std::vector<std::uint8_t>* taken) const {
     if (!leg(i)) return -1;
     double cx, cy;
@@ -540,16 +565,28 @@ struct PersonGeometry {
     long best = -1;
     double best_d = o.leg_pair_distance;
     const std::size_t own = laser_of(i);
-    for (long j : {static_cast<long>(i) - 1, static_cast<long>(i) + 1}) {
-      if (j < 0 || j >= static_cast<long>(cl.size())) continue;
-      const auto u = static_cast<std::size_t>(j);
-      if ((taken != nullptr && (*taken)[u]) || !leg(u) || laser_of(u) != own) continue;
-      double x, y;
-      centroid(u, x, y);
-      const double d = std::hypot(x - cx, y - cy);
-      if (d <= best_d) {
-        best_d = d;
-        best = j;
+    const ScanSegment& s = segs[own];
+    const double ri = std::hypot(cx - s.origin_x, cy - s.origin_y);
+    const double bi = std::atan2(cy - s.origin_y, cx - s.origin_x);
+    // a centroid within leg_pair_distance of i's lies within this bearing of it (clusters run in bearing)
+    const double reach = ri > o.leg_pair_distance ? std::asin(o.leg_pair_distance / ri) : kPi;
+    const long count = static_cast<long>(cl.size());
+    for (long step : {-1L, 1L}) {
+      for (long j = static_cast<long>(i) + step; j >= 0 && j < count; j += step) {
+        const auto u = static_cast<std::size_t>(j);
+        if (laser_of(u) != own) break;
+        double x, y;
+        centroid(u, x, y);
+        if (std::fabs(std::remainder(std::atan2(y - s.origin_y, x - s.origin_x) - bi, 2.0 * kPi)) > reach) break;
+        if (!seen_between(std::min(i, u), std::max(i, u))) break;
+        const double d = std::hypot(x - cx, y - cy);
+        if (leg(u) && !(taken != nullptr && (*taken)[u]) && d <= o.leg_pair_distance) {
+          if (d <= best_d) {
+            best_d = d;
+            best = j;
+          }
+          break;
+        }
       }
     }
     return best;
@@ -652,7 +689,7 @@ std::optional<TrackEstimate> Tracker::update(const double* xy, std::size_t count
   for (Track& t : tracks_) {
     t.seen = false;
     t.still = false;
-    t.first = t.last = 0;
+    t.first = t.last = t.gap_first = t.gap_last = 0;
   }
   const Track* before = followed_track();
   const bool was_seen = before != nullptr && before->age == 0.0;
@@ -779,6 +816,8 @@ void Tracker::measure_followed(std::size_t i) {
   const std::size_t hi = j >= 0 ? std::max<std::size_t>(i, static_cast<std::size_t>(j)) : i;
   f->first = clusters_.start[lo];
   f->last = clusters_.stop[hi];
+  f->gap_first = clusters_.stop[lo];  // the background seen between the legs is not theirs
+  f->gap_last = clusters_.start[hi];
 }
 
 bool Tracker::seen_past(double px, double py) const {
@@ -987,10 +1026,11 @@ void Tracker::gather_candidates(const double* rejected, const double* target, co
   cand_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (taken_[i] || !(cl.width[i] <= o.person_max_width)) continue;
-    const long j = (i + 1 < n && geo.partner(i, &taken_) == static_cast<long>(i + 1)) ? static_cast<long>(i + 1) : -1;
+    const long mate = geo.partner(i, &taken_);  // one before i was offered it already
+    const long j = mate > static_cast<long>(i) ? mate : -1;
     double px, py;
     geo.centre(i, j, px, py);
-    const std::size_t hi = j >= 0 ? i + 1 : i;
+    const std::size_t hi = j >= 0 ? static_cast<std::size_t>(j) : i;
     const double sigma = cl.width[i] > o.legs_width ? kClusterSigma : (j >= 0 || cl.width[i] > o.leg_width) ? kLegsSigma
                                                                                                            : kLegSigma;
     PersonCandidate q;
@@ -1185,7 +1225,10 @@ std::optional<TrackEstimate> Tracker::report(bool seen) {
   if (f->seen && f->last > f->first) {
     e.first = f->first;
     e.last = f->last;
+    e.gap_first = f->gap_first;
+    e.gap_last = f->gap_last;
     for (auto k = static_cast<std::size_t>(e.first); k < static_cast<std::size_t>(e.last); ++k) {
+      if (f->gap_first <= static_cast<std::int64_t>(k) && static_cast<std::int64_t>(k) < f->gap_last) continue;
       previous_.push_back(st.odom_x(st.xy[2 * k], st.xy[2 * k + 1]));
       previous_.push_back(st.odom_y(st.xy[2 * k], st.xy[2 * k + 1]));
     }

@@ -281,6 +281,53 @@ TEST(tracker_tracks_everyone_as_bodies_from_their_legs) {
   CHECK_EQ(t.people().size(), std::size_t{2});
 }
 
+// A laser's returns (beam order, every 0.5 degrees from -40 to 40) from two legs of radius 0.07 at
+// (x, +-half) and a wall at x = wall behind them: the beams between the legs reach the wall.
+std::vector<double> legs_before_wall(double x, double half, double wall) {
+  std::vector<double> xy;
+  for (int k = -80; k <= 80; ++k) {
+    const double a = k * 0.5 * kPi / 180.0, ca = std::cos(a), sa = std::sin(a);
+    double t = wall / ca;
+    for (double side : {-1.0, 1.0}) {
+      const double cx = x, cy = side * half, proj = cx * ca + cy * sa, perp = -cx * sa + cy * ca;
+      if (std::fabs(perp) < 0.07) t = std::min(t, proj - std::sqrt(0.07 * 0.07 - perp * perp));
+    }
+    xy.push_back(t * ca);
+    xy.push_back(t * sa);
+  }
+  return xy;
+}
+
+TEST(the_followed_persons_legs_are_theirs_with_the_background_seen_between_them) {
+  // A person 2 m ahead in mid-stride (legs 0.3 m apart across the beams), a wall 1 m behind them: the
+  // beams between the legs return from the wall, so the legs are not next to each other in beam order.
+  const std::vector<double> pts = legs_before_wall(2.0, 0.15, 3.0);
+  const std::size_t n = pts.size() / 2;
+  Tracker t;
+  const double pose[3] = {0.0, 0.0, 0.0};
+  const double det[2] = {2.0, 0.0};
+  std::optional<TrackEstimate> e;
+  for (int k = 0; k < 5; ++k)
+    e = t.update(pts.data(), n, nullptr, 0, pose, 0.1, std::nullopt, k == 0 ? det : nullptr, nullptr, 0);
+  CHECK(e && e->seen);
+  // the estimate is the legs' centre, not one leg's body (0.15 m to the side)
+  CHECK_NEAR(e->x, 2.0, 0.05);
+  CHECK_NEAR(e->y, 0.0, 0.05);
+  // the person's points are every leg return and no wall return
+  std::size_t mine = 0, leg_points = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool leg = pts[2 * k] < 2.5;
+    const auto i = static_cast<std::int64_t>(k);
+    const bool taken = e->first <= i && i < e->last && !(e->gap_first <= i && i < e->gap_last);
+    leg_points += leg;
+    mine += taken;
+    CHECK(taken == leg);
+  }
+  CHECK(leg_points >= 8 && mine == leg_points);
+  CHECK(e->gap_last > e->gap_first);  // the wall seen between the legs
+}
+
+
 TEST(tracker_makes_no_tracks_of_the_static_background) {
   Tracker t;
   const double pose[3] = {0.0, 0.0, 0.0};

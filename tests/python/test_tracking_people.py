@@ -203,3 +203,27 @@ def test_circle_crossing_scenes_are_possible_and_seeded():
         circle_crossing_scenario(0, humans=0)
     with pytest.raises(ValueError, match="index"):
         circle_crossing_scenario(-1)
+
+
+def test_the_followed_persons_legs_leave_the_window_with_the_wall_seen_between_them():
+    # A person 2 m ahead in mid-stride, legs 0.3 m apart across the beams, a wall 1 m behind them: the
+    # beams between the legs return from the wall. Both legs are the person's, so their cell is the
+    # goal; one leg left in the window (inflated by robot_radius + margin, 0.35 m) blocks it.
+    n, inc = 361, math.pi / 360
+    a = -math.pi / 2 + inc * np.arange(n)
+    ranges = np.where(np.abs(a) < math.radians(60), 3.0 / np.cos(a), np.inf)
+    for ly in (-0.15, 0.15):
+        proj = 2.0 * np.cos(a) + ly * np.sin(a)
+        perp2 = 2.0 ** 2 + ly ** 2 - proj ** 2
+        hit = (perp2 <= 0.07 ** 2) & (proj > 0)
+        ranges = np.where(hit, np.minimum(ranges, proj - np.sqrt(np.maximum(0.07 ** 2 - perp2, 0.0))), ranges)
+    scan = Scan(ranges, -math.pi / 2, inc, 0.0, 8.0)
+    f = Follower("astar")
+    for k in range(5):
+        cmd = f.step(scan, 0.0, (2.0, 0.0) if k == 0 else None, odometry=(0.0, 0.0, 0.0))
+    assert cmd.estimate is not None and cmd.estimate.seen
+    assert cmd.target == pytest.approx((2.0, 0.0), abs=0.05)  # the legs' centre, not one leg's body
+    legs = np.flatnonzero(ranges[np.isfinite(ranges)] < 2.5)  # the scan's points, in beam order
+    assert sorted(cmd.estimate.points.tolist()) == legs.tolist()  # every leg return, no wall return
+    row, col = f.config.window.to_cells(np.array([cmd.target]))[0]
+    assert cmd.window[int(round(row)), int(round(col))] and cmd.goal == (int(round(row)), int(round(col)))

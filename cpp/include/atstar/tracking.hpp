@@ -96,8 +96,9 @@ struct TrackerOptions {
   /// one after `tentative_timeout`).
   double people_timeout = 2.0;
   double tentative_timeout = 0.3;
-  /// Two leg-like clusters (each at most leg_width wide) side by side in beam order, their centroids
-  /// at most leg_pair_distance apart, are one person's legs (m).
+  /// Two leg-like clusters (each at most leg_width wide) side by side in beam order, or with only the
+  /// background seen between the legs in between (returns beyond the line through their centroids
+  /// by more than leg_radius), their centroids at most leg_pair_distance apart, are one person's legs (m).
   double leg_width = 0.25;
   double leg_pair_distance = 0.55;
   /// A cluster at most legs_width wide in the foreground is a person's legs (one, or both seen as
@@ -127,8 +128,10 @@ struct TrackEstimate {
   bool seen = false;
   /// Seconds since the last measurement.
   double age = 0.0;
-  /// The scan points taken for the person: [first, last) (empty when none).
-  std::int64_t first = 0, last = 0;
+  /// The scan points taken for the person: [first, last) (empty when none) but for [gap_first,
+  /// gap_last) (empty when their legs are next to each other in beam order): the background seen
+  /// between their legs.
+  std::int64_t first = 0, last = 0, gap_first = 0, gap_last = 0;
   /// The followed track's id.
   std::int64_t id = -1;
 };
@@ -154,8 +157,9 @@ struct Track {
   bool seen = false;
   /// Measured this step by a laser cluster where something already stood static_after s before.
   bool still = false;
-  /// The scan points of its measurement this step: [first, last) (empty when none).
-  std::int64_t first = 0, last = 0;
+  /// The scan points of its measurement this step: [first, last) (empty when none); of the followed
+  /// person's, [gap_first, gap_last) are the background seen between their legs, not theirs.
+  std::int64_t first = 0, last = 0, gap_first = 0, gap_last = 0;
 };
 
 /// One step's person candidate for the tracks of everyone but the followed person (odometry frame): a

@@ -269,5 +269,8 @@ class Tracker:
         self.people = People(*self._core.people())
         if out is None:
             return None
-        x, y, vx, vy, seen, age, first, last, tid = out
-        return Estimate((x, y), (vx, vy), seen, age, np.arange(first, last, dtype=np.intp), tid)
+        x, y, vx, vy, seen, age, first, last, tid, gap_first, gap_last = out
+        mine = np.arange(first, last, dtype=np.intp)
+        if gap_last > gap_first:  # the background seen between their legs is not theirs
+            mine = np.concatenate([mine[:gap_first - first], mine[gap_last - first:]])
+        return Estimate((x, y), (vx, vy), seen, age, mine, tid)
