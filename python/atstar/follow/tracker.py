@@ -138,7 +138,8 @@ class People:
     """Every track of one step as arrays (robot frame): ``ids`` (k,), ``xy`` (k, 2) m,
     ``velocity`` (k, 2) m/s, ``covariance`` (k, 3: xx, xy, yy) m², ``confirmed``,
     ``followed``, ``seen`` (k,) flags, ``age`` (k,) s, ``points`` (k, 2) the
-    [first, last) scan points of each track's measurement this step,
+    [first, last) scan points of each track's measurement this step (a leg pair's span: the
+    background seen between the legs included; the followed person's own are `Estimate.points`),
     ``still`` (k,) measured this step by a cluster where something already
     stood ``static_after`` s before. The followed person, when there is one,
     comes first. Iterating gives [`Person`][Person] objects."""
