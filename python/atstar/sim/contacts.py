@@ -128,6 +128,11 @@ class Contacts:
         self._disc_person = np.array([d.is_person for d in world.discs], dtype=bool)
         self._disc_appear = np.array([d.appear for d in world.discs], dtype=float)
 
+    def touching(self, bodies: list[tuple[str, int]]) -> None:
+        """Take ``bodies`` ((kind, index) as in [`Contact`][Contact]) as touched already: a count begun in
+        the middle of a run, no contact begins with them until they have come apart."""
+        self._touching.update((str(kind), int(i)) for kind, i in bodies)
+
     @property
     def counted(self) -> list[Contact]:
         """The contacts that count (every one but those with a body that had just appeared)."""

@@ -130,6 +130,9 @@ class RunResult:
     #: follower's confirmed tracks ({track id: (x, y)}), for [`mot()`][mot].
     truth_frames: list[dict[Any, tuple[float, float]]] = field(default_factory=list)
     track_frames: list[dict[int, tuple[float, float]]] = field(default_factory=list)
+    #: The run's [`SimConfig`][atstar.sim.SimConfig] (the scenario's own sections applied), for scoring
+    #: after the run ([`atstar.sim.avoidability`][atstar.sim.avoidability]).
+    config: Any = None
 
     def mot(self, gate: float = MOT_GATE) -> Any:
         """The run's tracking scored as the field scores it (`atstar.mot.clear_mot()`: MOTA, MOTP,
@@ -634,7 +637,7 @@ class Simulation:
         end_reason = "duration" if final in ("following", "close", "") else f"{final} since t = {since:.1f} s"
         return RunResult(self.name, planner, self.seed, arrays, metrics, self.snapshots, self.world, end_reason,
                          contacts=list(self.contacts.events), inputs=self.inputs, truth_frames=self.truth_frames,
-                         track_frames=self.track_frames)
+                         track_frames=self.track_frames, config=self.config)
 
 
 class Link(Protocol):
