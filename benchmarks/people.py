@@ -7,6 +7,13 @@ sweep's scenes and seeds) and the ETH/UCY files (every track of 10 s or more), f
                    reaches the safety layer, everyone else is laser points (the loop before issue 30's
                    bodies, on this commit)
     ideal_disc     the first release's sensors: the oracle camera, people as body discs for the laser
+    laser_only     the loop as it is with SimConfig(detector_once=True): the detector's detections until the first
+                   one of the followed person, none after it (the person kept from the laser alone)
+
+Every counted contact is labelled after the run (atstar.sim.avoidability, outside the timed part): its cause
+(drove into, struck while stopped, struck while driving) and whether some admissible motion from 2 s before, knowing
+every body's true motion, would have kept clear (avoidable at the search's resolution, or not); the tables give
+both rates and name the runs.
 
 Rows go to a CSV as they come (``--resume`` continues one); the tables are printed at the end
 (``--report`` prints them from the CSV). "drove into" is a counted contact with a person that the
@@ -38,13 +45,17 @@ from shared_data import PEDESTRIANS  # noqa: E402  ($ATSTAR_PEDESTRIANS, or ../s
 
 from atstar.follow import FollowerConfig  # noqa: E402
 from atstar.sim import SimConfig, simulate  # noqa: E402
+from atstar.sim.avoidability import label_contacts  # noqa: E402
 from atstar.sweep import SweepSpec, iter_tasks, scene_spec  # noqa: E402
 
-VARIANTS = ("tracked", "followed_only", "ideal_disc")
+VARIANTS = ("tracked", "followed_only", "ideal_disc", "laser_only")
 COLUMNS = ["family", "scenario", "seed", "planner", "variant", "collisions", "people_contacts", "drove_into",
-           "struck", "appeared", "success", "following_zone_ratio", "max_dgamma", "p95_dgamma", "target_error_m",
+           "struck", "appeared", "struck_stopped", "struck_driving", "avoidable", "not_avoidable", "labels", "success", "following_zone_ratio", "max_dgamma", "p95_dgamma", "target_error_m",
+           "target_within", "cycles",
            "target_id_switches", "mota", "idf1", "wall_s"]
 DURATION = 25.0
+#: "Following": the follower's target within this distance (m) of the person (issue 30 §3, laser only).
+WITHIN = 0.5
 
 
 def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tuple[str, ...],
@@ -83,20 +94,32 @@ def run(job: tuple[dict, str, bool]) -> dict:
         spec = {**spec, "detector": "ideal", "people": {"model": "disc"}}
     elif variant == "followed_only":  # the scenario's own sections go on top of this, as always
         config = SimConfig(follower=FollowerConfig(track_people=False))
+    elif variant == "laser_only":
+        config = SimConfig(detector_once=True)
     t0 = time.perf_counter()
     r = simulate(spec, task["planner"], seed=task["seed"], config=config)
     wall = time.perf_counter() - t0
     m = r.metrics
     counted = [c for c in r.contacts if not c.appeared]
     scores = r.mot() if mot else None
+    labels = label_contacts(r)
+    error = np.hypot(r.log["target_x"] - r.log["person_x"], r.log["target_y"] - r.log["person_y"])
+    within = int(np.count_nonzero(error <= WITHIN))  # no target (NaN): not within
+    causes = [lab.cause for lab in labels]
     return {"family": task["family"], "scenario": task["scenario"], "seed": task["seed"], "planner": task["planner"],
             "variant": variant, "collisions": m["collisions"], "people_contacts": m["collisions_people"],
             "drove_into": sum(c.person and c.at_fault for c in counted),
             "struck": sum(c.person and not c.at_fault for c in counted), "appeared": m["collisions_appeared"],
+            "struck_stopped": causes.count("struck while stopped"), "struck_driving": causes.count("struck while driving"),
+            "avoidable": sum(lab.avoidable for lab in labels), "not_avoidable": sum(not lab.avoidable for lab in labels),
+            "labels": "; ".join(f"{lab.contact.t:.2f} s {lab.contact.kind} {lab.contact.index}"
+                                f"{' (person)' if lab.contact.person else ''}: {lab.cause}, "
+                                f"{'avoidable' if lab.avoidable else 'not avoidable'}" for lab in labels),
             "success": bool(m["success"]), "following_zone_ratio": m["following_zone_ratio"],
             "max_dgamma": m["max_heading_change_deg"], "p95_dgamma": m["p95_heading_change_deg"],
             # (.get: the script also measures older commits, which have neither)
             "target_error_m": m.get("target_error_m"), "target_id_switches": m.get("target_id_switches"),
+            "target_within": within, "cycles": len(error),
             "mota": None if scores is None else round(scores.mota, 4),
             "idf1": None if scores is None else round(scores.idf1, 4), "wall_s": round(wall, 3)}
 
@@ -106,14 +129,24 @@ def _num(rows: list[dict], key: str) -> np.ndarray:
     return np.array([float(v) for v in vals if v not in (None, "", "None") and math.isfinite(float(v))])
 
 
+def within(rows: list[dict]) -> str:
+    """The share of all the rows' cycles with the target within WITHIN of the person, and the least run's."""
+    if not rows or rows[0].get("target_within") in (None, ""):
+        return "-"
+    hits, cycles = _num(rows, "target_within"), _num(rows, "cycles")
+    return f"{100 * hits.sum() / cycles.sum():.1f} % (least run {100 * (hits / cycles).min():.1f} %)"
+
+
 def report(rows: list[dict]) -> None:
     groups: dict[tuple[str, str, str], list[dict]] = {}
     for r in rows:
         fam = r["family"] if r["family"] != "pedestrians" else str(r["scenario"]).split(":")[0]
         groups.setdefault((fam, r["variant"], r["planner"]), []).append(r)
     print("| scenes | variant | planner | runs | with a contact | drove into a person | success | "
-          "following zone | max / p95 |Δγ| ° | target error m | id switches / run | MOTA | IDF1 |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "following zone | max / p95 |Δγ| ° | target error m | target within 0.5 m (cycles) | id switches / run | "
+          "MOTA | IDF1 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    labelled = []
     for (fam, variant, planner), g in sorted(groups.items()):
         n = len(g)
         contact = sum(int(r["collisions"]) > 0 for r in g)
@@ -126,8 +159,40 @@ def report(rows: list[dict]) -> None:
 
         print(f"| {fam} | {variant} | {planner} | {n} | {contact} ({100 * contact / n:.1f} %) | {drove} | "
               f"{success} ({100 * success / n:.1f} %) | {mean('following_zone_ratio')} | "
-              f"{mean('max_dgamma')} / {mean('p95_dgamma')} | {mean('target_error_m')} | "
+              f"{mean('max_dgamma')} / {mean('p95_dgamma')} | {mean('target_error_m')} | {within(g)} | "
               f"{mean('target_id_switches')} | {mean('mota')} | {mean('idf1')} |")
+        labelled.append((fam, variant, planner, g))
+    print()
+    print("Counted contacts by cause and avoidability (avoidable: some admissible motion from 2 s before, knowing the "
+          "true tracks, keeps every body clear to 2 s after the onset; not: none found at the search's resolution)")
+    print()
+    print("| scenes | variant | planner | contacts | drove into | struck while stopped | struck while driving | "
+          "avoidable | not avoidable | runs with an avoidable contact | runs with only unavoidable ones |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for fam, variant, planner, g in labelled:
+        if not g or "avoidable" not in g[0]:
+            continue
+        n = len(g)
+        total = {k: sum(int(r[k] or 0) for r in g) for k in ("struck_stopped", "struck_driving", "avoidable",
+                                                              "not_avoidable")}
+        drove = sum(int(r["collisions"]) - int(r["struck_stopped"] or 0) - int(r["struck_driving"] or 0) for r in g)
+        contacts = total["avoidable"] + total["not_avoidable"]
+        avoid_runs = sum(int(r["avoidable"] or 0) > 0 for r in g)
+        only_not = sum(int(r["avoidable"] or 0) == 0 and int(r["not_avoidable"] or 0) > 0 for r in g)
+
+        def pct(k: int, of: int) -> str:
+            return f"{k} ({100 * k / of:.1f} %)" if of else "0"
+
+        print(f"| {fam} | {variant} | {planner} | {contacts} | {pct(drove, contacts)} | "
+              f"{pct(total['struck_stopped'], contacts)} | {pct(total['struck_driving'], contacts)} | "
+              f"{pct(total['avoidable'], contacts)} | {pct(total['not_avoidable'], contacts)} | "
+              f"{pct(avoid_runs, n)} | {pct(only_not, n)} |")
+    for fam, variant, planner, g in labelled:
+        named = [r for r in g if r.get("labels")]
+        if named:
+            print(f"\n{fam} / {variant} / {planner}, the runs with a counted contact:")
+            for r in named:
+                print(f"- {r['scenario']} (seed {r['seed']}): {r['labels']}")
 
 
 def main() -> None:

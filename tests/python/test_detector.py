@@ -180,3 +180,18 @@ def test_the_cpp_occlusion_equals_the_numpy_one():
                                      world.circles(tall_only=True, extra=(p.x, p.y, p.radius)), 8.0)
         want = visible_share(world, (0.0, 0.0), xy, r, dist, 8.0)
         np.testing.assert_array_equal(got, want)
+
+
+def test_detector_once_gives_the_follower_one_detection_and_then_the_laser_alone():
+    spec = sim.scenario("moving")
+    always = sim.simulate(spec, "atstar", seed=0, record_inputs=True)
+    once = sim.simulate(spec, "atstar", seed=0, record_inputs=True, config=sim.SimConfig(detector_once=True))
+    first = next(k for k, i in enumerate(once.inputs) if i["target"] is not None)
+    assert first == next(k for k, i in enumerate(always.inputs) if i["target"] is not None)
+    assert once.inputs[first]["detections"] == always.inputs[first]["detections"]  # the same frame, drawn alike
+    after = once.inputs[first + 1:]
+    assert after and all(i["target"] is None and i["bearing"] is None and i["detections"] == [] and i["people"] == []
+                         for i in after)
+    assert sum(i["target"] is not None for i in always.inputs[first + 1:]) > 10  # the detector did see them on
+    with pytest.raises(TypeError, match="detector_once"):
+        sim.SimConfig(detector_once=1)  # type: ignore[arg-type]

@@ -34,7 +34,10 @@ class SimConfig:
     without it only the bearing goes in (the paper's method: the range comes
     from the laser). ``latency``: the wheels apply each command this many
     cycles late (0: in the cycle it is sent); the odometry measures the motion
-    applied.
+    applied. ``detector_once``: the detector's detections reach the follower
+    until the first cycle that has one of the followed person (the adapter's
+    target), and none after it: the person kept from the laser alone after one
+    detection (issue 30 §3).
     """
 
     dt: float = 0.1
@@ -48,8 +51,11 @@ class SimConfig:
     odometry_noise: float = 0.02
     odometry_turn_noise: float = 0.02
     latency: int = 0
+    detector_once: bool = False
 
     def __post_init__(self) -> None:
+        if not isinstance(self.detector_once, bool):
+            raise TypeError(f"detector_once: expected True or False, got {self.detector_once!r}")
         if isinstance(self.latency, bool) or not isinstance(self.latency, int) or self.latency < 0:
             raise ValueError(f"latency: expected a whole number of cycles >= 0, got {self.latency!r}")
         if not (isinstance(self.dt, (int, float)) and math.isfinite(self.dt) and self.dt > 0):

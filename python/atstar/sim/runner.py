@@ -518,6 +518,7 @@ class Simulation:
         self.odometry: tuple[float, float, float] | None = None
         self.state_since: tuple[str, float] = ("", 0.0)
         self._sensed: dict[str, Any] | None = None
+        self._detected = False  # a detection of the followed person has reached the follower (detector_once)
 
     @property
     def done(self) -> bool:
@@ -538,11 +539,14 @@ class Simulation:
         pose = (self.x, self.y, self.theta)
         scan = sensors.scan(world, pose)
         heading = sensors.compass(self.theta)
-        detections = sensors.detections(world, pose, self.t)
+        detections = sensors.detections(world, pose, self.t)  # drawn each cycle, so the streams stay as they are
+        if cfg.detector_once and self._detected:
+            detections = []  # the laser alone after the first detection of the followed person
         # The one adapter: the detection most like the followed person is the target, the others
         # are everyone else the tracker is given.
         followed = _most_like(detections, REID_THRESHOLD)
         detection, bearing = (None, None) if followed is None else _carried(followed, self.moved, cfg.dt)
+        self._detected = self._detected or followed is not None
         others = detected_people(detections, self.moved, cfg.dt, followed)
         self._sensed = {"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
                         "odometry": self.odometry, "dt": cfg.dt, "detections": detections, "people": others}
