@@ -586,7 +586,8 @@ class Simulation:
         person_before = (world.person.x, world.person.y)
         self.x, self.y, theta1 = arc_pose(v, omega, cfg.dt, (x, y, theta))  # unicycle kinematics, an exact arc
         self.theta = float(wrap(theta1))
-        world.step(cfg.dt)
+        # a reactive crowd sees the robot where it is, moving as its wheels move it this cycle
+        world.step(cfg.dt, (x, y, v * math.cos(theta), v * math.sin(theta), self._radius))
         self.contacts.step(t, (x, y, theta), v, omega, person_before, (world.person.x, world.person.y))
         self.k += 1
         self._sensed = None

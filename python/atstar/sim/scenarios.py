@@ -194,11 +194,22 @@ def person_route(person: dict[str, Any], duration: float, step: float = 0.05) ->
     return np.vstack(out)
 
 
+def _planned(spec: dict[str, Any]) -> dict[str, Any]:
+    """The person's section; for a crowd's human 0, the straight walk from their start to their
+    goal that they set out on (the crowd may turn them off it)."""
+    person = spec.get("person", {}) or {}
+    crowd = spec.get("crowd")
+    if person.get("kind") == "crowd" and crowd:
+        (sx, sy), goal = crowd["starts"][0], crowd["goals"][0]
+        return {"kind": "waypoints", "x": sx, "y": sy, "points": [goal]}
+    return person
+
+
 def person_path_problem(spec: dict[str, Any], world: World | None = None) -> str | None:
     """Why the scene is impossible, or None: the person's body (radius included) entering a static
     obstacle anywhere along their route (a random walk: at its start)."""
     world = world or build_world(spec)
-    route = person_route(spec.get("person", {}), float(spec.get("duration", 30.0)))
+    route = person_route(_planned(spec), float(spec.get("duration", 30.0)))
     clear = world.static_clearance(route) - world.person.radius
     bad = np.nonzero(clear < 0)[0]
     if len(bad):
@@ -282,7 +293,7 @@ def _random_obstacles(spec: dict[str, Any], polygons: list[Polygon], discs: list
     """Seeded boxes and discs, never on the person's route (their body plus PERSON_CLEARANCE),
     nor within 0.9 m of keep_clear."""
     rand = spec["random_obstacles"]
-    route = person_route(spec.get("person", {}) or {}, float(spec.get("duration", 30.0) or 30.0))
+    route = person_route(_planned(spec), float(spec.get("duration", 30.0) or 30.0))
     body = float((spec.get("person") or {}).get("radius", 0.3)) + PERSON_CLEARANCE
     rng = np.random.default_rng(int(rand.get("seed", 0)))
     (x0, x1), (y0, y1) = rand.get("x", [2.0, 9.0]), rand.get("y", [-2.5, 2.5])
@@ -316,6 +327,11 @@ def build_world(spec: dict[str, Any]) -> World:
     if spec.get("random_obstacles"):
         _random_obstacles(spec, polygons, discs)
     p = spec["person"]
+    crowd = _crowd(spec)
+    if crowd is not None:  # humans 1.. are people the scene adds, after its obstacles
+        first = 1 if p.get("kind") == "crowd" else 0
+        discs = discs + [Disc(float(x), float(y), crowd.radius, live=(crowd, i), person=True)
+                         for i, (x, y) in enumerate(crowd.starts.tolist()) if i >= first]
     person = Person(
         kind=str(p.get("kind", "static")),
         x=float(p.get("x", 0.0) or 0.0),
@@ -327,12 +343,26 @@ def build_world(spec: dict[str, Any]) -> World:
         turn_sigma=float(p.get("turn_sigma", 0.8)),
         heading=float(p.get("heading", 0.0)),
         track=None if p.get("track") is None else np.asarray(p["track"], dtype=float),
+        crowd=crowd if p.get("kind") == "crowd" else None,
     )
-    world = World(polygons=polygons, discs=discs, person=person, map=_map_world(spec))
+    if person.kind == "crowd":
+        person.radius = crowd.radius
+    world = World(polygons=polygons, discs=discs, person=person, map=_map_world(spec), crowd=crowd)
     model = people_model(spec)
     if model.model == "legs":
         world.gait = Gait(model, world)
     return world
+
+
+def _crowd(spec: dict[str, Any]) -> Any:
+    """The scenario's ``crowd`` section as an `atstar.sim.crowds.Crowd` (None without one)."""
+    c = spec.get("crowd")
+    if c is None:
+        return None
+    from .crowds import make_crowd
+
+    return make_crowd(str(c.get("model", "orca")), c["starts"], c["goals"], reactive=bool(c.get("reactive", True)),
+                      radius=float(c.get("radius", 0.3)), speed=float(c.get("speed", 1.0)))
 
 
 def people_model(spec: dict[str, Any]) -> PeopleModel:

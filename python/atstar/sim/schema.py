@@ -131,6 +131,8 @@ def _sections() -> dict[str, dict[str, Key]]:
             "detector": Key("detector", "model", "", "the person detector: ideal (the oracle camera: the "
                                                      "followed person alone, at once), model (the detector "
                                                      "model's defaults) or a mapping of its keys (below)"),
+            "crowd": Key("section", None, "", "humans stepped online with the robot (below): human 0 is the "
+                                              "person of kind crowd, the others are people the scene adds"),
             "description": Key("str", "", "", "free text"),
         },
         "robot": {
@@ -139,10 +141,10 @@ def _sections() -> dict[str, dict[str, Key]]:
         },
         "person": {
             "kind": Key("enum", "static", "", "how the person moves",
-                        ("static", "line", "waypoints", "random_walk", "track")),
+                        ("static", "line", "waypoints", "random_walk", "track", "crowd")),
             "x": Key("number", None, "m", "start (every kind but track)"),
             "y": Key("number", None, "m", "start (every kind but track)"),
-            "radius": Key("positive", 0.3, "m", "body radius"),
+            "radius": Key("positive", 0.3, "m", "body radius (crowd: the crowd's radius)"),
             "velocity": Key("xy", [0.0, 0.0], "m/s", "line: constant velocity"),
             "points": Key("points", None, "m", "waypoints: [[x, y], ...] visited in order, then standing"),
             "speed": Key("positive", 1.1, "m/s", "waypoints and random_walk: walking speed"),
@@ -187,6 +189,17 @@ def _sections() -> dict[str, dict[str, Key]]:
             "seed": Key("count", 0, "", "random seed"),
             "keep_clear": Key("points", [], "m", "points no obstacle comes within 0.9 m of"),
         },
+        "crowd": {
+            "model": Key("enum", "orca", "", "the humans' model: ORCA (pyrvo) or the social force (IR-SIM's)",
+                         ("orca", "social_force")),
+            "reactive": Key("bool", True, "", "the humans see the robot (its position, velocity and radius "
+                                              "each step); false: they never do"),
+            "starts": Key("points", None, "m", "each human's start [[x, y], ...] (required; human 0 is the "
+                                               "followed person when the person's kind is crowd)"),
+            "goals": Key("points", None, "m", "each human's goal, one per start (required); they stand there"),
+            "radius": Key("positive", 0.3, "m", "every human's body radius"),
+            "speed": Key("positive", 1.0, "m/s", "every human's preferred speed"),
+        },
         "follower": follower,
         "laser": laser,
         "rear_laser": laser,
@@ -205,8 +218,8 @@ def sections() -> dict[str, dict[str, Key]]:
     return _CACHE
 
 
-SECTIONS = ("scenario", "robot", "person", "box", "disc", "polygon", "random_obstacles", "follower", "laser",
-            "rear_laser", "camera", "people", "detector")
+SECTIONS = ("scenario", "robot", "person", "box", "disc", "polygon", "random_obstacles", "crowd", "follower",
+            "laser", "rear_laser", "camera", "people", "detector")
 
 
 def _fail(where: str, key: str, what: str) -> ScenarioError:
@@ -292,6 +305,7 @@ _PERSON_KINDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {  # kind: (
     "waypoints": (("x", "y", "points"), ("kind", "x", "y", "radius", "points", "speed")),
     "random_walk": (("x", "y"), ("kind", "x", "y", "radius", "speed", "turn_sigma", "heading")),
     "track": (("track",), ("kind", "radius", "track")),
+    "crowd": ((), ("kind",)),
 }
 
 
@@ -337,6 +351,16 @@ def validate(spec: Any, where: str = "scenario", check: Callable[[dict[str, Any]
                 raise _fail(where, f"{pre}.disappear", f"{ob['disappear']} is before appear {ob['appear']}")
     if spec.get("random_obstacles") is not None:
         _section(where, "random_obstacles", spec["random_obstacles"], s["random_obstacles"])
+    crowd = spec.get("crowd")
+    if crowd is not None:
+        _section(where, "crowd", crowd, s["crowd"], ("starts", "goals"))
+        if not crowd["starts"]:
+            raise _fail(where, "crowd.starts", "expected at least one human")
+        if len(crowd["goals"]) != len(crowd["starts"]):
+            raise _fail(where, "crowd.goals", f"expected one goal per start ({len(crowd['starts'])}), "
+                                              f"got {len(crowd['goals'])}")
+    if kind == "crowd" and crowd is None:
+        raise _fail(where, "person.kind", "crowd needs the scenario's crowd section")
     for name in ("follower", "laser", "rear_laser", "camera", "people"):
         if spec.get(name) is not None:
             _section(where, name, spec[name], s[name])

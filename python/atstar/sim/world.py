@@ -15,6 +15,7 @@ import numpy.typing as npt
 from .. import _core
 
 if TYPE_CHECKING:
+    from .crowds import Crowd, RobotState
     from .people import Gait
 
 Array = npt.NDArray[np.float64]
@@ -50,8 +51,14 @@ class Disc:
     appear: float = -math.inf
     disappear: float = math.inf
     person: bool | None = None
+    #: (crowd, index): a human of a [`atstar.sim.crowds.Crowd`][atstar.sim.crowds.Crowd] stepped online
+    #: (a reactive crowd's); its position is the crowd's human ``index``'s.
+    live: tuple[Any, int] | None = None
 
     def center(self, t: float) -> tuple[float, float]:
+        if self.live is not None:
+            x, y = self.live[0].positions_at(t)[self.live[1]]
+            return float(x), float(y)
         if self.track is not None:
             return track_position(self.track, t)
         return (self.x + self.velocity[0] * t, self.y + self.velocity[1] * t)
@@ -61,8 +68,8 @@ class Disc:
 
     @property
     def static(self) -> bool:
-        return self.track is None and self.velocity == (0.0, 0.0) and math.isinf(self.appear) and \
-            math.isinf(self.disappear)
+        return self.track is None and self.live is None and self.velocity == (0.0, 0.0) and \
+            math.isinf(self.appear) and math.isinf(self.disappear)
 
     @property
     def is_person(self) -> bool:
@@ -104,7 +111,8 @@ class Person:
     visited at ``speed``, then standing still); "random_walk" (``speed``, the
     heading diffusing with ``turn_sigma`` rad/sqrt(s), seeded, steering round
     static obstacles); "track" (``track`` (k, 3) of t, x, y: linear between
-    samples, standing before the first and after the last).
+    samples, standing before the first and after the last); "crowd" (human 0 of ``crowd``, an
+    [`atstar.sim.crowds.Crowd`][atstar.sim.crowds.Crowd] the world steps online).
     """
 
     kind: str = "static"
@@ -117,14 +125,16 @@ class Person:
     turn_sigma: float = 0.8
     heading: float = 0.0
     track: Array | None = None
+    crowd: Any = None
     _rng: Any = field(default=None, repr=False)
     _wp: int = field(default=0, repr=False)
     _t: float = field(default=0.0, repr=False)
     _start: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0), repr=False)
 
     def __post_init__(self) -> None:
-        if self.kind not in ("static", "line", "waypoints", "random_walk", "track"):
-            raise ValueError(f"person kind: expected static, line, waypoints, random_walk or track, got {self.kind!r}")
+        if self.kind not in ("static", "line", "waypoints", "random_walk", "track", "crowd"):
+            raise ValueError(f"person kind: expected static, line, waypoints, random_walk, track or crowd, "
+                             f"got {self.kind!r}")
         if self.kind == "waypoints":
             if self.points is None or len(self.points) == 0:
                 raise ValueError("person: kind 'waypoints' needs 'points'")
@@ -134,6 +144,10 @@ class Person:
                 raise ValueError("person: kind 'track' needs 'track'")
             self.track = np.asarray(self.track, dtype=float).reshape(-1, 3)
             self.x, self.y = track_position(self.track, 0.0)
+        if self.kind == "crowd":
+            if self.crowd is None:
+                raise ValueError("person: kind 'crowd' needs 'crowd'")
+            self.x, self.y = (float(v) for v in self.crowd.starts[0])
         self._start = (self.x, self.y, self.heading)
 
     def reset(self, seed: int) -> None:
@@ -148,6 +162,9 @@ class Person:
         if self.kind == "track":
             assert self.track is not None
             self.x, self.y = track_position(self.track, self._t)
+            return
+        if self.kind == "crowd":  # the world stepped the crowd first
+            self.x, self.y = (float(v) for v in self.crowd.positions[0])
             return
         if self.kind == "line":
             self.x += self.velocity[0] * dt
@@ -223,6 +240,8 @@ class World:
     t: float = 0.0
     map: MapWorld | None = None
     gait: Gait | None = None
+    #: A crowd stepped online (a reactive crowd: `atstar.sim.crowds`), moved first in [`step()`][step].
+    crowd: Crowd | None = None
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def polygon_edges(self, tall_only: bool = False) -> tuple[Array, npt.NDArray[np.int32]]:
@@ -325,7 +344,16 @@ class World:
             best = np.minimum(best, [self.map.clearance(x, y) for x, y in pts])
         return best
 
-    def step(self, dt: float) -> None:
+    def step(self, dt: float, robot: RobotState | None = None) -> None:
+        """Move the world on by ``dt`` s: the crowd (which sees ``robot``, its x, y, vx, vy and
+        radius at the step's start, if it is reactive), the person, the legs."""
+        if self.crowd is not None:
+            self.crowd.step(dt, robot)
+            # states asked for beyond the crowd's last step stood still there: ask again
+            recent = self._cache.get("states")
+            if recent:
+                for t in [t for t in recent if t > self.t]:
+                    del recent[t]
         self.t += dt
         self.person.step(dt, self)
         if self.gait is not None:
@@ -363,8 +391,14 @@ class _DiscTable(DiscArrays):
         self.start = np.array([(d.x, d.y) for d in discs], dtype=float).reshape(m, 2)
         self.velocity = np.array([d.velocity if d.track is None else (0.0, 0.0) for d in discs],
                                  dtype=float).reshape(m, 2)
-        self.tracked = np.array([d.track is not None for d in discs], dtype=bool)
-        tracks = [d.track for d in discs if d.track is not None]
+        self.tracked = np.array([d.track is not None and d.live is None for d in discs], dtype=bool)
+        self.live = np.array([d.live is not None for d in discs], dtype=bool)
+        live = [d.live for d in discs if d.live is not None]
+        self.crowd = live[0][0] if live else None
+        if any(c is not self.crowd for c, _ in live):
+            raise ValueError("discs: the live discs of one world belong to one crowd")
+        self.live_index = np.array([i for _, i in live], dtype=np.intp)
+        tracks = [d.track for d in discs if d.track is not None and d.live is None]
         self.times = np.unique(np.concatenate([tr[:, 0] for tr in tracks])) if tracks else np.zeros(0)
         self.table = np.zeros((len(self.times), int(self.tracked.sum()), 2))
         for j, tr in enumerate(tracks):
@@ -384,6 +418,8 @@ class _DiscTable(DiscArrays):
                 w = (t - t0) / (t1 - t0)
                 row = self.table[k - 1] * (1.0 - w) + self.table[k] * w
             xy[self.tracked] = row
+        if self.crowd is not None:
+            xy[self.live] = self.crowd.positions_at(t)[self.live_index]
         return xy, (self.appear <= t) & (t <= self.disappear)
 
 

@@ -1,0 +1,149 @@
+"""The field's crowd scenes (issue 33 §3): the circle crossing in its invisible and reactive
+settings, with ORCA and with the social force; the mixed scenes."""
+
+import hashlib
+import json
+import math
+
+import numpy as np
+import pytest
+
+import atstar
+from atstar.sim.crowds import HUMAN_RADIUS, OrcaCrowd, SocialForceCrowd, circle_crossing_scenario, make_crowd
+from atstar.sim.runner import Simulation
+from atstar.sim.scenarios import build_world, check_scenario
+from atstar.sim.schema import ScenarioError
+
+pytest.importorskip("pyrvo", reason="pyrvo (the atstar[crowd] extra) is ORCA")
+
+#: sha256 (first 16 hex digits) of json.dumps(circle_crossing_scenario(index, humans), sort_keys=True) on
+#: main 19c9a73, before the crowd models: the invisible setting stays as it was, bit for bit.
+MAIN_19C9A73 = {(5, 0): "ec8209572e89cc60", (5, 1): "ce190d99e16662e8", (5, 7): "64801ad4bb5be9e4",
+                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a"}
+
+
+def _digest(spec):
+    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def test_invisible_tracks_unchanged_from_main():
+    for (humans, index), want in MAIN_19C9A73.items():
+        assert _digest(circle_crossing_scenario(index, humans)) == want, (humans, index)
+
+
+def _sfm():
+    pytest.importorskip("irsim", reason="ir-sim (the atstar[socialforce] extra) is the social force")
+
+
+@pytest.mark.parametrize("model", ["orca", "social_force"])
+def test_reactive_human_makes_way_for_a_robot_standing_on_its_path(model):
+    if model == "social_force":
+        _sfm()
+    # one human from (-3, 0) to (3, 0); the robot (radius 0.25 m) stands on their way, 0.1 m off
+    # their line (exactly on it, ORCA's symmetric case stands still before it: a deadlock)
+    robot = (0.0, 0.1, 0.0, 0.0, 0.25)
+    paths = {}
+    for reactive in (False, True):
+        crowd = make_crowd(model, [[-3.0, 0.0]], [[3.0, 0.0]], reactive=reactive)
+        xy = [crowd.positions[0].copy()]
+        for _ in range(80):
+            crowd.step(0.1, robot)
+            xy.append(crowd.positions[0].copy())
+        paths[reactive] = np.array(xy)
+    blind, seeing = paths[False], paths[True]
+    gap_blind = np.hypot(blind[:, 0], blind[:, 1] - 0.1).min()
+    gap_seeing = np.hypot(seeing[:, 0], seeing[:, 1] - 0.1).min()
+    assert np.abs(blind[:, 1]).max() < 1e-9 and gap_blind < 0.11  # invisible: straight through the robot
+    assert np.abs(seeing[:, 1]).max() > 0.3  # reactive: steps aside ...
+    # ... and keeps off the robot's body (ORCA: at most a graze of its step; the social force is soft:
+    # measured 0.45 m, 0.1 m into the body)
+    assert gap_seeing > (0.3 + 0.25 - 0.01 if model == "orca" else 0.4)
+    assert np.hypot(*(seeing[-1] - (3.0, 0.0))) < 0.1  # and still gets there
+
+
+def test_invisible_crowd_online_is_the_precomputed_tracks():
+    """The crowd stepped online by the simulator, blind to the robot, walks the invisible scene's tracks."""
+    invisible = circle_crossing_scenario(2, 5)
+    online = circle_crossing_scenario(2, 5, setting="reactive")
+    online["crowd"]["reactive"] = False
+    sim = Simulation(online, seed=0)
+    follower = atstar.Follower("atstar", sim.config.follower)
+    from atstar.sim.runner import Cycle
+    for _ in range(40):
+        inp = sim.sense()
+        cmd = follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
+                            odometry=inp["odometry"], dt=inp["dt"], detections=inp["people"])
+        sim.advance(Cycle.of(cmd))
+    world = sim.world
+    want = [np.array(invisible["person"]["track"])] + [np.array(o["track"]) for o in invisible["obstacles"]]
+    got = np.vstack([[world.person.x, world.person.y], world.disc_states(world.t)[0]])
+    assert np.abs(got - [w[40, 1:] for w in want]).max() <= 6e-5  # the tracks are rounded to 0.1 mm
+
+
+@pytest.mark.parametrize("model", ["orca", "social_force"])
+def test_reactive_scene_sees_the_robot_and_is_deterministic(model):
+    if model == "social_force":
+        _sfm()
+    spec = circle_crossing_scenario(0, 5, setting="reactive", model=model)
+    check_scenario(spec)
+    assert spec["name"] == ("circle5-reactive-0" if model == "orca" else "circle5-sf-reactive-0")
+    a = atstar.sim.simulate(spec, "atstar", seed=3)
+    b = atstar.sim.simulate(circle_crossing_scenario(0, 5, setting="reactive", model=model), "atstar", seed=3)
+    for key in ("person_x", "person_y", "robot_x", "robot_y", "v", "omega"):
+        assert np.array_equal(a.log[key], b.log[key]), key
+    timing = ("planner_ms_mean", "planner_ms_p99")
+    assert {k: v for k, v in a.metrics.items() if k not in timing} == \
+        {k: v for k, v in b.metrics.items() if k not in timing}
+    # the followed human walks another path than in the invisible setting: the robot behind them is seen
+    blind = atstar.sim.simulate(circle_crossing_scenario(0, 5, model=model), "atstar", seed=3)
+    assert np.abs(a.log["person_x"] - blind.log["person_x"]).max() > 1e-3
+    # a different scene is a different crowd
+    other = circle_crossing_scenario(1, 5, setting="reactive", model=model)
+    assert other["crowd"]["starts"] != spec["crowd"]["starts"]
+
+
+def test_reactive_scene_world_moves_its_discs_with_the_crowd():
+    spec = circle_crossing_scenario(4, 10, setting="reactive")
+    world = build_world(spec)
+    assert world.crowd is not None and len(world.discs) == 9 and world.person.kind == "crowd"
+    assert all(d.is_person and not d.static for d in world.discs)
+    robot = (9.0, 9.0, 0.0, 0.0, 0.25)  # far off
+    for _ in range(5):
+        world.step(0.1, robot)
+    xy, present = world.disc_states(world.t)
+    assert present.all() and np.allclose(xy, world.crowd.positions[1:])
+    assert (world.person.x, world.person.y) == tuple(world.crowd.positions[0])
+    half = world.disc_states(world.t - 0.05)[0]  # between two steps: linear
+    assert np.allclose(half, 0.5 * (world.crowd.positions_at(world.t - 0.1)[1:] + world.crowd.positions[1:]))
+    assert np.allclose(world.discs[0].center(world.t), world.crowd.positions[1])
+
+
+def test_social_force_scenes_are_deterministic_by_seed():
+    _sfm()
+    a, b = circle_crossing_scenario(5, 10, model="social_force"), circle_crossing_scenario(5, 10, model="social_force")
+    assert a == b and a != circle_crossing_scenario(6, 10, model="social_force")
+    assert a != circle_crossing_scenario(5, 10)  # not ORCA's paths
+    tracks = np.stack([np.array(a["person"]["track"])] + [np.array(o["track"]) for o in a["obstacles"]])
+    starts = tracks[:, 0, 1:]
+    assert np.hypot(*(tracks[:, -1, 1:] + starts).T).max() < 1.0  # each reaches the opposite point
+    assert a["name"] == "circle10-sf-5"
+
+
+def test_crowd_section_is_checked():
+    spec = circle_crossing_scenario(0, 5, setting="reactive")
+    bad = {**spec, "crowd": {**spec["crowd"], "goals": spec["crowd"]["goals"][:3]}}
+    with pytest.raises(ScenarioError, match="crowd.goals"):
+        check_scenario(bad)
+    with pytest.raises(ScenarioError, match="crowd.model"):
+        check_scenario({**spec, "crowd": {**spec["crowd"], "model": "boids"}})
+    with pytest.raises(ScenarioError, match="person.kind"):
+        check_scenario({k: v for k, v in spec.items() if k != "crowd"})
+    with pytest.raises(ValueError, match="setting"):
+        circle_crossing_scenario(0, setting="visible")
+    with pytest.raises(ValueError, match="model"):
+        circle_crossing_scenario(0, model="boids")
+    with pytest.raises(ValueError, match="goals"):
+        OrcaCrowd([[0, 0], [1, 1]], [[1, 1]], reactive=True)
+    with pytest.raises(ValueError, match="dt"):
+        SocialForceCrowd([[0, 0]], [[1, 1]], reactive=True).step(0.0)
+    assert math.isclose(HUMAN_RADIUS, 0.3)
