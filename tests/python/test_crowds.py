@@ -147,3 +147,60 @@ def test_crowd_section_is_checked():
     with pytest.raises(ValueError, match="dt"):
         SocialForceCrowd([[0, 0]], [[1, 1]], reactive=True).step(0.0)
     assert math.isclose(HUMAN_RADIUS, 0.3)
+
+
+def _segment_box_distance(a, b, corners):
+    """Exact distance (m) from segment a-b to a convex box (0 when they meet): the least of the
+    segment's ends to the box's edges and the box's corners to the segment, unless they cross."""
+    def point_segment(p, s0, s1):
+        d = s1 - s0
+        t = np.clip(np.dot(p - s0, d) / max(np.dot(d, d), 1e-18), 0.0, 1.0)
+        return float(np.hypot(*(s0 + t * d - p)))
+
+    def crosses(p0, p1, q0, q1):
+        def side(o, u, v):
+            return np.sign((u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0]))
+        return side(p0, p1, q0) != side(p0, p1, q1) and side(q0, q1, p0) != side(q0, q1, p1)
+
+    edges = list(zip(corners, np.roll(corners, -1, axis=0)))
+    if any(crosses(a, b, e0, e1) for e0, e1 in edges):
+        return 0.0
+    from atstar.sim.world import polygon_distance
+    if polygon_distance(corners, np.array([a]))[0] <= 0:
+        return 0.0
+    return min([point_segment(a, e0, e1) for e0, e1 in edges] + [point_segment(b, e0, e1) for e0, e1 in edges]
+               + [point_segment(c, a, b) for c in corners])
+
+
+def test_mixed_scene_boxes_never_touch_a_track():
+    from shared_data import PEDESTRIANS
+
+    from atstar.sim.mixed import ROUTE_CLEARANCE, TRACK_CLEARANCE, mixed_scenario
+    from atstar.sim.pedestrians import PEDESTRIAN_RADIUS
+    from atstar.sim.world import Polygon
+
+    path = PEDESTRIANS / "biwi_hotel.txt"
+    if not path.is_file():
+        pytest.skip(f"{path} is missing (set ATSTAR_PEDESTRIANS)")
+    placed = 0
+    for follow, index in ((5, 0), (6, 1), (24, 0)):
+        spec = mixed_scenario(path, follow, index)
+        assert spec == mixed_scenario(path, follow, index) and spec != mixed_scenario(path, follow, index + 1)
+        check_scenario(spec)
+        boxes = [o for o in spec["obstacles"] if o["type"] == "box"]
+        placed += len(boxes)
+        tracks = [np.array(spec["person"]["track"])[:, 1:]] + \
+            [np.array(o["track"])[:, 1:] for o in spec["obstacles"] if o["type"] == "disc"]
+        r = spec["robot"]
+        way = [tracks[0], np.array([[r["x"], r["y"]], tracks[0][0]])]
+        for b in boxes:
+            corners = Polygon.box(b["x"], b["y"], b["width"], b["height"], b["angle"]).points
+            near = min(_segment_box_distance(p, q, corners) for tr in tracks for p, q in zip(tr[:-1], tr[1:]))
+            assert near >= PEDESTRIAN_RADIUS + TRACK_CLEARANCE - 1e-9, (spec["name"], b)
+            off = min(_segment_box_distance(p, q, corners) for tr in way for p, q in zip(tr[:-1], tr[1:]))
+            assert off >= ROUTE_CLEARANCE - 1e-9, (spec["name"], b)
+    assert placed >= 15  # (18 of 18 on this commit)
+    run = atstar.sim.simulate(mixed_scenario(path, 24, 0), "atstar", seed=0)
+    assert run.metrics["cycles"] > 0 and run.world.polygons  # the boxes are in the world
+    with pytest.raises(ValueError, match="boxes"):
+        mixed_scenario(path, 24, boxes=-1)
