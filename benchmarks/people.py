@@ -16,9 +16,13 @@ nearer to the body held where it is, by more than 0.1 m/s).
     python benchmarks/people.py --families crossing,walking,static,lcorridor --scenes 200
     python benchmarks/people.py --pedestrians biwi_eth,biwi_hotel,crowds_zara02
     python benchmarks/people.py --circle 200 --humans 5      # CrowdNav's circle crossing, invisible
+    python benchmarks/people.py --circle 20 --humans 5,10,20 --settings invisible,reactive --models orca,social_force
+    python benchmarks/people.py --mixed biwi_hotel,crowds_zara02 --boxes 6   # recorded people and boxes
     python benchmarks/people.py --report --out people.csv
 
-Scene indices 200-399 of every family and crowds_zara03 are held out for the evaluation: refused here.
+Scene indices 200-399 of every family and crowds_zara03 are held out for the evaluation, and the
+circle crossing's indices 1000-1999 (atstar.sim.crowds.EVALUATION_INDICES) are kept for its one run:
+refused here.
 """
 
 from __future__ import annotations
@@ -47,15 +51,39 @@ COLUMNS = ["family", "scenario", "seed", "planner", "variant", "collisions", "pe
 DURATION = 25.0
 
 
-def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tuple[str, ...],
-          circle: int = 0, humans: int = 5) -> list[dict]:
-    out = []
-    if circle > 200:
+def circle_tasks(scenes: int, humans: list[int], settings: list[str], models: list[str],
+                 planners: tuple[str, ...]) -> list[dict]:
+    """The circle crossing's development scenes 0..scenes-1 (atstar.sim.crowds), every crowd size,
+    setting and model; refuses the held-out and the evaluation's indices."""
+    from atstar.sim.crowds import CROWD_MODELS, EVALUATION_INDICES, SETTINGS
+
+    if scenes > 200:
         raise SystemExit("--circle: scenes 200-399 are held out for the evaluation (at most 200 here)")
-    for n in range(circle):
-        for planner in planners:
-            out.append({"family": f"circle{humans}", "scenario": f"circle{humans}-{n}", "seed": n * 1009,
-                        "planner": planner, "humans": humans, "index": n})
+    for v, allowed, flag in [(s, SETTINGS, "--settings") for s in settings] + [(m, CROWD_MODELS, "--models")
+                                                                             for m in models]:
+        if v not in allowed:
+            raise SystemExit(f"{flag}: {v!r} is not one of {', '.join(allowed)}")
+    out = []
+    for n in range(scenes):
+        if 200 <= n < 400 or n in EVALUATION_INDICES:  # (cannot happen below 200; kept as the rule)
+            raise SystemExit(f"--circle: scene {n} is held out for the evaluation")
+        for h in humans:
+            for setting in settings:
+                for model in models:
+                    # the scene's own name (circle_crossing_scenario's)
+                    tag = ("" if model == "orca" else "-sf") + ("" if setting == "invisible" else "-reactive")
+                    for planner in planners:
+                        out.append({"family": f"circle{h}{tag}", "scenario": f"circle{h}{tag}-{n}",
+                                    "seed": n * 1009, "planner": planner, "humans": h, "index": n,
+                                    "setting": setting, "model": model})
+    return out
+
+
+def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tuple[str, ...],
+          circle: int = 0, humans: int | list[int] = 5, settings: list[str] | None = None,
+          models: list[str] | None = None, mixed: list[str] | None = None) -> list[dict]:
+    out = circle_tasks(circle, [humans] if isinstance(humans, int) else humans, settings or ["invisible"],
+                       models or ["orca"], planners) if circle else []
     for fam in families:
         if scenes > 200:
             raise SystemExit("--scenes: indices 200-399 are held out for the evaluation (at most 200 here)")
@@ -67,6 +95,14 @@ def tasks(families: list[str], scenes: int, pedestrians: list[str], planners: tu
         if not path.is_file():
             raise SystemExit(f"--pedestrians: {path} is missing (set ATSTAR_PEDESTRIANS)")
         out += list(iter_tasks(SweepSpec(family="pedestrians", pedestrians=str(path), planners=planners)))
+    for name in mixed or []:
+        if name == "crowds_zara03":
+            raise SystemExit("--mixed: crowds_zara03 is held out for the evaluation")
+        path = PEDESTRIANS / f"{name}.txt"
+        if not path.is_file():
+            raise SystemExit(f"--mixed: {path} is missing (set ATSTAR_PEDESTRIANS)")
+        for t in iter_tasks(SweepSpec(family="pedestrians", pedestrians=str(path), planners=planners)):
+            out.append({**t, "family": "mixed", "scenario": f"{t['scenario']}+boxes-0"})
     return out
 
 
@@ -75,7 +111,13 @@ def run(job: tuple[dict, str, bool]) -> dict:
     if str(task["family"]).startswith("circle"):
         from atstar.sim.crowds import circle_crossing_scenario
 
-        spec = circle_crossing_scenario(task["index"], humans=task["humans"])
+        spec = circle_crossing_scenario(task["index"], humans=task["humans"],
+                                        setting=task.get("setting", "invisible"), model=task.get("model", "orca"))
+    elif task["family"] == "mixed":
+        from atstar.sim.mixed import mixed_scenario
+
+        follow = int(str(task["scenario"]).split("+")[0].rpartition(":")[2])
+        spec = mixed_scenario(task["pedestrians"], follow, 0, boxes=task.get("boxes", 6))
     else:
         spec = scene_spec(task, DURATION)
     config = None
@@ -109,7 +151,8 @@ def _num(rows: list[dict], key: str) -> np.ndarray:
 def report(rows: list[dict]) -> None:
     groups: dict[tuple[str, str, str], list[dict]] = {}
     for r in rows:
-        fam = r["family"] if r["family"] != "pedestrians" else str(r["scenario"]).split(":")[0]
+        fam = r["family"] if r["family"] not in ("pedestrians", "mixed") else str(r["scenario"]).split(":")[0]
+        fam = f"{fam}+boxes" if r["family"] == "mixed" else fam
         groups.setdefault((fam, r["variant"], r["planner"]), []).append(r)
     print("| scenes | variant | planner | runs | with a contact | drove into a person | success | "
           "following zone | max / p95 |Δγ| ° | target error m | id switches / run | MOTA | IDF1 |")
@@ -136,7 +179,11 @@ def main() -> None:
     ap.add_argument("--scenes", type=int, default=200)
     ap.add_argument("--pedestrians", default="", help="comma-separated: biwi_eth, biwi_hotel, crowds_zara02")
     ap.add_argument("--circle", type=int, default=0, help="circle crossing scenes 0..N-1 (atstar.sim.crowds)")
-    ap.add_argument("--humans", type=int, default=5, help="humans of the circle crossing")
+    ap.add_argument("--humans", default="5", help="comma-separated: humans of the circle crossing (5, 10, 20)")
+    ap.add_argument("--settings", default="invisible", help="comma-separated: invisible, reactive")
+    ap.add_argument("--models", default="orca", help="comma-separated crowd models: orca, social_force")
+    ap.add_argument("--mixed", default="", help="comma-separated pedestrian files, each with boxes (atstar.sim.mixed)")
+    ap.add_argument("--boxes", type=int, default=6, help="boxes of each mixed scene")
     ap.add_argument("--planners", default="atstar,astar")
     ap.add_argument("--variants", default="tracked", help=f"comma-separated, of {', '.join(VARIANTS)}")
     ap.add_argument("--mot", action="store_true", help="score every run's tracks (MOTA, IDF1; slower)")
@@ -154,7 +201,11 @@ def main() -> None:
         if v not in VARIANTS:
             raise SystemExit(f"--variants: {v!r} is not one of {', '.join(VARIANTS)}")
     ts = tasks([f for f in args.families.split(",") if f], args.scenes,
-               [p for p in args.pedestrians.split(",") if p], tuple(args.planners.split(",")), args.circle, args.humans)
+               [p for p in args.pedestrians.split(",") if p], tuple(args.planners.split(",")), args.circle,
+               [int(h) for h in args.humans.split(",") if h], [s for s in args.settings.split(",") if s],
+               [m for m in args.models.split(",") if m], [m for m in args.mixed.split(",") if m])
+    for t in ts:
+        t.setdefault("boxes", args.boxes)
     jobs = [(t, v, args.mot) for t in ts for v in variants]
     done = set()
     if args.resume and os.path.exists(args.out):

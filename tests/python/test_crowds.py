@@ -204,3 +204,24 @@ def test_mixed_scene_boxes_never_touch_a_track():
     assert run.metrics["cycles"] > 0 and run.world.polygons  # the boxes are in the world
     with pytest.raises(ValueError, match="boxes"):
         mixed_scenario(path, 24, boxes=-1)
+
+
+def test_people_benchmark_refuses_the_evaluation_scenes():
+    import runpy
+
+    _sfm()
+    from conftest import REPO
+
+    people = runpy.run_path(str(REPO / "benchmarks" / "people.py"), run_name="imported")
+    with pytest.raises(SystemExit, match="held out"):
+        people["tasks"]([], 0, [], ("atstar",), circle=201)
+    with pytest.raises(SystemExit, match="held out"):
+        people["tasks"]([], 0, [], ("atstar",), mixed=["crowds_zara03"])
+    with pytest.raises(SystemExit, match="--settings"):
+        people["tasks"]([], 0, [], ("atstar",), circle=1, settings=["visible"])
+    got = people["tasks"]([], 0, [], ("atstar",), circle=2, humans=[5, 20], settings=["invisible", "reactive"],
+                          models=["orca", "social_force"])
+    assert len(got) == 2 * 2 * 2 * 2 and max(t["index"] for t in got) == 1
+    for t in got:  # the benchmark's names are the scenes' own
+        assert circle_crossing_scenario(t["index"], t["humans"], setting=t["setting"],
+                                        model=t["model"])["name"] == t["scenario"]
