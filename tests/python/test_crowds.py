@@ -225,3 +225,33 @@ def test_people_benchmark_refuses_the_evaluation_scenes():
     for t in got:  # the benchmark's names are the scenes' own
         assert circle_crossing_scenario(t["index"], t["humans"], setting=t["setting"],
                                         model=t["model"])["name"] == t["scenario"]
+
+
+def test_irsim_adapter_runs_a_short_scene():
+    """benchmarks/irsim_compare.py: IR-SIM's scan of the scene is the scene as atstar casts it (bodies,
+    the robot's frame), and a short scene runs closed-loop through the Follower."""
+    _sfm()
+    import runpy
+
+    from conftest import REPO
+
+    from atstar.sim.sensors import cast_rays
+
+    bench = runpy.run_path(str(REPO / "benchmarks" / "irsim_compare.py"), run_name="imported")
+    spec = {**circle_crossing_scenario(0, 5), "duration": 3.0}
+    env, cfg, place = bench["irsim_scene"](spec, 0)
+    xy = place(0.0)
+    env.step([0.0, 0.0])
+    scan = bench["irsim_scan"](env, cfg.lasers[0].max_range)
+    r = spec["robot"]
+    assert np.allclose(env.robot.state[:3, 0], [r["x"], r["y"], r["theta"]])
+    angles = r["theta"] + scan.angle_min + scan.angle_increment * np.arange(len(scan.ranges))
+    circles = np.array([[x, y, HUMAN_RADIUS] for x, y in xy])
+    want = cast_rays((r["x"], r["y"]), angles, np.zeros((0, 4)), circles, cfg.lasers[0].max_range)
+    assert len(scan.ranges) == 361 and np.isfinite(want).sum() >= 20  # the followed person and others ahead
+    assert (np.isfinite(scan.ranges) == np.isfinite(want)).mean() > 0.97  # (beams grazing a body may differ)
+    both = np.isfinite(scan.ranges) & np.isfinite(want)
+    assert np.abs(scan.ranges[both] - want[both]).max() < 0.06  # IR-SIM's noise: sigma 0.01 m
+    out = bench["run_irsim"](spec, "atstar", 0)
+    assert out["final_distance"] < 1.5 + 0.5  # followed the person off (starts 1.5 m behind them)
+    assert out["mean_distance"] > 0.5 and out["max_dgamma"] is not None and out["collisions"] == 0
