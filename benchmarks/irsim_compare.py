@@ -145,7 +145,7 @@ def run_irsim(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
     motion: list[tuple[float, float, float]] = []
     odometry = None
     rows = []
-    contact_steps = 0
+    contact_steps = clipped = 0
     wall = time.perf_counter()
     for k in range(steps):
         t = k * dt
@@ -167,6 +167,7 @@ def run_irsim(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
         odometry = (c * dx + s * dy, -s * dx + c * dy, float(wrap(theta1 - theta)))
         motion.append(odometry)
         vel = robot.velocity.ravel()
+        clipped += abs(float(vel[0]) - v_cmd) > 1e-6 or abs(float(vel[1]) - w_cmd) > 1e-6
         hit = bool(robot.collision)
         contact_steps += hit
         rows.append((t, x, y, xy[0][0], xy[0][1], math.nan if cmd.desired_heading is None else cmd.desired_heading,
@@ -188,7 +189,7 @@ def run_irsim(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
             "max_dgamma": stats["max_heading_change_deg"], "p95_dgamma": stats["p95_heading_change_deg"],
             "angular_jerk": float(np.abs(np.diff(wa, 2)).mean() / dt ** 2) if len(wa) > 2 else None,
             "omega_swings": _swings(wa, SWING_OMEGA), "final_distance": float(dist[-1]),
-            "mean_distance": float(dist.mean()), "wall_s": wall}
+            "mean_distance": float(dist.mean()), "clipped": clipped / steps, "wall_s": wall}
 
 
 def run_atstar(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
@@ -200,7 +201,7 @@ def run_atstar(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
     return {"collisions": m["collisions"], "contact_steps": None, "success": bool(m["success"]),
             "max_dgamma": m["max_heading_change_deg"], "p95_dgamma": m["p95_heading_change_deg"],
             "angular_jerk": m["angular_jerk_applied_mean"], "omega_swings": m["omega_swings"],
-            "final_distance": float(dist[-1]), "mean_distance": float(dist.mean()), "wall_s": wall}
+            "final_distance": float(dist[-1]), "mean_distance": float(dist.mean()), "clipped": 0.0, "wall_s": wall}
 
 
 def _mean(rows: list[dict[str, Any]], key: str) -> str:
@@ -218,33 +219,41 @@ def main() -> None:
         raise SystemExit("--scenes: circle crossing scenes 200-399 and 1000-1999 are held out (at most 200 here)")
     results: dict[tuple[str, str], list[dict[str, Any]]] = {}
     per_scene = []
+    control = []
     for i in range(args.scenes):
         spec = circle_crossing_scenario(i, humans=args.humans)
         for planner in args.planners.split(","):
             seed = i * 1009
             a = run_atstar(spec, planner, seed)
             b = run_irsim(spec, planner, seed)
+            c = run_atstar(spec, planner, seed + 1)  # the control: atstar's simulator with other noise draws
             results.setdefault(("atstar sim", planner), []).append(a)
             results.setdefault(("IR-SIM", planner), []).append(b)
+            results.setdefault(("atstar sim, seed + 1", planner), []).append(c)
             per_scene.append((spec["name"], planner, a, b))
+            control.append((a, c))
             print(f"{spec['name']} {planner}: atstar contacts {a['collisions']} success {a['success']} | "
                   f"IR-SIM contacts {b['collisions']} success {b['success']}", file=sys.stderr)
     print(f"circle crossing, {args.humans} humans, invisible, scenes 0-{args.scenes - 1}; "
           f"atstar's simulator with {IDEAL_DISC}")
     print("| simulator | planner | runs | with a contact | success | max / p95 |Δγ| ° | angular jerk rad/s³ | "
-          "ω swings / run | mean distance m | wall s / run |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "ω swings / run | mean distance m | commands IR-SIM clipped | wall s / run |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for (sim, planner), rows in results.items():
         nr = len(rows)
         contact = sum(r["collisions"] > 0 for r in rows)
         ok = sum(r["success"] for r in rows)
         print(f"| {sim} | {planner} | {nr} | {contact} | {ok} | {_mean(rows, 'max_dgamma')} / "
               f"{_mean(rows, 'p95_dgamma')} | {_mean(rows, 'angular_jerk')} | {_mean(rows, 'omega_swings')} | "
-              f"{_mean(rows, 'mean_distance')} | {_mean(rows, 'wall_s')} |")
+              f"{_mean(rows, 'mean_distance')} | {_mean(rows, 'clipped')} | {_mean(rows, 'wall_s')} |")
     same_contact = sum((a["collisions"] > 0) == (b["collisions"] > 0) for _, _, a, b in per_scene)
     same_success = sum(a["success"] == b["success"] for _, _, a, b in per_scene)
-    print(f"scenes agreeing: contact or not {same_contact} of {len(per_scene)}, success {same_success} of "
-          f"{len(per_scene)}")
+    print(f"scenes agreeing, atstar's simulator and IR-SIM: contact or not {same_contact} of {len(per_scene)}, "
+          f"success {same_success} of {len(per_scene)}")
+    cc = sum((a["collisions"] > 0) == (c["collisions"] > 0) for a, c in control)
+    cs = sum(a["success"] == c["success"] for a, c in control)
+    print(f"scenes agreeing, atstar's simulator at seed and seed + 1 (the noise alone): contact or not {cc} of "
+          f"{len(control)}, success {cs} of {len(control)}")
     for name, planner, a, b in per_scene:
         if (a["collisions"] > 0) != (b["collisions"] > 0) or a["success"] != b["success"]:
             print(f"  differ: {name} {planner}: atstar contacts {a['collisions']}, success {a['success']}, final "

@@ -51,7 +51,7 @@ class Disc:
     appear: float = -math.inf
     disappear: float = math.inf
     person: bool | None = None
-    #: (crowd, index): a human of a [`atstar.sim.crowds.Crowd`][atstar.sim.crowds.Crowd] stepped online
+    #: (crowd, index): a human of a `atstar.sim.crowds.Crowd` stepped online
     #: (a reactive crowd's); its position is the crowd's human ``index``'s.
     live: tuple[Any, int] | None = None
 
@@ -112,7 +112,7 @@ class Person:
     heading diffusing with ``turn_sigma`` rad/sqrt(s), seeded, steering round
     static obstacles); "track" (``track`` (k, 3) of t, x, y: linear between
     samples, standing before the first and after the last); "crowd" (human 0 of ``crowd``, an
-    [`atstar.sim.crowds.Crowd`][atstar.sim.crowds.Crowd] the world steps online).
+    `atstar.sim.crowds.Crowd` the world steps online).
     """
 
     kind: str = "static"
