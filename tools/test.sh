@@ -62,18 +62,27 @@ fi
 "$CMAKE" --build build/checked -j 2
 "$CTEST" --test-dir build/checked --output-on-failure
 
-stage "libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, from the corpus in tests/fuzz/corpus"
-for target in astar thinning; do
+stage "libFuzzer: A* and thinning, ${ATSTAR_FUZZ_SECONDS:-60} s each, side by side (one core each), from the corpus in tests/fuzz/corpus"
+fuzz() {  # one target for its time; its status is the fuzzer's own, its log kept when it fails
+  local target=$1 fresh rc=0
   fresh=$(mktemp -d)  # new inputs go here; the corpus in the repo stays as it is
-  # the fuzzer's own status decides (under pipefail a `|| true` would leave PIPESTATUS at that of `true`)
-  rc=0
   build/checked/tests/fuzz/fuzz_$target -max_total_time="${ATSTAR_FUZZ_SECONDS:-60}" -print_final_stats=1 \
     "$fresh" tests/fuzz/corpus/$target > "$fresh.log" 2>&1 || rc=$?
-  grep -E "^(Done|stat::number_of_executed_units)|ERROR|SUMMARY" "$fresh.log" || true
-  [ "$rc" -eq 0 ] || { echo "fuzz_$target found a failure (exit $rc): see $fresh.log" >&2; exit 1; }
+  grep -E "^(Done|stat::number_of_executed_units)|ERROR|SUMMARY" "$fresh.log" | sed "s/^/fuzz_$target: /" || true
+  if [ "$rc" -ne 0 ]; then
+    echo "fuzz_$target found a failure (exit $rc): see $fresh.log" >&2
+    return 1
+  fi
   rm -f "$fresh.log"
   rm -rf "$fresh"
-done
+}
+# libFuzzer runs on one thread: the two targets side by side each get a core and their full time
+fuzz astar & astar_pid=$!
+fuzz thinning & thinning_pid=$!
+failed=0
+wait "$astar_pid" || failed=1
+wait "$thinning_pid" || failed=1
+[ "$failed" -eq 0 ] || exit 1
 
 stage "typing and lint: the stub of atstar._core against the module, mypy on python/atstar, ruff"
 "$VPY" -m mypy.stubtest atstar._core --allowlist tools/stubtest-allowlist.txt
