@@ -2,8 +2,9 @@
 
 1. Latency: ``atstar ros2 follow`` in its own process (default parameters: sensor-data QoS); this process
    publishes a scan at 10 Hz and at 40 Hz, with the odometry, IMU and person for each scan half a period
-   before it (sensors out of phase), and times each scan's publish to the cmd_vel that answers it (one
-   clock, this process's). The robot stands 2 m behind a person, a wall on its right, so every cycle plans.
+   before it (sensors out of phase), and times each scan's publish to the cmd_vel that answers it, as this
+   process's DDS reader received it (rmw's reception stamp; one clock, the system's) and as its Python
+   callback saw it (its executor's wake-up included). The robot stands 2 m behind a person, a wall on its right, so every cycle plans.
 2. Lockstep: ``atstar ros2 sim --lockstep`` against ``atstar ros2 follow`` on "moving" (200 cycles),
    against the same run in process (``simulate(..., link=MessageLink)``).
 
@@ -40,9 +41,14 @@ def stop(proc: subprocess.Popen[bytes]) -> None:
     proc.wait(timeout=20)
 
 
-def latency(rate: float, scans: int, domain: int, cwd: str) -> tuple[list[float], list[float]]:
-    """(latencies ms, the node's own time from the scan callback to the cmd_vel publish, ms) of ``scans`` scans
-    at ``rate`` Hz."""
+def latency(rate: float, scans: int, domain: int, cwd: str) -> tuple[list[float], list[float], list[float]]:
+    """(latencies ms at DDS reception, latencies ms as this process's Python callback saw them, the node's own
+    time from the scan callback to the cmd_vel publish ms) of ``scans`` scans at ``rate`` Hz.
+
+    The first is the scan's publish (system clock) to the cmd_vel's reception by this process's DDS reader
+    (the ``received_timestamp`` rmw stamps on arrival, the same clock): the node's latency, without the
+    time this process's executor takes to wake up and run its callback (rclpy's single-threaded executor
+    rebuilds its wait set at each spin, up to about a millisecond here), which the second includes."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import PointStamped, Twist
@@ -65,9 +71,10 @@ def latency(rate: float, scans: int, domain: int, cwd: str) -> tuple[list[float]
     q = qos_profile_sensor_data
     pubs = {"odom": node.create_publisher(Odometry, "odom", q), "imu": node.create_publisher(Imu, "imu", q),
             "person": node.create_publisher(PointStamped, "person", q), "scan": node.create_publisher(LaserScan, "scan", q)}
-    answers: list[float] = []
+    answers: list[tuple[float, int]] = []  # (this process's callback time, DDS reception time ns)
     steps: list[float] = []
-    node.create_subscription(Twist, "cmd_vel", lambda m: answers.append(time.perf_counter()),
+    node.create_subscription(Twist, "cmd_vel",
+                             lambda m, info: answers.append((time.perf_counter(), info["received_timestamp"])),
                              QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -88,21 +95,21 @@ def latency(rate: float, scans: int, domain: int, cwd: str) -> tuple[list[float]
     ranges[40:80] = 2.5
     scan = atstar.Scan(ranges, -math.pi / 2, math.pi / 360, 0.05, 8.0)
     period = 1.0 / rate
-    sent: list[float] = []
-    got: list[float] = []
+    sent: list[tuple[float, int]] = []
+    got: list[tuple[float, int]] = []
     t0 = time.monotonic_ns()
     for k in range(scans + 20):  # the first 20 warm up
         t_ns = t0 + int(k * period * 1e9)
         stamp = {"sec": t_ns // 10**9, "nanosec": t_ns % 10**9}
         msgs = {"scan": to_ros(LaserScan, ros.scan_to_msg(scan, "laser", stamp))}
         answers.clear()
-        before = time.perf_counter()
+        before, before_ns = time.perf_counter(), time.time_ns()
         pubs["scan"].publish(msgs["scan"])
         until = before + period
         while not answers and time.perf_counter() < until:
             executor.spin_once(timeout_sec=0.0005)
         if answers and k >= 20:
-            sent.append(before)
+            sent.append((before, before_ns))
             got.append(answers[0])
         # the odometry, IMU and person of the next scan half a period before it, as sensors out of phase
         while time.perf_counter() < before + period / 2:
@@ -118,7 +125,9 @@ def latency(rate: float, scans: int, domain: int, cwd: str) -> tuple[list[float]
     node.destroy_node()
     rclpy.try_shutdown(context=context)
     stop(follower)
-    return [(g - s) * 1e3 for s, g in zip(sent, got)], steps[20:]
+    at_reader = [(g[1] - s[1]) / 1e6 for s, g in zip(sent, got)]
+    at_callback = [(g[0] - s[0]) * 1e3 for s, g in zip(sent, got)]
+    return at_reader, at_callback, steps[20:]
 
 
 def lockstep(domain: int, cwd: str) -> tuple[float, float, int]:
@@ -148,13 +157,14 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         print(f"load average (1, 5, 15 min) {os.getloadavg()} on {os.cpu_count()} cores")
         print()
-        print("| rate | scans answered | latency median ms | p99 ms | max ms | in the node (callback to publish) median ms |")
-        print("|---|---|---|---|---|---|")
+        print("| rate | scans answered | latency median ms | p99 ms | max ms | seen by this process's callback: "
+              "median / p99 ms | in the node (callback to publish) median ms |")
+        print("|---|---|---|---|---|---|---|")
         for i, rate in enumerate((10.0, 40.0)):
-            ms, steps = latency(rate, args.scans, base + i, tmp)
-            a = np.array(ms)
+            ms, seen, steps = latency(rate, args.scans, base + i, tmp)
+            a, b = np.array(ms), np.array(seen)
             print(f"| {rate:g} Hz | {len(a)}/{args.scans} | {np.median(a):.3f} | {np.percentile(a, 99):.3f} | "
-                  f"{a.max():.3f} | {np.median(steps):.3f} |")
+                  f"{a.max():.3f} | {np.median(b):.3f} / {np.percentile(b, 99):.3f} | {np.median(steps):.3f} |")
         over_ros, in_process, cycles = lockstep(base + 2, tmp)
         print()
         print("| moving, 200 cycles (20 s simulated) | seconds | cycles/s | x real time |")
