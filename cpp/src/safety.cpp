@@ -27,6 +27,9 @@ constexpr double kGridMaxCells = 256.0;
 // this (m), rank alike on that key.
 constexpr double kSlackTie = 0.05;
 constexpr double kGapTie = 0.02;
+// A target's rollout capped at the time it needs, give or take this (s): what it finds decides a target
+// only this far from what it needs (far beyond the closed form's rounding).
+constexpr double kCapSlack = 1e-6;
 // The monitor stops a robot it would let move slower than this (m/s).
 constexpr double kCreep = 0.05;
 
@@ -255,9 +258,9 @@ class PointGrid {
   }
 
   // Calls f(x, y) for each point of the cells that the disc of `r` about (x, y) overlaps and that this
-  // candidate has not visited yet.
+  // candidate has not visited yet, until f returns false (then false).
   template <class F>
-  void disc(double x, double y, double r, F&& f) {
+  bool disc(double x, double y, double r, F&& f) {
     const int x0 = std::max(0, static_cast<int>(std::floor((x - r - origin_) / cell_)));
     const int x1 = std::min(n_ - 1, static_cast<int>(std::floor((x + r - origin_) / cell_)));
     const int y0 = std::max(0, static_cast<int>(std::floor((y - r - origin_) / cell_)));
@@ -269,10 +272,11 @@ class PointGrid {
         seen_[c] = epoch_;
         for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
           const std::uint32_t i = order_[k];
-          f(xy_[2 * i], xy_[2 * i + 1]);
+          if (!f(xy_[2 * i], xy_[2 * i + 1])) return false;
         }
       }
     }
+    return true;
   }
 
  private:
@@ -288,24 +292,47 @@ class PointGrid {
 // (PointCheck), for the points of the grid's cells that the footprint can sweep before the earliest
 // contact found so far: the motion in steps of kGridStep m, each step's reach a disc about
 // the centre's mid-step position (the footprint's reach, the margin and half the step).
-double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid) {
+// `enough(t)` is asked each time the earliest contact so far drops to t: when it says yes the walk
+// stops there (`cut`) and returns t, which the whole walk's result cannot exceed (its earliest
+// contact only drops). Otherwise the walk is the whole one.
+template <class Enough>
+double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid,
+                      Enough&& enough, bool& cut, double cap = kInf) {
   const Footprint& fp = b.footprint();
-  const double horizon = o.horizon;
+  const double horizon = std::min(o.horizon, cap);
   const double speed = std::max(std::fabs(m.v0), std::fabs(m.v1));
   const PointCheck check(b, o, m);
   double best = kInf;
+  cut = false;
   grid.next();
   const double step = speed > 0 ? kGridStep / speed : horizon;  // s
   for (double t0 = 0.0; t0 < std::min(best, horizon); t0 += step) {
     const double t1 = std::min(t0 + step, horizon);
     double x, y, th;
     motion_pose(m, 0.5 * (t0 + t1), x, y, th);
-    grid.disc(x, y, fp.reach() + o.margin + 0.5 * speed * (t1 - t0) + 1e-9, [&](double px, double py) {
-      if (best > 0.0) best = std::min(best, check(px, py, std::min(best, horizon)));
-    });
+    const bool whole = grid.disc(x, y, fp.reach() + o.margin + 0.5 * speed * (t1 - t0) + 1e-9,
+                                 [&](double px, double py) {
+                                   if (best > 0.0) {
+                                     const double t = check(px, py, std::min(best, horizon));
+                                     if (t < best) {
+                                       best = t;
+                                       if (enough(best)) return false;
+                                     }
+                                   }
+                                   return true;
+                                 });
+    if (!whole) {
+      cut = true;
+      return best;
+    }
     if (best == 0.0) return 0.0;
   }
   return best;
+}
+
+double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid) {
+  bool cut = false;
+  return rollout_points(b, o, m, grid, [](double) { return false; }, cut);
 }
 
 // Rollout: the command's arc against each person at their predicted positions, piece by piece between
@@ -511,6 +538,79 @@ void limit_command(const SafetyOptions& o, double v, double omega, double v0, do
   omega_out = wtop >= wbottom ? std::clamp(omega, wbottom, wtop) : (omega0 > 0 ? wlo : whi);
 }
 
+namespace {
+
+// What the search and its exhaustive reference share: the desired command's target, the window of
+// targets (what the limits reach within window_time), each target's motion (reached at the limits
+// and then held), its stopping requirement, its slack and its cost.
+struct Window {
+  const Footprint& fp;
+  const SafetyOptions& o;
+  double v, omega, v0, omega0, delay;
+  double vlo = 0.0, vhi = 0.0, wlo = 0.0, whi = 0.0, tv0 = 0.0, tw0 = 0.0;
+
+  Window(const Footprint& f, const SafetyOptions& opt, double v_, double omega_, double v0_, double omega0_, double dt,
+         double v_min)
+      : fp(f), o(opt), v(v_), omega(omega_), v0(v0_), omega0(omega0_), delay(std::max(0.0, opt.reaction - dt)) {
+    const double w = std::max(o.window_time, dt);
+    limit_command(o, -1e9, -1e9, v0, omega0, w, v_min, vlo, wlo);
+    limit_command(o, 1e9, 1e9, v0, omega0, w, v_min, vhi, whi);
+    tv0 = std::clamp(v, vlo, vhi);
+    tw0 = std::clamp(omega, wlo, whi);
+  }
+  double target_v(int i) const { return vlo + (vhi - vlo) * i / (o.v_samples - 1); }
+  double target_w(int j) const { return wlo + (whi - wlo) * j / (o.omega_samples - 1); }
+  Motion motion(double tv, double tw) const {
+    const double rate = std::fabs(tv) > std::fabs(v0) && tv * v0 >= 0 ? o.accel_max : o.decel_max;
+    const double ramp = std::max(std::fabs(tv - v0) / rate, std::fabs(tw - omega0) / o.alpha_max);
+    return at(v0, omega0, delay + 0.5 * ramp, tv, tw);
+  }
+  // How long (s) the robot needs before the points and the followed person: stop_time.
+  double need(double cv, double cw) const { return stop_time(o, cv, fp.is_polygon() ? cw : 0.0); }
+  // >= 0: safe; else how much too soon (s) the nearer of the two collisions comes.
+  double slack(double cv, double cw, const CollisionTimes& t) const {
+    return std::min(std::min(t.stop, o.horizon) - need(cv, cw), std::min(t.people, o.horizon) - o.people_time);
+  }
+  double cost(double cv, double cw) const {
+    const double dv = (cv - v) / o.v_max, dw = (cw - omega) / o.omega_max;
+    return dv * dv + dw * dw;
+  }
+  // The grid's points as far as the fastest target can reach.
+  double reach() const {
+    return std::max({std::fabs(vlo), std::fabs(vhi), std::fabs(v0)}) * o.horizon + fp.reach() + o.margin;
+  }
+};
+
+// The ranking: a safe candidate (slack s >= 0) before any unsafe one, the cheaper first; of unsafe ones,
+// the later collision first, then the wider predicted gap, then the nearer to the desired command.
+// Whether the candidate (s, gap, cost) goes before the best so far (a candidate of equal rank does not).
+bool ranks_before(double s, double gap, double c, bool best_safe, double best_slack, double best_gap, double best_cost) {
+  if (s >= 0) return !best_safe || c < best_cost;
+  if (best_safe) return false;
+  if (std::fabs(s - best_slack) > kSlackTie) return s > best_slack;
+  if (std::fabs(gap - best_gap) > kGapTie) return gap > best_gap;
+  return c < best_cost;
+}
+
+// One target of the search and what is known of it. The people's times are computed whole (cheap); the
+// points' walk may stop early, once what it found settles the question asked (`points` is then an upper
+// bound of the whole walk's result, which is never more).
+struct Candidate {
+  double v = 0.0, w = 0.0, cost = 0.0, need = 0.0;
+  Motion m;
+  CollisionTimes people;  // the people's times (stop: the followed person's); VO: every time
+  double points = kInf;   // the points' earliest contact: exact when `whole`
+  bool walked = false, whole = false;
+
+  CollisionTimes times() const {
+    CollisionTimes t = people;
+    t.stop = std::min(points, people.stop);
+    return t;
+  }
+};
+
+}  // namespace
+
 CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v, double omega, double v0,
                           double omega0, double dt, double v_min, const PointsView& points, const PeopleView& people) {
   check_call(v, omega, v0, omega0, dt);
@@ -519,61 +619,152 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   limit_command(o, v, omega, v0, omega0, dt, v_min, r.v, r.omega);
   if (o.mode == CheckMode::none) return r;
   const double horizon = o.horizon;
-  const double delay = std::max(0.0, o.reaction - dt);  // latency beyond the cycle
-  // A candidate is a target command, reached at the limits within window_time and then held.
-  auto motion = [&](double tv, double tw) {
-    const double rate = std::fabs(tv) > std::fabs(v0) && tv * v0 >= 0 ? o.accel_max : o.decel_max;
-    const double ramp = std::max(std::fabs(tv - v0) / rate, std::fabs(tw - omega0) / o.alpha_max);
-    return at(v0, omega0, delay + 0.5 * ramp, tv, tw);
-  };
-  auto slack = [&](double cv, double cw, const CollisionTimes& t) {
-    return std::min(std::min(t.stop, horizon) - stop_time(o, cv, fp.is_polygon() ? cw : 0.0),
-                    std::min(t.people, horizon) - o.people_time);
-  };
-  auto cost = [&](double cv, double cw) {
-    const double dv = (cv - v) / o.v_max, dw = (cw - omega) / o.omega_max;
-    return dv * dv + dw * dw;
-  };
-  // The window of targets: what the limits reach within window_time.
-  const double w = std::max(o.window_time, dt);
-  double vlo, vhi, wlo, whi;
-  limit_command(o, -1e9, -1e9, v0, omega0, w, v_min, vlo, wlo);
-  limit_command(o, 1e9, 1e9, v0, omega0, w, v_min, vhi, whi);
-  const double tv0 = std::clamp(v, vlo, vhi), tw0 = std::clamp(omega, wlo, whi);
-  // The points on a grid once, for every candidate: as far as the fastest of them can reach.
+  const Window win(fp, o, v, omega, v0, omega0, dt, v_min);
   const MarginBoundary boundary(fp, o.margin);
   thread_local PointGrid grid;  // scratch: its buffers are kept from call to call
-  const double fastest = std::max({std::fabs(vlo), std::fabs(vhi), std::fabs(v0)});
-  grid.build(points, fastest * horizon + fp.reach() + o.margin, kGridCell);
-  r.times = times_of(boundary, o, motion(tv0, tw0), points, people, grid);
+  grid.build(points, win.reach(), kGridCell);
+  const bool vo = o.mode == CheckMode::velocity_obstacle;
+  auto make = [&](double cv, double cw) {
+    Candidate c;
+    c.v = cv;
+    c.w = cw;
+    c.cost = win.cost(cv, cw);
+    c.need = win.need(cv, cw);
+    c.m = win.motion(cv, cw);
+    if (vo) {
+      c.people = vo_times(fp, o, cv, cw, points, people);
+      c.walked = c.whole = true;
+    } else {
+      rollout_people(fp, o, c.m, people, c.people);
+    }
+    return c;
+  };
+  // The points' walk of candidate c, stopped once enough(t) holds for the earliest contact t so far.
+  auto walk = [&](Candidate& c, auto&& enough) {
+    bool cut = false;
+    c.points = rollout_points(boundary, o, c.m, grid, enough, cut);
+    c.walked = true;
+    c.whole = !cut;
+  };
+  // Whether c is safe, walking its points only as far as that needs: unsafe once a contact comes sooner
+  // than it needs (the whole walk's would come as soon or sooner). A safe one's times are whole.
+  // `capped`: first a walk that looks no farther than the time c needs (kCapSlack beyond it; the
+  // per-point bounds then skip most points): a contact it finds more than kCapSlack before that
+  // shows c unsafe (the whole walk meets that point too, and its time differs at most by rounding
+  // where the limits filter it: c.points keeps kCapSlack above it as its bound); anything else
+  // (no such contact) is settled by the whole walk, whose times the answer needs anyway.
+  auto safe = [&](Candidate& c, bool capped) {
+    if (std::min(c.people.people, horizon) < o.people_time) return false;
+    if (std::min(c.people.stop, horizon) < c.need) return false;
+    if (capped && !c.walked) {
+      bool cut = false;
+      const double t = rollout_points(boundary, o, c.m, grid, [&](double x) { return x < c.need - kCapSlack; }, cut,
+                                      c.need + kCapSlack);
+      if (t < c.need - kCapSlack) {
+        c.points = t + kCapSlack;
+        c.walked = true;
+        return false;
+      }
+    }
+    if (!c.walked) walk(c, [&](double t) { return t < c.need; });
+    return c.whole && win.slack(c.v, c.w, c.times()) >= 0;
+  };
+  Candidate desired = make(win.tv0, win.tw0);
   r.evaluated = 1;
-  double best_slack = slack(tv0, tw0, r.times);
+  if (safe(desired, false)) {
+    r.times = desired.times();
+    return r;
+  }
+  r.passed = false;
+  // The cheapest safe target is the answer (of equal costs the first in the grid's order, speeds
+  // outer, turn rates inner): the targets by cost, until the first safe one.
+  thread_local std::vector<Candidate> cands;
+  thread_local std::vector<std::size_t> order;
+  cands.clear();
+  for (int i = 0; i < o.v_samples; ++i) {
+    const double cv = win.target_v(i);
+    for (int j = 0; j < o.omega_samples; ++j) {
+      Candidate c;
+      c.v = cv;
+      c.w = win.target_w(j);
+      c.cost = win.cost(c.v, c.w);
+      cands.push_back(c);
+    }
+  }
+  order.resize(cands.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cands[a].cost < cands[b].cost; });
+  for (const std::size_t k : order) {
+    Candidate& c = cands[k];
+    c = make(c.v, c.w);
+    ++r.evaluated;
+    if (safe(c, true)) {
+      r.times = c.times();
+      limit_command(o, c.v, c.w, v0, omega0, dt, v_min, r.v, r.omega);
+      return r;
+    }
+  }
+  // None is safe: the least unsafe, by the ranking in the grid's order from the desired target. A
+  // candidate whose slack cannot come within kSlackTie of the best so far (its points' walk stopped at
+  // a contact early enough to show it) is not ranked before it whatever the rest of its walk finds.
+  if (!desired.whole) walk(desired, [](double) { return false; });
+  r.times = desired.times();
+  double best_slack = win.slack(desired.v, desired.w, r.times), best_cost = desired.cost, best_gap = r.times.gap;
+  double best_v = desired.v, best_w = desired.w;
+  auto bound = [&](const Candidate& c, double t) {  // c's slack when its points' contact comes at t, or before
+    return std::min(std::min(std::min(t, c.people.stop), horizon) - c.need,
+                    std::min(c.people.people, horizon) - o.people_time);
+  };
+  for (Candidate& c : cands) {
+    if (bound(c, c.points) - best_slack < -kSlackTie) continue;
+    if (!c.whole) {
+      walk(c, [&](double t) { return bound(c, t) - best_slack < -kSlackTie; });
+      if (!c.whole) continue;
+    }
+    const CollisionTimes t = c.times();
+    const double s = win.slack(c.v, c.w, t);
+    if (ranks_before(s, t.gap, c.cost, false, best_slack, best_gap, best_cost)) {
+      best_slack = s;
+      best_cost = c.cost;
+      best_gap = t.gap;
+      best_v = c.v;
+      best_w = c.w;
+      r.times = t;
+    }
+  }
+  r.feasible = false;
+  limit_command(o, best_v, best_w, v0, omega0, dt, v_min, r.v, r.omega);
+  return r;
+}
+
+CheckResult check_command_exhaustive(const Footprint& fp, const SafetyOptions& o, double v, double omega, double v0,
+                                     double omega0, double dt, double v_min, const PointsView& points,
+                                     const PeopleView& people) {
+  check_call(v, omega, v0, omega0, dt);
+  finite(v_min, "v_min");
+  CheckResult r;
+  limit_command(o, v, omega, v0, omega0, dt, v_min, r.v, r.omega);
+  if (o.mode == CheckMode::none) return r;
+  const Window win(fp, o, v, omega, v0, omega0, dt, v_min);
+  const MarginBoundary boundary(fp, o.margin);
+  PointGrid grid;
+  grid.build(points, win.reach(), kGridCell);
+  r.times = times_of(boundary, o, win.motion(win.tv0, win.tw0), points, people, grid);
+  r.evaluated = 1;
+  double best_slack = win.slack(win.tv0, win.tw0, r.times);
   if (best_slack >= 0) return r;
   r.passed = false;
-  double best_cost = cost(tv0, tw0), best_gap = r.times.gap, best_v = tv0, best_w = tw0;
+  double best_cost = win.cost(win.tv0, win.tw0), best_gap = r.times.gap, best_v = win.tv0, best_w = win.tw0;
   bool best_safe = false;
   for (int i = 0; i < o.v_samples; ++i) {
-    const double cv = vlo + (vhi - vlo) * i / (o.v_samples - 1);
+    const double cv = win.target_v(i);
     for (int j = 0; j < o.omega_samples; ++j) {
-      const double cw = wlo + (whi - wlo) * j / (o.omega_samples - 1);
-      const CollisionTimes t = times_of(boundary, o, motion(cv, cw), points, people, grid);
+      const double cw = win.target_w(j);
+      const CollisionTimes t = times_of(boundary, o, win.motion(cv, cw), points, people, grid);
       ++r.evaluated;
-      const double s = slack(cv, cw, t), c = cost(cv, cw);
-      const bool safe = s >= 0;
-      bool better;
-      if (safe) {
-        better = !best_safe || c < best_cost;
-      } else if (best_safe) {
-        better = false;
-      } else if (std::fabs(s - best_slack) > kSlackTie) {  // the later collision first,
-        better = s > best_slack;
-      } else if (std::fabs(t.gap - best_gap) > kGapTie) {  // then the wider predicted gap,
-        better = t.gap > best_gap;
-      } else {  // then the nearer to the desired command
-        better = c < best_cost;
-      }
-      if (better) {
-        best_safe = safe;
+      const double s = win.slack(cv, cw, t), c = win.cost(cv, cw);
+      if (ranks_before(s, t.gap, c, best_safe, best_slack, best_gap, best_cost)) {
+        best_safe = s >= 0;
         best_slack = s;
         best_cost = c;
         best_gap = t.gap;
@@ -623,7 +814,8 @@ MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, doubl
     const bool followed = people.followed[i] != 0;
     const PeopleView one{people.xy + 2 * i * people.steps, people.radius + i * people.steps, people.followed + i, 1,
                          followed ? people.steps : std::min<std::size_t>(people.steps, 1), people.step};
-    const CollisionTimes ti = collision_times(fp, ro, v, omega, PointsView{}, one);
+    CollisionTimes ti;  // collision_times without the points: the person's rollout alone
+    rollout_people(fp, ro, constant(v, omega), one, ti);
     t.stop = std::min(t.stop, ti.stop);
     t.people = std::min(t.people, ti.people);
   }

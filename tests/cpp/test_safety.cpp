@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -384,6 +385,108 @@ TEST(check_passes_free_commands_and_mends_unsafe_ones) {
   o.mode = CheckMode::none;
   r = check_command(fp, o, 1.5, 0.0, 1.5, 0.0, 0.1, 0.0, view(wall), PeopleView{});
   CHECK(r.passed && r.evaluated == 0 && r.v == 1.5);
+}
+
+namespace {
+
+// Bit for bit: the same double, infinities included.
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST(the_search_gives_what_the_exhaustive_scan_gives_bit_for_bit) {
+  // Random scenes (a disc or a star-shaped polygon; walls, clutter and walkers, some followed; every
+  // speed and turn rate; both checks): check_command (the targets cheapest first up to the first safe
+  // one, rollouts cut short) against check_command_exhaustive (every target in full, in the grid's
+  // order). The same command, flags and times bit for bit; never more candidates.
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int searched = 0, found = 0, infeasible = 0, fewer = 0, scenes = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<double> xy;
+    if (trial % 3 != 0) {
+      const int k = 3 + static_cast<int>(u(rng) * 5);
+      std::vector<double> angles(static_cast<std::size_t>(k));
+      for (double& a : angles) a = u(rng) * 6.283185307179586;
+      std::sort(angles.begin(), angles.end());
+      for (double a : angles) {
+        const double r = 0.15 + 0.5 * u(rng);
+        xy.push_back(r * std::cos(a));
+        xy.push_back(r * std::sin(a));
+      }
+      try {
+        check_footprint(FootprintView{0.0, xy.data(), static_cast<std::size_t>(k)});
+      } catch (const std::invalid_argument&) {
+        continue;
+      }
+    }
+    const Footprint fp = xy.empty() ? Footprint(0.15 + 0.4 * u(rng)) : Footprint(xy.data(), xy.size() / 2);
+    SafetyOptions o;
+    o.mode = trial % 5 == 4 ? CheckMode::velocity_obstacle : CheckMode::rollout;
+    o.horizon = 1.0 + 2.0 * u(rng);
+    o.people_time = std::min(o.horizon, 0.5 + 2.0 * u(rng));
+    o.margin = trial % 4 == 0 ? 0.0 : 0.1 * u(rng);
+    o.v_samples = 2 + static_cast<int>(u(rng) * 7);
+    o.omega_samples = 2 + static_cast<int>(u(rng) * 9);
+    std::vector<double> pts;
+    const int walls = static_cast<int>(u(rng) * 3);
+    for (int w = 0; w < walls; ++w) {  // a wall: a line of points 2 cm apart
+      const double d = 0.4 + 2.5 * u(rng), a = u(rng) * 6.283185307179586, half = 0.3 + 2.0 * u(rng);
+      const double cx = d * std::cos(a), cy = d * std::sin(a), tx = -std::sin(a), ty = std::cos(a);
+      for (double s = -half; s <= half; s += 0.02) {
+        pts.push_back(cx + s * tx);
+        pts.push_back(cy + s * ty);
+      }
+    }
+    const int clutter = static_cast<int>(u(rng) * 60);
+    for (int c = 0; c < clutter; ++c) {
+      const double r = 0.3 + 4.0 * u(rng), a = u(rng) * 6.283185307179586;
+      pts.push_back(r * std::cos(a));
+      pts.push_back(r * std::sin(a));
+    }
+    People p;
+    const int walkers = static_cast<int>(u(rng) * 6);
+    const std::size_t steps = 1 + static_cast<std::size_t>(u(rng) * 30);
+    for (int w = 0; w < walkers; ++w) {
+      const double r = 0.5 + 3.5 * u(rng), a = u(rng) * 6.283185307179586;
+      p.add(r * std::cos(a), r * std::sin(a), -1.5 + 3.0 * u(rng), -1.5 + 3.0 * u(rng), 0.2 + 0.2 * u(rng),
+            w == 0 && u(rng) < 0.5, steps);
+    }
+    // speeds on a coarse grid at times, so that targets tie on cost and collisions on time
+    const bool coarse = trial % 2 == 0;
+    auto speed = [&](double lo, double hi) {
+      const double x = lo + (hi - lo) * u(rng);
+      return coarse ? std::round(x * 4.0) / 4.0 : x;
+    };
+    const double v = speed(-0.5, 1.5), omega = speed(-1.5, 1.5);
+    const double v0 = speed(-0.3, 1.5), omega0 = speed(-1.5, 1.5);
+    const double dt = 0.05 + 0.1 * u(rng), v_min = u(rng) < 0.5 ? 0.0 : -0.3;
+    const CheckResult a = check_command(fp, o, v, omega, v0, omega0, dt, v_min, view(pts), p.view());
+    const CheckResult b = check_command_exhaustive(fp, o, v, omega, v0, omega0, dt, v_min, view(pts), p.view());
+    ++scenes;
+    const bool equal = same(a.v, b.v) && same(a.omega, b.omega) && a.passed == b.passed && a.feasible == b.feasible &&
+                       same(a.times.stop, b.times.stop) && same(a.times.people, b.times.people) &&
+                       same(a.times.gap, b.times.gap) && a.evaluated <= b.evaluated;
+    CHECK(equal);
+    if (!equal) {
+      std::printf("  trial %d: v %.17g / %.17g, omega %.17g / %.17g, passed %d / %d, feasible %d / %d, stop %.17g / %.17g, "
+                  "people %.17g / %.17g, gap %.17g / %.17g, evaluated %d / %d\n",
+                  trial, a.v, b.v, a.omega, b.omega, a.passed, b.passed, a.feasible, b.feasible, a.times.stop,
+                  b.times.stop, a.times.people, b.times.people, a.times.gap, b.times.gap, a.evaluated, b.evaluated);
+    }
+    if (!b.passed) {
+      ++searched;
+      if (b.feasible) ++found; else ++infeasible;
+      if (a.evaluated < b.evaluated) ++fewer;
+    }
+  }
+  std::printf("  %d scenes, %d searched: %d with a safe target, %d without; %d with fewer candidates checked\n", scenes,
+              searched, found, infeasible, fewer);
+  // the draw must reach every branch often enough to mean something
+  CHECK(scenes > 1400);
+  CHECK(found > 150);
+  CHECK(infeasible > 200);
+  CHECK(fewer > 150);
 }
 
 TEST(monitor_zones_approach_and_emergency) {

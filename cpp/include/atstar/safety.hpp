@@ -138,7 +138,9 @@ struct CheckResult {
   /// Some candidate met every requirement (false: the least unsafe was taken).
   bool feasible = true;
   CollisionTimes times;
-  /// Candidates evaluated (1 when the desired command passed).
+  /// Candidates checked, the desired one included (1 when it passed): check_command tries the
+  /// window's targets cheapest first and stops at the first safe one; check_command_exhaustive
+  /// checks all of them.
   int evaluated = 0;
 };
 
@@ -156,6 +158,16 @@ struct CheckResult {
 /// \throws std::invalid_argument for a non-finite argument or dt <= 0.
 CheckResult check_command(const Footprint& footprint, const SafetyOptions& options, double v, double omega, double v0,
                           double omega0, double dt, double v_min, const PointsView& points, const PeopleView& people);
+
+/// check_command's plain form, the reference its tests hold it to: every target of the window checked
+/// in full, in the grid's order (speeds outer, turn rates inner), each against the best so far. The
+/// same v, omega, passed, feasible and times as check_command, bit for bit; only `evaluated` differs
+/// (all of the window). check_command gets there by checking the targets cheapest first, up to the
+/// first safe one, and by stopping a target's rollout as soon as the contacts found show it unsafe
+/// or, when none is safe, ranked after the best so far.
+CheckResult check_command_exhaustive(const Footprint& footprint, const SafetyOptions& options, double v,
+                                     double omega, double v0, double omega0, double dt, double v_min,
+                                     const PointsView& points, const PeopleView& people);
 
 /// The monitor's action, from none to the hardest.
 enum class MonitorAction : std::uint8_t { none = 0, slowdown = 1, approach = 2, stop = 3, emergency = 4 };
