@@ -335,19 +335,39 @@ double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Mot
   return rollout_points(b, o, m, grid, [](double) { return false; }, cut);
 }
 
+// The prediction's pieces over the horizon.
+std::size_t people_pieces(const SafetyOptions& o, const PeopleView& p) {
+  return static_cast<std::size_t>(std::ceil(o.horizon / p.step - 1e-9));
+}
+
+// The robot's positions (x, y) at the prediction steps 0, step, 2 step, ... (the last at the horizon).
+void robot_track(const SafetyOptions& o, const Motion& m, const PeopleView& p, std::vector<double>& robot) {
+  const std::size_t pieces = people_pieces(o, p);
+  double th = 0;
+  robot.resize(2 * (pieces + 1));
+  for (std::size_t k = 0; k <= pieces; ++k) {
+    motion_pose(m, std::min(static_cast<double>(k) * p.step, o.horizon), robot[2 * k], robot[2 * k + 1], th);
+  }
+}
+
+void rollout_people(const Footprint& fp, const SafetyOptions& o, const std::vector<double>& robot,
+                    const PeopleView& p, CollisionTimes& out);
+
 // Rollout: the command's arc against each person at their predicted positions, piece by piece between
 // prediction steps (both moving linearly within a piece; the robot on the chord of its arc).
 void rollout_people(const Footprint& fp, const SafetyOptions& o, const Motion& m, const PeopleView& p,
                     CollisionTimes& out) {
   if (p.tracks == 0) return;
-  const std::size_t pieces = static_cast<std::size_t>(std::ceil(o.horizon / p.step - 1e-9));
-  const double body = fp.reach();
-  double th = 0;
   thread_local std::vector<double> robot;  // scratch: one allocation per thread, not per candidate
-  robot.resize(2 * (pieces + 1));
-  for (std::size_t k = 0; k <= pieces; ++k) {
-    motion_pose(m, std::min(static_cast<double>(k) * p.step, o.horizon), robot[2 * k], robot[2 * k + 1], th);
-  }
+  robot_track(o, m, p, robot);
+  rollout_people(fp, o, robot, p, out);
+}
+
+// The same along the robot's positions at the prediction steps (robot_track).
+void rollout_people(const Footprint& fp, const SafetyOptions& o, const std::vector<double>& robot,
+                    const PeopleView& p, CollisionTimes& out) {
+  const std::size_t pieces = people_pieces(o, p);
+  const double body = fp.reach();
   for (std::size_t i = 0; i < p.tracks; ++i) {
     const bool followed = p.followed[i] != 0;
     const double margin = followed ? o.margin : o.people_margin;
@@ -810,12 +830,14 @@ MonitorResult monitor_command(const Footprint& fp, const SafetyOptions& o, doubl
   // Other people where they are now, as Nav2's monitor takes its sources (where they go is the check's);
   // the followed person as predicted (a person walking away ahead is no obstacle to slow for).
   CollisionTimes t = collision_times(fp, ro, v, omega, points, PeopleView{});
+  thread_local std::vector<double> robot;  // scratch: where the robot is at each prediction step, once for all
+  if (people.tracks > 0) robot_track(ro, constant(v, omega), people, robot);
   for (std::size_t i = 0; i < people.tracks; ++i) {
     const bool followed = people.followed[i] != 0;
     const PeopleView one{people.xy + 2 * i * people.steps, people.radius + i * people.steps, people.followed + i, 1,
                          followed ? people.steps : std::min<std::size_t>(people.steps, 1), people.step};
     CollisionTimes ti;  // collision_times without the points: the person's rollout alone
-    rollout_people(fp, ro, constant(v, omega), one, ti);
+    rollout_people(fp, ro, robot, one, ti);
     t.stop = std::min(t.stop, ti.stop);
     t.people = std::min(t.people, ti.people);
   }

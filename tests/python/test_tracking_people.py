@@ -203,3 +203,46 @@ def test_circle_crossing_scenes_are_possible_and_seeded():
         circle_crossing_scenario(0, humans=0)
     with pytest.raises(ValueError, match="index"):
         circle_crossing_scenario(-1)
+
+
+def test_predicted_people_are_the_tracks_the_safety_layer_takes_at_constant_velocity():
+    # A hand-made step's tracks: the followed person (seen), a confirmed walker, a tentative leg pair seen
+    # where nothing stood, one standing where something stood (a post: stays points) and one unseen
+    # tentative (not a body). The prediction: the followed person first (the estimate's position and
+    # velocity), then the bodies in track order, a tentative one standing; radii person_radius growing
+    # by people_spread; the arrays the same for two calls and the shared ones read-only.
+    cfg = FollowerConfig()
+    f = Follower("astar", cfg)
+    f.step(legs_scan([(3.0, 0.0)]), 0.0, (3.0, 0.0), odometry=(0.0, 0.0, 0.0))
+    est = f._estimate
+    assert est is not None and est.seen
+    n = 5
+    flags = lambda *v: np.array(v, dtype=bool)  # noqa: E731
+    people = People(ids=np.arange(n, dtype=np.int64),
+                    xy=np.array([[3.0, 0.0], [2.0, 1.0], [1.5, -0.75], [4.0, 2.0], [5.0, -3.0]]),
+                    velocity=np.array([[0.5, 0.0], [-0.25, 0.75], [0.5, 0.5], [1.0, 0.0], [0.0, 1.0]]),
+                    covariance=np.zeros((n, 3)), confirmed=flags(0, 1, 0, 0, 0), followed=flags(1, 0, 0, 0, 0),
+                    seen=flags(1, 1, 1, 1, 0), age=np.zeros(n), points=np.zeros((n, 2), dtype=np.int64),
+                    still=flags(0, 0, 0, 1, 0))
+    p = f.predicted_people(people)
+    t = np.arange(round(cfg.check_horizon / cfg.check_step) + 1) * cfg.check_step
+    starts = [est.xy, (2.0, 1.0), (1.5, -0.75)]
+    speeds = [est.velocity, (-0.25, 0.75), (0.0, 0.0)]
+    want = np.array([[(x + vx * ti, y + vy * ti) for ti in t] for (x, y), (vx, vy) in zip(starts, speeds)])
+    assert p.xy.shape == want.shape and np.array_equal(p.xy, want)
+    assert p.followed.tolist() == [True, False, False] and p.step == cfg.check_step
+    assert np.array_equal(p.radius, np.tile(cfg.person_radius + cfg.people_spread * t, (3, 1)))
+    q = f.predicted_people(people)
+    assert np.array_equal(q.xy, p.xy) and np.array_equal(q.radius, p.radius) and q.xy is not p.xy
+    with pytest.raises(ValueError):
+        q.radius[0, 0] = 9.0
+    assert np.array_equal(p.radius, q.radius)
+
+
+def test_detections_as_one_table_or_item_by_item_are_the_same():
+    rows = [(2.0, 0.5, 0.3), (4.0, -1.0, 0.9)]
+    a = Follower("astar").step(legs_scan([]), 0.0, detections=rows)
+    b = Follower("astar").step(legs_scan([]), 0.0, detections=[(x, y, "person") for x, y, _ in rows])
+    c = Follower("astar").step(legs_scan([]), 0.0, detections=np.array(rows))
+    for cmd in (b, c):
+        assert np.array_equal(cmd.people.xy, a.people.xy) and len(a.people) == 2

@@ -117,6 +117,7 @@ def _pair(value: Any, name: str) -> tuple[float, float]:
 
 
 _NO_DETECTIONS: npt.NDArray[np.float64] = np.zeros((0, 2))
+_NO_INDEX: npt.NDArray[np.intp] = np.zeros(0, dtype=np.intp)
 
 
 def _detections(value: Any) -> npt.NDArray[np.float64]:
@@ -133,11 +134,18 @@ def _detections(value: Any) -> npt.NDArray[np.float64]:
                             f"{type(value).__name__}") from None
         if not items:
             return _NO_DETECTIONS
-        try:
-            rows = np.array([(float(d[0]), float(d[1])) for d in items], dtype=np.float64)
-        except (TypeError, ValueError, IndexError):
-            raise TypeError(f"detections: expected items (x, y) or (x, y, similarity) in metres, got "
-                            f"{items[0]!r}") from None
+        try:  # items of one length, numbers only (as the ROS node and the simulator give them): one conversion
+            table = np.array(items, dtype=np.float64)
+        except (TypeError, ValueError):
+            table = None
+        if table is not None and table.ndim == 2 and table.shape[1] >= 2:
+            rows = table[:, :2]
+        else:
+            try:
+                rows = np.array([(float(d[0]), float(d[1])) for d in items], dtype=np.float64)
+            except (TypeError, ValueError, IndexError):
+                raise TypeError(f"detections: expected items (x, y) or (x, y, similarity) in metres, got "
+                                f"{items[0]!r}") from None
     if not np.isfinite(rows).all():
         raise ValueError("detections: expected finite (x, y) positions in metres")
     return np.ascontiguousarray(rows)
@@ -184,6 +192,7 @@ class Follower:
         self._people_t = np.arange(steps) * cfg.check_step
         self._people_xy = np.zeros((1, steps, 2))
         self._spread = cfg.person_radius + cfg.people_spread * self._people_t
+        self._people_cache: dict[tuple[int, bool], tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]] = {}
         self._followed_person = PredictedPeople(self._people_xy, self._spread[None, :].copy(), np.ones(1, dtype=bool),
                                                 cfg.check_step)
         window = self.config.window
@@ -337,24 +346,39 @@ class Follower:
         obstacle as its points. With ``config.track_people`` off, the followed
         person alone (everyone else is in the obstacle points)."""
         followed_seen = estimate is not None and estimate.seen
-        others = ~people.followed & (people.confirmed | (people.seen & ~people.still)) \
-            if self.config.track_people and len(people) else None
-        if others is None or not others.any():
+        others = _NO_INDEX
+        if self.config.track_people and len(people):
+            others = np.flatnonzero((people.confirmed | (people.seen & ~people.still)) & ~people.followed)
+        if not len(others):
             if not followed_seen:
                 return self._no_people
             return self._followed_alone(estimate)  # type: ignore[arg-type]
-        t = self._people_t
-        xy0, vel = people.xy[others], people.velocity[others].copy()
-        vel[~people.confirmed[others]] = 0.0  # tentative: standing until it moves
+        first = 1 if followed_seen else 0
+        n = first + len(others)
+        xy0, vel = np.empty((n, 2)), np.empty((n, 2))
         if followed_seen:
             assert estimate is not None
-            xy0 = np.vstack([np.asarray(estimate.xy, dtype=np.float64)[None, :], xy0])
-            vel = np.vstack([np.asarray(estimate.velocity, dtype=np.float64)[None, :], vel])
-        xy = xy0[:, None, :] + vel[:, None, :] * t[None, :, None]
-        radius = np.broadcast_to(self._spread, (len(xy), len(t))).copy()
-        followed = np.zeros(len(xy), dtype=bool)
-        followed[0] = followed_seen
-        return PredictedPeople(np.ascontiguousarray(xy), radius, followed, self.config.check_step)
+            xy0[0], vel[0] = estimate.xy, estimate.velocity
+        people.xy.take(others, axis=0, out=xy0[first:])
+        people.velocity.take(others, axis=0, out=vel[first:])
+        vel[first:][~people.confirmed[others]] = 0.0  # tentative: standing until it moves
+        xy = vel[:, None, :] * self._people_t[:, None]
+        xy += xy0[:, None, :]
+        radius, followed = self._people_arrays(n, followed_seen)
+        return PredictedPeople(xy, radius, followed, self.config.check_step)
+
+    def _people_arrays(self, n: int, followed_seen: bool) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
+        """The radii (n, K) and followed flags (n,) of ``n`` predicted people, the first the followed
+        person when ``followed_seen``: the same for every step with as many, so made once (read-only)."""
+        key = (n, followed_seen)
+        arrays = self._people_cache.get(key)
+        if arrays is None:
+            radius = np.broadcast_to(self._spread, (n, len(self._spread))).copy()
+            followed = np.zeros(n, dtype=bool)
+            followed[0] = followed_seen
+            radius.flags.writeable = followed.flags.writeable = False
+            arrays = self._people_cache[key] = (radius, followed)
+        return arrays
 
     def _followed_alone(self, estimate: Estimate) -> PredictedPeople:
         """The followed person alone, at constant velocity (preallocated: the common case)."""
