@@ -2,7 +2,8 @@
 a box in Nav2's form (a base 0.8 m x 0.56 m, its origin 0.2 m ahead of the rear), front and rear
 lasers (722 points in a 2.4 m wide corridor closed by a wall 0.9 m ahead of the base origin), the robot
 at 1.5 m/s toward the wall: the desired command is unsafe, so the check searches the dynamic
-window (every candidate rolled out against every point). ``Safety.step`` timed over ``--calls``
+window (its targets cheapest first up to the first safe one, each rolled out against the points it
+can reach until they show it unsafe; the count printed is the targets checked). ``Safety.step`` timed over ``--calls``
 calls (CPU time, so that other processes on a shared machine do not count): median, p99, worst,
 and the polygon's ratio to the disc.
 

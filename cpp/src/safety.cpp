@@ -295,13 +295,14 @@ class PointGrid {
 // `enough(t)` is asked each time the earliest contact so far drops to t: when it says yes the walk
 // stops there (`cut`) and returns t, which the whole walk's result cannot exceed (its earliest
 // contact only drops). Otherwise the walk is the whole one.
+// `cap` (s): a walk that looks no farther (the limit of every point's check). `where`, when given, gets
+// the point of the earliest contact found.
 template <class Enough>
-double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid,
-                      Enough&& enough, bool& cut, double cap = kInf) {
+double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, const PointCheck& check,
+                      PointGrid& grid, Enough&& enough, bool& cut, double cap = kInf, double* where = nullptr) {
   const Footprint& fp = b.footprint();
   const double horizon = std::min(o.horizon, cap);
   const double speed = std::max(std::fabs(m.v0), std::fabs(m.v1));
-  const PointCheck check(b, o, m);
   double best = kInf;
   cut = false;
   grid.next();
@@ -316,6 +317,10 @@ double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Mot
                                      const double t = check(px, py, std::min(best, horizon));
                                      if (t < best) {
                                        best = t;
+                                       if (where != nullptr) {
+                                         where[0] = px;
+                                         where[1] = py;
+                                       }
                                        if (enough(best)) return false;
                                      }
                                    }
@@ -328,6 +333,13 @@ double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Mot
     if (best == 0.0) return 0.0;
   }
   return best;
+}
+
+template <class Enough>
+double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid,
+                      Enough&& enough, bool& cut) {
+  const PointCheck check(b, o, m);
+  return rollout_points(b, o, m, check, grid, enough, cut);
 }
 
 double rollout_points(const MarginBoundary& b, const SafetyOptions& o, const Motion& m, PointGrid& grid) {
@@ -673,14 +685,22 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   // shows c unsafe (the whole walk meets that point too, and its time differs at most by rounding
   // where the limits filter it: c.points keeps kCapSlack above it as its bound); anything else
   // (no such contact) is settled by the whole walk, whose times the answer needs anyway.
+  double witness[2] = {0.0, 0.0};
+  bool has_witness = false;
   auto safe = [&](Candidate& c, bool capped) {
     if (std::min(c.people.people, horizon) < o.people_time) return false;
     if (std::min(c.people.stop, horizon) < c.need) return false;
     if (capped && !c.walked) {
-      bool cut = false;
-      const double t = rollout_points(boundary, o, c.m, grid, [&](double x) { return x < c.need - kCapSlack; }, cut,
-                                      c.need + kCapSlack);
-      if (t < c.need - kCapSlack) {
+      const PointCheck check(boundary, o, c.m);
+      const double cap = c.need + kCapSlack, soon = c.need - kCapSlack;
+      // the point that showed the last target unsafe, first: it most often shows this one unsafe too
+      double t = has_witness ? check(witness[0], witness[1], std::min(cap, horizon)) : kInf;
+      if (!(t < soon)) {
+        bool cut = false;
+        t = rollout_points(boundary, o, c.m, check, grid, [&](double x) { return x < soon; }, cut, cap, witness);
+      }
+      if (t < soon) {
+        has_witness = true;
         c.points = t + kCapSlack;
         c.walked = true;
         return false;
@@ -738,7 +758,17 @@ CheckResult check_command(const Footprint& fp, const SafetyOptions& o, double v,
   for (Candidate& c : cands) {
     if (bound(c, c.points) - best_slack < -kSlackTie) continue;
     if (!c.whole) {
-      walk(c, [&](double t) { return bound(c, t) - best_slack < -kSlackTie; });
+      const PointCheck check(boundary, o, c.m);
+      if (has_witness) {  // the last contact found: its time, kCapSlack above for rounding, bounds c's slack
+        const double t = check(witness[0], witness[1], horizon);
+        if (bound(c, t + kCapSlack) - best_slack < -kSlackTie) continue;
+      }
+      bool cut = false;
+      c.points = rollout_points(boundary, o, c.m, check, grid,
+                                [&](double t) { return bound(c, t) - best_slack < -kSlackTie; }, cut, kInf, witness);
+      c.walked = true;
+      c.whole = !cut;
+      has_witness = has_witness || c.points < kInf;
       if (!c.whole) continue;
     }
     const CollisionTimes t = c.times();
