@@ -83,7 +83,8 @@ class SafetyResult:
     ``v``, ``omega``: the command sent (m/s, rad/s); ``passed``: the desired
     command (within the limits) passed the check unchanged; ``feasible``: some
     command of the dynamic window met every requirement; ``evaluated``: the
-    candidates checked; ``action``: the monitor's (one of `ACTIONS`);
+    candidates checked (the desired command, then the window's targets cheapest
+    first up to the first safe one; all of them when none is); ``action``: the monitor's (one of `ACTIONS`);
     ``time_to_collision``: of the command the monitor was given (s; inf: none
     within the horizon).
     """
