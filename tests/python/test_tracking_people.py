@@ -76,6 +76,9 @@ def test_bad_detections_get_one_clear_error():
         f.step(scan, 0.0, detections=[("a", 1.0)])
     with pytest.raises(ValueError, match="detections"):
         f.step(scan, 0.0, detections=[(math.nan, 1.0)])
+    for bad in ([{}], [{"x": 1.0, "y": 2.0}], [(1.0,)], [(1.0, 2.0), None]):  # the bad item named
+        with pytest.raises(TypeError, match=r"detections\[\d\]"):
+            f.step(scan, 0.0, detections=bad)
     cmd = f.step(scan, 0.0, detections=[(2.0, 0.5, 0.3), (4.0, -1.0)])  # (x, y, similarity) as the node gives
     assert len(cmd.people) == 2 and not any(p.confirmed for p in cmd.people)
 

@@ -141,11 +141,14 @@ def _detections(value: Any) -> npt.NDArray[np.float64]:
         if table is not None and table.ndim == 2 and table.shape[1] >= 2:
             rows = table[:, :2]
         else:
-            try:
-                rows = np.array([(float(d[0]), float(d[1])) for d in items], dtype=np.float64)
-            except (TypeError, ValueError, IndexError):
-                raise TypeError(f"detections: expected items (x, y) or (x, y, similarity) in metres, got "
-                                f"{items[0]!r}") from None
+            out = np.empty((len(items), 2), dtype=np.float64)
+            for i, d in enumerate(items):
+                try:
+                    out[i] = float(d[0]), float(d[1])
+                except (TypeError, ValueError, IndexError, KeyError):
+                    raise TypeError(f"detections[{i}]: expected an item (x, y) or (x, y, similarity) in metres, "
+                                    f"got {d!r}") from None
+            rows = out
     if not np.isfinite(rows).all():
         raise ValueError("detections: expected finite (x, y) positions in metres")
     return np.ascontiguousarray(rows)
