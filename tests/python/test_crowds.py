@@ -255,3 +255,33 @@ def test_irsim_adapter_runs_a_short_scene():
     out = bench["run_irsim"](spec, "atstar", 0)
     assert out["final_distance"] < 1.5 + 0.5  # followed the person off (starts 1.5 m behind them)
     assert out["mean_distance"] > 0.5 and out["max_dgamma"] is not None and out["collisions"] == 0
+
+
+@pytest.mark.parametrize("package", ["pyrvo", "irsim"])
+def test_a_missing_crowd_model_names_the_extra_that_installs_it(package, monkeypatch):
+    import importlib.util
+    import re
+    import sys
+
+    from conftest import REPO
+
+    from atstar import _extras
+    from atstar.sim import crowds
+
+    if package == "pyrvo":
+        monkeypatch.setitem(sys.modules, "pyrvo", None)  # import pyrvo: ImportError
+        load = crowds._pyrvo
+    else:
+        find_spec = importlib.util.find_spec
+        monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "irsim" else
+                            find_spec(name, *a))
+        monkeypatch.setattr(crowds, "_SFM", [])
+        load = crowds._irsim_sfm
+    with pytest.raises(_extras.MissingExtra) as err:
+        load()
+    extra = re.search(r"atstar\[(\w+)\]", str(err.value))
+    assert extra, str(err.value)
+    listed = re.search(rf"^{extra.group(1)} = \[(.*?)\]", (REPO / "pyproject.toml").read_text(),
+                       flags=re.MULTILINE | re.DOTALL)
+    wheel = {"pyrvo": "pyrvo", "irsim": "ir-sim"}[package]
+    assert listed and f'"{wheel}' in listed.group(1), f"atstar[{extra.group(1)}] does not install {wheel}"

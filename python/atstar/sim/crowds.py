@@ -37,8 +37,8 @@ CrowdNav reports in the invisible setting (its Table I, 5 humans): ORCA 0.43 suc
 collision rate; its attention-based SARL near 1.00 / 0.00 — for a robot crossing to its own goal,
 not following; the numbers are the anchor, not the same task.
 
-Needs ``pyrvo`` (``pip install atstar[crowd]``) for ORCA and ``ir-sim`` (``atstar[crowd]``) for
-the social force; a scene itself is a plain scenario dict.
+Needs ``pyrvo`` (``pip install atstar[crowd]``) for ORCA and ``ir-sim`` (``atstar[socialforce]``)
+for the social force; a scene itself is a plain scenario dict.
 """
 
 from __future__ import annotations
@@ -104,7 +104,7 @@ def _irsim_sfm() -> Any:
             os.path.join(list(spec.submodule_search_locations)[0], "lib", "algorithm", "social_force_model.py")
         if path is None or not os.path.isfile(path):
             raise MissingExtra("the social force crowd needs the ir-sim package: "
-                               "python -m pip install 'atstar[crowd]'")
+                               "python -m pip install 'atstar[socialforce]'")
         module_spec = importlib.util.spec_from_file_location("_atstar_irsim_social_force", path)
         assert module_spec is not None and module_spec.loader is not None
         module = importlib.util.module_from_spec(module_spec)
