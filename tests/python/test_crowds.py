@@ -285,3 +285,29 @@ def test_a_missing_crowd_model_names_the_extra_that_installs_it(package, monkeyp
                        flags=re.MULTILINE | re.DOTALL)
     wheel = {"pyrvo": "pyrvo", "irsim": "ir-sim"}[package]
     assert listed and f'"{wheel}' in listed.group(1), f"atstar[{extra.group(1)}] does not install {wheel}"
+
+
+def test_a_reactive_crowd_sees_a_polygon_robot_as_a_disc_that_holds_it():
+    """The crowd's robot is a disc (ORCA's agents, the social force's neighbours): for a polygon
+    footprint, the disc about the base origin that holds every vertex, not robot_radius."""
+    from atstar.follow import FollowerConfig
+    from atstar.sim import SimConfig
+    from atstar.sim.runner import Cycle
+
+    box = [[0.45, 0.3], [-0.35, 0.3], [-0.35, -0.3], [0.45, -0.3]]  # reach 0.541 m; robot_radius 0.25 m
+    spec = circle_crossing_scenario(0, 5, setting="reactive")
+    sim = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=box)))
+    seen = []
+    step = sim.world.crowd.step
+    sim.world.crowd.step = lambda dt, robot=None: (seen.append(robot), step(dt, robot))[1]
+    follower = atstar.Follower("atstar", sim.config.follower)
+    for _ in range(3):
+        inp = sim.sense()
+        cmd = follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
+                            odometry=inp["odometry"], dt=inp["dt"], detections=inp["people"])
+        sim.advance(Cycle.of(cmd))
+    assert len(seen) == 3
+    reach = max(math.hypot(x, y) for x, y in box)
+    assert all(math.isclose(robot[4], reach) for robot in seen), [robot[4] for robot in seen]
+    disc = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=0.4)))
+    assert disc._crowd_radius == 0.4 and Simulation(spec, seed=0)._crowd_radius == 0.25  # a disc: its radius

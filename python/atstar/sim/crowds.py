@@ -16,7 +16,8 @@ Settings:
 - **reactive**: the humans avoid the robot too. Their motion depends on the robot's, so they are
   stepped online: the scene has a ``crowd`` section, `atstar.sim.scenarios.build_world` makes a
   [`Crowd`][Crowd] of it, and each cycle the simulator's `World.step` hands the crowd the robot's
-  true position and velocity (and radius) and the crowd moves every human one step.
+  true position and velocity (and radius; a polygon footprint's: the disc about its origin that
+  holds it) and the crowd moves every human one step.
 
 Models (the crowd's own, never the follower's constant-velocity prediction):
 

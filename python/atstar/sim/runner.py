@@ -513,6 +513,10 @@ class Simulation:
         # the robot's body: a disc footprint's radius, else robot_radius (a polygon is measured by Contacts)
         self._radius = float(footprint.radius) if footprint is not None and footprint.radius is not None \
             else cfg.follower.robot_radius
+        # what a reactive crowd sees of it (a disc: ORCA's agent, the social force's neighbour): that disc,
+        # or the one about the base origin that holds a polygon's every vertex
+        polygon = None if footprint is None else footprint.polygon
+        self._crowd_radius = self._radius if polygon is None else float(np.hypot(polygon[:, 0], polygon[:, 1]).max())
         self.moved: deque[tuple[float, float, float]] = deque(maxlen=_MOTION_KEPT)  # the last cycles' odometry
         self.pending = deque([(0.0, 0.0)] * cfg.latency)  # commands sent and not yet applied (latency)
         self.odometry: tuple[float, float, float] | None = None
@@ -594,7 +598,7 @@ class Simulation:
         self.x, self.y, theta1 = arc_pose(v, omega, cfg.dt, (x, y, theta))  # unicycle kinematics, an exact arc
         self.theta = float(wrap(theta1))
         # a reactive crowd sees the robot where it is, moving as its wheels move it this cycle
-        world.step(cfg.dt, (x, y, v * math.cos(theta), v * math.sin(theta), self._radius))
+        world.step(cfg.dt, (x, y, v * math.cos(theta), v * math.sin(theta), self._crowd_radius))
         self.contacts.step(t, (x, y, theta), v, omega, person_before, (world.person.x, world.person.y))
         self.k += 1
         self._sensed = None
