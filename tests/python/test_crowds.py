@@ -146,6 +146,13 @@ def test_crowd_section_is_checked():
         OrcaCrowd([[0, 0], [1, 1]], [[1, 1]], reactive=True)
     with pytest.raises(ValueError, match="dt"):
         SocialForceCrowd([[0, 0]], [[1, 1]], reactive=True).step(0.0)
+    for starts, goals, name in (([[0, 0, 1]], [[1, 1, 1]], "starts"), ([[0, math.nan]], [[1, 1]], "starts"),
+                                ([[0, 0]], [[1, math.inf]], "goals"), ([[0, 0], [1, 1]], [[0, 0, 1, 1]], "goals"),
+                                ([["a", 0]], [[1, 1]], "starts")):
+        with pytest.raises(ValueError, match=rf"^{name}: "):  # one error naming the argument, not NaN humans
+            make_crowd("orca", starts, goals, reactive=False)
+    with pytest.raises(ValueError, match="dt"):
+        OrcaCrowd([[0, 0]], [[1, 1]], reactive=True).step(True)
     assert math.isclose(HUMAN_RADIUS, 0.3)
 
 

@@ -114,6 +114,17 @@ def _irsim_sfm() -> Any:
     return _SFM[0]
 
 
+def _points(value: npt.ArrayLike, name: str) -> Array:
+    """``value`` as (n, 2) finite positions (m), or one ValueError naming ``name``."""
+    try:
+        out = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        out = None
+    if out is None or out.ndim != 2 or out.shape[1] != 2 or not np.isfinite(out).all():
+        raise ValueError(f"{name}: expected finite positions [[x, y], ...] in metres, got {value!r}")
+    return out
+
+
 class Crowd:
     """Humans walking from ``starts`` to ``goals`` ((n, 2), m) at ``speed`` (m/s), bodies of
     ``radius`` (m), stepped online: [`step()`][step] moves every human one step, seeing the robot
@@ -125,8 +136,7 @@ class Crowd:
 
     def __init__(self, starts: npt.ArrayLike, goals: npt.ArrayLike, *, reactive: bool,
                  radius: float = HUMAN_RADIUS, speed: float = HUMAN_SPEED) -> None:
-        self.starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
-        self.goals = np.asarray(goals, dtype=np.float64).reshape(-1, 2)
+        self.starts, self.goals = _points(starts, "starts"), _points(goals, "goals")
         if len(self.starts) == 0 or self.starts.shape != self.goals.shape:
             raise ValueError(f"goals: expected one goal per start ({len(self.starts)} starts), "
                              f"got {len(self.goals)}")
@@ -160,7 +170,7 @@ class Crowd:
     def step(self, dt: float, robot: RobotState | None = None) -> None:
         """Move every human by one step of ``dt`` s; a reactive crowd sees ``robot`` (its state at the
         step's start), an invisible one never does."""
-        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+        if isinstance(dt, bool) or not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt: expected a step > 0 (s), got {dt!r}")
         self.positions, self.velocities = self._advance(dt, robot if self.reactive else None)
         self.t += dt
