@@ -130,6 +130,9 @@ class RunResult:
     #: follower's confirmed tracks ({track id: (x, y)}), for [`mot()`][mot].
     truth_frames: list[dict[Any, tuple[float, float]]] = field(default_factory=list)
     track_frames: list[dict[int, tuple[float, float]]] = field(default_factory=list)
+    #: The run's [`SimConfig`][atstar.sim.SimConfig] (the scenario's own sections applied), for scoring
+    #: after the run ([`atstar.sim.avoidability`][atstar.sim.avoidability]).
+    config: Any = None
 
     def mot(self, gate: float = MOT_GATE) -> Any:
         """The run's tracking scored as the field scores it (`atstar.mot.clear_mot()`: MOTA, MOTP,
@@ -510,11 +513,16 @@ class Simulation:
         # the robot's body: a disc footprint's radius, else robot_radius (a polygon is measured by Contacts)
         self._radius = float(footprint.radius) if footprint is not None and footprint.radius is not None \
             else cfg.follower.robot_radius
+        # what a reactive crowd sees of it (a disc: ORCA's agent, the social force's neighbour): that disc,
+        # or the one about the base origin that holds a polygon's every vertex
+        polygon = None if footprint is None else footprint.polygon
+        self._crowd_radius = self._radius if polygon is None else float(np.hypot(polygon[:, 0], polygon[:, 1]).max())
         self.moved: deque[tuple[float, float, float]] = deque(maxlen=_MOTION_KEPT)  # the last cycles' odometry
         self.pending = deque([(0.0, 0.0)] * cfg.latency)  # commands sent and not yet applied (latency)
         self.odometry: tuple[float, float, float] | None = None
         self.state_since: tuple[str, float] = ("", 0.0)
         self._sensed: dict[str, Any] | None = None
+        self._detected = False  # a detection of the followed person has reached the follower (detector_once)
 
     @property
     def done(self) -> bool:
@@ -535,11 +543,14 @@ class Simulation:
         pose = (self.x, self.y, self.theta)
         scan = sensors.scan(world, pose)
         heading = sensors.compass(self.theta)
-        detections = sensors.detections(world, pose, self.t)
+        detections = sensors.detections(world, pose, self.t)  # drawn each cycle, so the streams stay as they are
+        if cfg.detector_once and self._detected:
+            detections = []  # the laser alone after the first detection of the followed person
         # The one adapter: the detection most like the followed person is the target, the others
         # are everyone else the tracker is given.
         followed = _most_like(detections, REID_THRESHOLD)
         detection, bearing = (None, None) if followed is None else _carried(followed, self.moved, cfg.dt)
+        self._detected = self._detected or followed is not None
         others = detected_people(detections, self.moved, cfg.dt, followed)
         self._sensed = {"scan": scan, "heading": heading, "target": detection, "bearing": bearing,
                         "odometry": self.odometry, "dt": cfg.dt, "detections": detections, "people": others}
@@ -586,7 +597,8 @@ class Simulation:
         person_before = (world.person.x, world.person.y)
         self.x, self.y, theta1 = arc_pose(v, omega, cfg.dt, (x, y, theta))  # unicycle kinematics, an exact arc
         self.theta = float(wrap(theta1))
-        world.step(cfg.dt)
+        # a reactive crowd sees the robot where it is, moving as its wheels move it this cycle
+        world.step(cfg.dt, (x, y, v * math.cos(theta), v * math.sin(theta), self._crowd_radius))
         self.contacts.step(t, (x, y, theta), v, omega, person_before, (world.person.x, world.person.y))
         self.k += 1
         self._sensed = None
@@ -634,7 +646,7 @@ class Simulation:
         end_reason = "duration" if final in ("following", "close", "") else f"{final} since t = {since:.1f} s"
         return RunResult(self.name, planner, self.seed, arrays, metrics, self.snapshots, self.world, end_reason,
                          contacts=list(self.contacts.events), inputs=self.inputs, truth_frames=self.truth_frames,
-                         track_frames=self.track_frames)
+                         track_frames=self.track_frames, config=self.config)
 
 
 class Link(Protocol):
