@@ -70,6 +70,9 @@ def circle_tasks(scenes: int, humans: list[int], settings: list[str], models: li
 
     if scenes > 200:
         raise SystemExit("--circle: scenes 200-399 are held out for the evaluation (at most 200 here)")
+    for h in humans:
+        if isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= 50:
+            raise SystemExit(f"--humans: {h!r} is not a number of humans from 1 to 50")
     for v, allowed, flag in [(s, SETTINGS, "--settings") for s in settings] + [(m, CROWD_MODELS, "--models")
                                                                              for m in models]:
         if v not in allowed:
@@ -265,9 +268,15 @@ def main() -> None:
     for v in variants:
         if v not in VARIANTS:
             raise SystemExit(f"--variants: {v!r} is not one of {', '.join(VARIANTS)}")
+    if not 0 <= args.boxes <= 50:  # refused before --out is opened (and emptied)
+        raise SystemExit(f"--boxes: {args.boxes} is not a number of boxes from 0 to 50")
+    try:
+        humans = [int(h) for h in args.humans.split(",") if h]
+    except ValueError:
+        raise SystemExit(f"--humans: expected comma-separated numbers of humans, got {args.humans!r}") from None
     ts = tasks([f for f in args.families.split(",") if f], args.scenes,
                [p for p in args.pedestrians.split(",") if p], tuple(args.planners.split(",")), args.circle,
-               [int(h) for h in args.humans.split(",") if h], [s for s in args.settings.split(",") if s],
+               humans, [s for s in args.settings.split(",") if s],
                [m for m in args.models.split(",") if m], [m for m in args.mixed.split(",") if m])
     for t in ts:
         t.setdefault("boxes", args.boxes)

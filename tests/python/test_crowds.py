@@ -213,8 +213,9 @@ def test_mixed_scene_boxes_never_touch_a_track():
         mixed_scenario(path, 24, boxes=-1)
 
 
-def test_people_benchmark_refuses_the_evaluation_scenes():
+def test_people_benchmark_refuses_the_evaluation_scenes(tmp_path, monkeypatch):
     import runpy
+    import sys
 
     _sfm()
     from conftest import REPO
@@ -226,6 +227,16 @@ def test_people_benchmark_refuses_the_evaluation_scenes():
         people["tasks"]([], 0, [], ("atstar",), mixed=["crowds_zara03"])
     with pytest.raises(SystemExit, match="--settings"):
         people["tasks"]([], 0, [], ("atstar",), circle=1, settings=["visible"])
+    # bad crowd sizes and box counts are refused before --out is opened (it would be emptied first)
+    with pytest.raises(SystemExit, match="--humans"):
+        people["tasks"]([], 0, [], ("atstar",), circle=1, humans=[100])
+    out = tmp_path / "people.csv"
+    for flags, name in ((["--circle", "1", "--humans", "5,x"], "--humans"), (["--circle", "1", "--humans", "0"], "--humans"),
+                        (["--mixed", "biwi_hotel", "--boxes", "-1"], "--boxes")):
+        monkeypatch.setattr(sys, "argv", ["people.py", *flags, "--out", str(out)])
+        with pytest.raises(SystemExit, match=name):
+            people["main"]()
+        assert not out.exists()
     got = people["tasks"]([], 0, [], ("atstar",), circle=2, humans=[5, 20], settings=["invisible", "reactive"],
                           models=["orca", "social_force"])
     assert len(got) == 2 * 2 * 2 * 2 and max(t["index"] for t in got) == 1
