@@ -159,6 +159,7 @@ def run_irsim(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
         target, bearing = detector_inputs(detections, motion, dt)
         cmd = follower.step(scan, theta, target, bearing=bearing, odometry=odometry, dt=dt, detections=[])
         v_cmd, w_cmd = float(cmd.v), float(cmd.omega)
+        person = xy[0]  # where the person is at t, with the robot (the row's time)
         xy = place(t + dt)
         env.step([v_cmd, w_cmd])
         x1, y1, theta1 = (float(v) for v in robot.state[:3, 0])
@@ -170,7 +171,7 @@ def run_irsim(spec: dict[str, Any], planner: str, seed: int) -> dict[str, Any]:
         clipped += abs(float(vel[0]) - v_cmd) > 1e-6 or abs(float(vel[1]) - w_cmd) > 1e-6
         hit = bool(robot.collision)
         contact_steps += hit
-        rows.append((t, x, y, xy[0][0], xy[0][1], math.nan if cmd.desired_heading is None else cmd.desired_heading,
+        rows.append((t, x, y, person[0], person[1], math.nan if cmd.desired_heading is None else cmd.desired_heading,
                      float(vel[0]), float(vel[1]), bool(cmd.estimate is not None and cmd.estimate.seen), hit))
     wall = time.perf_counter() - wall
     log = np.array(rows, dtype=float)

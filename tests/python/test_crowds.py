@@ -329,3 +329,21 @@ def test_a_reactive_crowd_sees_a_polygon_robot_as_a_disc_that_holds_it():
     assert all(math.isclose(robot[4], reach) for robot in seen), [robot[4] for robot in seen]
     disc = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=0.4)))
     assert disc._crowd_radius == 0.4 and Simulation(spec, seed=0)._crowd_radius == 0.25  # a disc: its radius
+
+
+def test_irsim_adapter_logs_the_robot_and_the_person_at_the_same_time():
+    """benchmarks/irsim_compare.py: a cycle's row pairs the robot with the person where both are at
+    that cycle's start (as atstar's log does), not with the person a step later."""
+    _sfm()
+    import runpy
+
+    from conftest import REPO
+
+    from atstar.sim.world import track_position
+
+    bench = runpy.run_path(str(REPO / "benchmarks" / "irsim_compare.py"), run_name="imported")
+    spec = {**circle_crossing_scenario(0, 5), "duration": 0.1}  # one cycle: the robot at its start
+    out = bench["run_irsim"](spec, "atstar", 0)
+    r = spec["robot"]
+    px, py = track_position(np.array(spec["person"]["track"]), 0.0)
+    assert math.isclose(out["final_distance"], math.hypot(px - r["x"], py - r["y"]), abs_tol=1e-9)
