@@ -19,7 +19,10 @@ pytest.importorskip("pyrvo", reason="pyrvo (the atstar[crowd] extra) is ORCA")
 #: sha256 (first 16 hex digits) of json.dumps(circle_crossing_scenario(index, humans), sort_keys=True) on
 #: main 19c9a73, before the crowd models: the invisible setting stays as it was, bit for bit.
 MAIN_19C9A73 = {(5, 0): "ec8209572e89cc60", (5, 1): "ce190d99e16662e8", (5, 7): "64801ad4bb5be9e4",
-                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a"}
+                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a",
+                # scenes whose starts ORCA rounds (single precision) across a track's 4th decimal or its first
+                # step: they differed while the crowd started from the double-precision starts
+                (5, 22): "5c7b8d853e39d73c", (5, 123): "bf1875cfcf49d1bb", (20, 10): "11eb2bb68b8cff69"}
 
 
 def _digest(spec):

@@ -205,6 +205,9 @@ class OrcaCrowd(Crowd):
 
     def reset(self) -> None:
         super().reset()
+        # ORCA (RVO2) holds positions in single precision: the humans start where it holds them
+        self.positions = self.starts.astype(np.float32).astype(np.float64)
+        self._history = [self.positions.copy()]
         self._sim: Any = None
         self._robot_agent = False
 
