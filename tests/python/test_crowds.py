@@ -149,6 +149,13 @@ def test_crowd_section_is_checked():
         OrcaCrowd([[0, 0], [1, 1]], [[1, 1]], reactive=True)
     with pytest.raises(ValueError, match="dt"):
         SocialForceCrowd([[0, 0]], [[1, 1]], reactive=True).step(0.0)
+    for starts, goals, name in (([[0, 0, 1]], [[1, 1, 1]], "starts"), ([[0, math.nan]], [[1, 1]], "starts"),
+                                ([[0, 0]], [[1, math.inf]], "goals"), ([[0, 0], [1, 1]], [[0, 0, 1, 1]], "goals"),
+                                ([["a", 0]], [[1, 1]], "starts")):
+        with pytest.raises(ValueError, match=rf"^{name}: "):  # one error naming the argument, not NaN humans
+            make_crowd("orca", starts, goals, reactive=False)
+    with pytest.raises(ValueError, match="dt"):
+        OrcaCrowd([[0, 0]], [[1, 1]], reactive=True).step(True)
     assert math.isclose(HUMAN_RADIUS, 0.3)
 
 
@@ -258,3 +265,59 @@ def test_irsim_adapter_runs_a_short_scene():
     out = bench["run_irsim"](spec, "atstar", 0)
     assert out["final_distance"] < 1.5 + 0.5  # followed the person off (starts 1.5 m behind them)
     assert out["mean_distance"] > 0.5 and out["max_dgamma"] is not None and out["collisions"] == 0
+
+
+@pytest.mark.parametrize("package", ["pyrvo", "irsim"])
+def test_a_missing_crowd_model_names_the_extra_that_installs_it(package, monkeypatch):
+    import importlib.util
+    import re
+    import sys
+
+    from conftest import REPO
+
+    from atstar import _extras
+    from atstar.sim import crowds
+
+    if package == "pyrvo":
+        monkeypatch.setitem(sys.modules, "pyrvo", None)  # import pyrvo: ImportError
+        load = crowds._pyrvo
+    else:
+        find_spec = importlib.util.find_spec
+        monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "irsim" else
+                            find_spec(name, *a))
+        monkeypatch.setattr(crowds, "_SFM", [])
+        load = crowds._irsim_sfm
+    with pytest.raises(_extras.MissingExtra) as err:
+        load()
+    extra = re.search(r"atstar\[(\w+)\]", str(err.value))
+    assert extra, str(err.value)
+    listed = re.search(rf"^{extra.group(1)} = \[(.*?)\]", (REPO / "pyproject.toml").read_text(),
+                       flags=re.MULTILINE | re.DOTALL)
+    wheel = {"pyrvo": "pyrvo", "irsim": "ir-sim"}[package]
+    assert listed and f'"{wheel}' in listed.group(1), f"atstar[{extra.group(1)}] does not install {wheel}"
+
+
+def test_a_reactive_crowd_sees_a_polygon_robot_as_a_disc_that_holds_it():
+    """The crowd's robot is a disc (ORCA's agents, the social force's neighbours): for a polygon
+    footprint, the disc about the base origin that holds every vertex, not robot_radius."""
+    from atstar.follow import FollowerConfig
+    from atstar.sim import SimConfig
+    from atstar.sim.runner import Cycle
+
+    box = [[0.45, 0.3], [-0.35, 0.3], [-0.35, -0.3], [0.45, -0.3]]  # reach 0.541 m; robot_radius 0.25 m
+    spec = circle_crossing_scenario(0, 5, setting="reactive")
+    sim = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=box)))
+    seen = []
+    step = sim.world.crowd.step
+    sim.world.crowd.step = lambda dt, robot=None: (seen.append(robot), step(dt, robot))[1]
+    follower = atstar.Follower("atstar", sim.config.follower)
+    for _ in range(3):
+        inp = sim.sense()
+        cmd = follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
+                            odometry=inp["odometry"], dt=inp["dt"], detections=inp["people"])
+        sim.advance(Cycle.of(cmd))
+    assert len(seen) == 3
+    reach = max(math.hypot(x, y) for x, y in box)
+    assert all(math.isclose(robot[4], reach) for robot in seen), [robot[4] for robot in seen]
+    disc = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=0.4)))
+    assert disc._crowd_radius == 0.4 and Simulation(spec, seed=0)._crowd_radius == 0.25  # a disc: its radius

@@ -16,7 +16,8 @@ Settings:
 - **reactive**: the humans avoid the robot too. Their motion depends on the robot's, so they are
   stepped online: the scene has a ``crowd`` section, `atstar.sim.scenarios.build_world` makes a
   [`Crowd`][Crowd] of it, and each cycle the simulator's `World.step` hands the crowd the robot's
-  true position and velocity (and radius) and the crowd moves every human one step.
+  true position and velocity (and radius; a polygon footprint's: the disc about its origin that
+  holds it) and the crowd moves every human one step.
 
 Models (the crowd's own, never the follower's constant-velocity prediction):
 
@@ -37,8 +38,8 @@ CrowdNav reports in the invisible setting (its Table I, 5 humans): ORCA 0.43 suc
 collision rate; its attention-based SARL near 1.00 / 0.00 — for a robot crossing to its own goal,
 not following; the numbers are the anchor, not the same task.
 
-Needs ``pyrvo`` (``pip install atstar[crowd]``) for ORCA and ``ir-sim`` (``atstar[crowd]``) for
-the social force; a scene itself is a plain scenario dict.
+Needs ``pyrvo`` (``pip install atstar[crowd]``) for ORCA and ``ir-sim`` (``atstar[socialforce]``)
+for the social force; a scene itself is a plain scenario dict.
 """
 
 from __future__ import annotations
@@ -104,13 +105,24 @@ def _irsim_sfm() -> Any:
             os.path.join(list(spec.submodule_search_locations)[0], "lib", "algorithm", "social_force_model.py")
         if path is None or not os.path.isfile(path):
             raise MissingExtra("the social force crowd needs the ir-sim package: "
-                               "python -m pip install 'atstar[crowd]'")
+                               "python -m pip install 'atstar[socialforce]'")
         module_spec = importlib.util.spec_from_file_location("_atstar_irsim_social_force", path)
         assert module_spec is not None and module_spec.loader is not None
         module = importlib.util.module_from_spec(module_spec)
         module_spec.loader.exec_module(module)
         _SFM.append(module.SocialForceModelBatch)
     return _SFM[0]
+
+
+def _points(value: npt.ArrayLike, name: str) -> Array:
+    """``value`` as (n, 2) finite positions (m), or one ValueError naming ``name``."""
+    try:
+        out = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        out = None
+    if out is None or out.ndim != 2 or out.shape[1] != 2 or not np.isfinite(out).all():
+        raise ValueError(f"{name}: expected finite positions [[x, y], ...] in metres, got {value!r}")
+    return out
 
 
 class Crowd:
@@ -124,8 +136,7 @@ class Crowd:
 
     def __init__(self, starts: npt.ArrayLike, goals: npt.ArrayLike, *, reactive: bool,
                  radius: float = HUMAN_RADIUS, speed: float = HUMAN_SPEED) -> None:
-        self.starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
-        self.goals = np.asarray(goals, dtype=np.float64).reshape(-1, 2)
+        self.starts, self.goals = _points(starts, "starts"), _points(goals, "goals")
         if len(self.starts) == 0 or self.starts.shape != self.goals.shape:
             raise ValueError(f"goals: expected one goal per start ({len(self.starts)} starts), "
                              f"got {len(self.goals)}")
@@ -159,7 +170,7 @@ class Crowd:
     def step(self, dt: float, robot: RobotState | None = None) -> None:
         """Move every human by one step of ``dt`` s; a reactive crowd sees ``robot`` (its state at the
         step's start), an invisible one never does."""
-        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+        if isinstance(dt, bool) or not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt: expected a step > 0 (s), got {dt!r}")
         self.positions, self.velocities = self._advance(dt, robot if self.reactive else None)
         self.t += dt
