@@ -19,7 +19,10 @@ pytest.importorskip("pyrvo", reason="pyrvo (the atstar[crowd] extra) is ORCA")
 #: sha256 (first 16 hex digits) of json.dumps(circle_crossing_scenario(index, humans), sort_keys=True) on
 #: main 19c9a73, before the crowd models: the invisible setting stays as it was, bit for bit.
 MAIN_19C9A73 = {(5, 0): "ec8209572e89cc60", (5, 1): "ce190d99e16662e8", (5, 7): "64801ad4bb5be9e4",
-                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a"}
+                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a",
+                # scenes whose starts ORCA rounds (single precision) across a track's 4th decimal or its first
+                # step: they differed while the crowd started from the double-precision starts
+                (5, 22): "5c7b8d853e39d73c", (5, 123): "bf1875cfcf49d1bb", (20, 10): "11eb2bb68b8cff69"}
 
 
 def _digest(spec):
@@ -213,8 +216,9 @@ def test_mixed_scene_boxes_never_touch_a_track():
         mixed_scenario(path, 24, boxes=-1)
 
 
-def test_people_benchmark_refuses_the_evaluation_scenes():
+def test_people_benchmark_refuses_the_evaluation_scenes(tmp_path, monkeypatch):
     import runpy
+    import sys
 
     _sfm()
     from conftest import REPO
@@ -226,6 +230,16 @@ def test_people_benchmark_refuses_the_evaluation_scenes():
         people["tasks"]([], 0, [], ("atstar",), mixed=["crowds_zara03"])
     with pytest.raises(SystemExit, match="--settings"):
         people["tasks"]([], 0, [], ("atstar",), circle=1, settings=["visible"])
+    # bad crowd sizes and box counts are refused before --out is opened (it would be emptied first)
+    with pytest.raises(SystemExit, match="--humans"):
+        people["tasks"]([], 0, [], ("atstar",), circle=1, humans=[100])
+    out = tmp_path / "people.csv"
+    for flags, name in ((["--circle", "1", "--humans", "5,x"], "--humans"), (["--circle", "1", "--humans", "0"], "--humans"),
+                        (["--mixed", "biwi_hotel", "--boxes", "-1"], "--boxes")):
+        monkeypatch.setattr(sys, "argv", ["people.py", *flags, "--out", str(out)])
+        with pytest.raises(SystemExit, match=name):
+            people["main"]()
+        assert not out.exists()
     got = people["tasks"]([], 0, [], ("atstar",), circle=2, humans=[5, 20], settings=["invisible", "reactive"],
                           models=["orca", "social_force"])
     assert len(got) == 2 * 2 * 2 * 2 and max(t["index"] for t in got) == 1
@@ -318,3 +332,21 @@ def test_a_reactive_crowd_sees_a_polygon_robot_as_a_disc_that_holds_it():
     assert all(math.isclose(robot[4], reach) for robot in seen), [robot[4] for robot in seen]
     disc = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=0.4)))
     assert disc._crowd_radius == 0.4 and Simulation(spec, seed=0)._crowd_radius == 0.25  # a disc: its radius
+
+
+def test_irsim_adapter_logs_the_robot_and_the_person_at_the_same_time():
+    """benchmarks/irsim_compare.py: a cycle's row pairs the robot with the person where both are at
+    that cycle's start (as atstar's log does), not with the person a step later."""
+    _sfm()
+    import runpy
+
+    from conftest import REPO
+
+    from atstar.sim.world import track_position
+
+    bench = runpy.run_path(str(REPO / "benchmarks" / "irsim_compare.py"), run_name="imported")
+    spec = {**circle_crossing_scenario(0, 5), "duration": 0.1}  # one cycle: the robot at its start
+    out = bench["run_irsim"](spec, "atstar", 0)
+    r = spec["robot"]
+    px, py = track_position(np.array(spec["person"]["track"]), 0.0)
+    assert math.isclose(out["final_distance"], math.hypot(px - r["x"], py - r["y"]), abs_tol=1e-9)
