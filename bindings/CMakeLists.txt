@@ -3,7 +3,7 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_core MODULE module.cpp bind_astar.cpp bind_thinning.cpp bind_planning.cpp bind_inflate.cpp bind_window.cpp
+pybind11_add_module(_core MODULE module.cpp bind_astar.cpp bind_heading_astar.cpp bind_thinning.cpp bind_planning.cpp bind_inflate.cpp bind_window.cpp
                    bind_components.cpp bind_raycast.cpp bind_tracking.cpp bind_perception.cpp bind_safety.cpp
                    bind_footprint.cpp)
 target_link_libraries(_core PRIVATE atstar::core)

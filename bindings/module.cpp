@@ -7,6 +7,7 @@ namespace py = pybind11;
 
 namespace atstar_bind {
 void init_astar(py::module_& m);
+void init_heading_astar(py::module_& m);
 void init_thinning(py::module_& m);
 void init_planning(py::module_& m);
 void init_inflate(py::module_& m);
@@ -25,6 +26,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = ATSTAR_VERSION_INFO;
 #endif
   atstar_bind::init_astar(m);
+  atstar_bind::init_heading_astar(m);
   atstar_bind::init_thinning(m);
   atstar_bind::init_planning(m);
   atstar_bind::init_inflate(m);

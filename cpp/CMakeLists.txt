@@ -3,6 +3,7 @@
 add_library(atstar_core STATIC
   src/types.cpp
   src/astar.cpp
+  src/heading_astar.cpp
   src/prepared_grid.cpp
   src/thinning.cpp
   src/goal.cpp

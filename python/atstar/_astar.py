@@ -10,7 +10,7 @@ import numpy.typing as npt
 from . import _core
 from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid, as_real
 
-__all__ = ["AStar", "PreparedGrid", "astar", "inflate", "obstacle_distance", "path_length"]
+__all__ = ["AStar", "PreparedGrid", "astar", "heading_astar", "inflate", "obstacle_distance", "path_length"]
 
 Path = npt.NDArray[np.int32]
 
@@ -173,6 +173,48 @@ def astar(
     grid = as_free_grid(free)
     costs = None if cost is None else as_cost(cost, grid.shape)
     path = _core.astar(grid, sr, sc, gr, gc, *flags, costs, _limit(max_expansions))[0]
+    return path
+
+
+def heading_astar(
+    free: Any,
+    start: Any,
+    goal: Any,
+    prev_heading: float | None = None,
+    *,
+    weight: float = 1.0,
+    corner_cutting: bool = False,
+    max_expansions: int | None = None,
+) -> Path | None:
+    """The least-cost 8-connected path when every change of direction costs ``weight`` cells per radian.
+
+    An A* over (cell, direction) states: a path costs its octile length plus
+    ``weight`` x the sum of its heading changes, between consecutive moves and
+    the first move's against ``prev_heading`` (radians, the window's frame,
+    ``atan2(d_row, d_col)``; None: the first move turns for free). This is the
+    field's rotation / change penalty (robot-soccer path planners, Nav2's Smac
+    planners). ``weight=0`` gives a shortest path; ties go the same way on every
+    run. ``free``, ``start``, ``goal``, ``corner_cutting`` and
+    ``max_expansions`` as for [`astar()`][astar] (no cost grid, no PreparedGrid).
+
+    Returns the ``(k, 2)`` int32 cells from start to goal, or None.
+
+    Raises
+    ------
+    ValueError
+        as [`astar()`][astar]; also a negative or non-finite ``weight`` or ``prev_heading``.
+    IndexError
+        start or goal lies outside the grid.
+    TypeError
+        an argument has an unsupported type or dtype.
+    """
+    grid = as_free_grid(free)
+    sr, sc = as_cell(start, "start")
+    gr, gc = as_cell(goal, "goal")
+    prev = None if prev_heading is None else as_real(prev_heading, "prev_heading")
+    w = as_real(weight, "weight", nonnegative=True)
+    path: Path | None = _core.heading_astar(grid, sr, sc, gr, gc, prev, w, as_flag(corner_cutting, "corner_cutting"),
+                                            _limit(max_expansions))[0]
     return path
 
 

@@ -7,8 +7,9 @@ planners' interface ``plan(free, start, goal, prev_heading=None, ...)``
   (Nav2's replan-on-invalid policy).
 - BiasedAStarPlanner: A* with a history cost that makes cells near the
   previous path cheaper (a cost-multiplier grid).
-- HeadingPenaltyPlanner: A* whose first move pays for turning away from the
-  previous heading (the "rotation penalty" of robot soccer path planners).
+- HeadingPenaltyPlanner: A* over (cell, direction) whose every change of
+  direction pays, the first move's against the previous heading (the
+  "rotation penalty" of robot soccer path planners, Smac's change penalty).
 - HomotopyPlanner: the best path of each homotopy class around the largest
   obstacle blobs, switching class only when another is clearly cheaper (TEB's
   homotopy-class selection, ``selection_prefer_initial_plan``).
@@ -29,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._astar import AStar, astar, obstacle_distance, path_length
+from ._astar import AStar, astar, heading_astar, obstacle_distance, path_length
 from ._convert import as_cell, as_free_grid, as_real, as_reals
 from ._planning import Plan, _path_mode, los_heading, shape_path
 from .frames import Window
@@ -156,18 +157,19 @@ class BiasedAStarPlanner(_Carrying):
                 f"path_mode={self.path_mode!r}, clearance={self.clearance})")
 
 
-def _wrap(a: float) -> float:
-    return math.remainder(a, 2 * math.pi)
-
-
 class HeadingPenaltyPlanner:
-    """A* whose first move costs an extra ``weight x |wrap(move direction - prev_heading)|``
-    (cells per radian): the path's initial direction is traded against its length, so a side
-    is kept while the other is barely shorter. Needs the previous heading only, like AT*.
+    """A* whose path pays ``weight`` cells per radian for every change of direction, the first
+    move's against the previous heading (the field's rotation / change penalty: robot-soccer
+    path planners, Nav2's Smac planners). A path that keeps the robot's heading is preferred
+    to a barely shorter one that turns, so a side is kept. Needs the previous heading only.
 
-    Exactly: over the walkable 8-neighbours n of the start (no corner cutting),
-    minimise step(start, n) + penalty(n) + d(n, goal), d the optimal A* cost, and
-    return start + the A* path from n; the heading is taken on its pulled path.
+    Exactly: `heading_astar()` (in `atstar._astar`), an A* over (cell, direction) states
+    minimising octile length + ``weight`` x the sum of |heading change| (8 moves, no corner
+    cutting); ``weight=0`` is plain A* (its path). The heading is taken on the pulled path; the
+    branch is "penalty" where the path differs from plain A*'s, else "astar".
+
+    (Until issue 33 only the move leaving the start cell paid, against the previous heading, so the
+    weight barely mattered: weights 1 to 8 tuned to the same score. That planner is gone.)
     """
 
     def __init__(self, *, weight: float = 0.5, lookahead: float = 4.0, path_mode: str = "pulled",
@@ -183,29 +185,14 @@ class HeadingPenaltyPlanner:
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")
         prev = None if prev_heading is None else as_real(prev_heading, "prev_heading")
-        path = self._search.search(grid, s, g)
-        if path is None:
+        astar_path = self._search.search(grid, s, g)
+        if astar_path is None:
             return Plan(path=None, smoothed=None, heading=None, astar_heading=None, branch="no_path")
-        astar_path = path
-        if prev is not None and self.weight > 0 and len(path) > 1:
-            best: tuple[float, npt.NDArray[np.int32] | None] = (math.inf, None)
-            rows, cols = grid.shape
-            for dr in (-1, 0, 1):
-                for dc in (-1, 0, 1):
-                    n = (s[0] + dr, s[1] + dc)
-                    if (dr, dc) == (0, 0) or not (0 <= n[0] < rows and 0 <= n[1] < cols) or not grid[n]:
-                        continue
-                    if dr and dc and not (grid[s[0] + dr, s[1]] and grid[s[0], s[1] + dc]):
-                        continue  # no corner cutting
-                    rest = self._search.search(grid, n, g)
-                    if rest is None:
-                        continue
-                    step = math.sqrt(2.0) if dr and dc else 1.0
-                    cost = step + self.weight * abs(_wrap(math.atan2(dr, dc) - prev)) + float(self._search.cost or 0.0)
-                    if cost < best[0] - 1e-12:
-                        best = (cost, np.vstack([np.array([s], dtype=np.int32), rest]))
-            if best[1] is not None:
-                path = best[1]
+        path = astar_path
+        if self.weight > 0:
+            penalised = heading_astar(grid, s, g, prev, weight=self.weight)
+            if penalised is not None and not np.array_equal(penalised, astar_path):
+                path = penalised
         vertices, pts = shape_path(path, grid, self.path_mode, self.clearance)
         heading = los_heading(pts, s, self.lookahead)
         astar_heading = heading if path is astar_path else los_heading(

@@ -25,6 +25,18 @@ def astar(
     max_expansions: int,
 ) -> tuple[_Cells | None, float, int, int]: ...
 
+def heading_astar(
+    free: npt.NDArray[Any],
+    start_row: int,
+    start_col: int,
+    goal_row: int,
+    goal_col: int,
+    prev_heading: float | None,
+    weight: float,
+    corner_cutting: bool,
+    max_expansions: int,
+) -> tuple[_Cells | None, float, float, float, int, int]: ...
+
 class PreparedGrid:
     def __init__(self, free: npt.NDArray[Any], landmarks: int, jump_cap: int) -> None: ...
     @property

@@ -7,6 +7,7 @@ function(atstar_add_test name)
 endfunction()
 
 atstar_add_test(test_astar)
+atstar_add_test(test_heading_astar)
 atstar_add_test(test_prepared)
 atstar_add_test(test_thinning)
 atstar_add_test(test_planning)

@@ -54,18 +54,48 @@ def test_commitment_keeps_the_side_until_astar_agrees():
 
 
 def test_heading_penalty_keeps_the_previous_side():
+    from test_heading_astar import turning
+
     w = wall_ahead()
     plain = atstar.AStarPlanner().plan(w, ROBOT, GOAL)
     for prev in (-0.8, 0.8):
         plan = atstar.HeadingPenaltyPlanner(weight=2.0).plan(w, ROBOT, GOAL, prev_heading=prev)
         assert math.copysign(1, plan.heading) == math.copysign(1, prev)  # the side the robot was heading for
-        assert atstar.path_length(plan.path) <= atstar.path_length(plain.path) + 2 * 2.0 * math.pi
+        # it costs no more than plain A*'s path at the same price of turning
+        assert atstar.path_length(plan.path) + 2.0 * turning(plan.path, prev) <= \
+            atstar.path_length(plain.path) + 2.0 * turning(plain.path, prev) + 1e-9
         assert plan.path[0].tolist() == list(ROBOT) and plan.path[-1].tolist() == list(GOAL)
+        assert np.array_equal(plan.astar_path, plain.path)
     assert np.array_equal(atstar.HeadingPenaltyPlanner(weight=0.0).plan(w, ROBOT, GOAL, prev_heading=0.8).path,
                           plain.path)
-    assert atstar.HeadingPenaltyPlanner().plan(w, ROBOT, GOAL).branch == "astar"  # no previous heading
+    assert atstar.HeadingPenaltyPlanner(weight=0.0).plan(w, ROBOT, GOAL, prev_heading=0.8).branch == "astar"
     with pytest.raises(ValueError, match="weight"):
         atstar.HeadingPenaltyPlanner(weight=-1)
+
+
+def test_heading_penalty_prices_every_turn():
+    # Issue 33: the old planner priced only the first move, so once that move was
+    # taken every weight gave the same path. Now a larger weight straightens the
+    # path all along: its turning after the first move never grows, and falls in
+    # these seeded clutters.
+    from test_heading_astar import turning
+
+    total = {}
+    for seed in range(5):
+        rng = np.random.default_rng(seed)
+        w = np.ones((50, 50), bool)
+        for _ in range(12):
+            r, c = rng.integers(0, 46, 2)
+            w[r:r + 4, c:c + 3] = False
+        goal = (12, 45)
+        w[ROBOT] = w[goal] = True
+        after_first = []
+        for weight in (0.0, 0.25, 1.0, 4.0):
+            path = atstar.HeadingPenaltyPlanner(weight=weight).plan(w, ROBOT, goal, prev_heading=0.0).path
+            after_first.append(turning(path[1:], None))
+        assert all(b <= a + 1e-9 for a, b in zip(after_first[:-1], after_first[1:])), (seed, after_first)
+        total[seed] = after_first
+    assert sum(t[-1] for t in total.values()) < sum(t[0] for t in total.values()) - 1.0
 
 
 def test_homotopy_keeps_its_class_unless_another_is_clearly_cheaper():
