@@ -12,10 +12,10 @@ range (not widened a second time). A winner on a hard limit (a switch factor of 
 of 0) is flagged so and not widened.
 
 Why N = 16, fixed before any tuning run: every one-parameter range gets 16 values (a 1/16
-spacing), every parameter of a two- or three-parameter planner 16 strata; the six tuned
-planners x at most two rounds x 80 scenes are at most 15 400 runs, about 20 minutes of two
-free cores at 0.12-0.19 s a run (measured at 19c9a73, load 6.8). AT* had 24 configurations
-before issue 33 and each baseline 2-5; now each has 16 (+16 after a widening).
+spacing), every parameter of a planner with more 16 strata; the seven tuned planners x at most
+two rounds x 80 scenes are at most 18 000 runs, about 25 minutes of two free cores at 0.12-0.19 s
+a run (measured at 19c9a73, load 6.8, one process). AT* had 24 configurations before issue 33 and
+each baseline 2-5; now each has 16 (+16 after a widening).
 
 The scenes: 40 walking (`random_scenario`) and 40 static-target scenes, indices 10000-10039
 (the evaluation uses 0-199 and holds out 200-399). The score: mean max |Δγ| + mean p95 |Δγ|
@@ -24,6 +24,9 @@ at most 3 % longer than plain A*'s on the same scenes; lower is better. Vehicle 
 parameters (v_max, omega_max, alpha_max, the accelerations, the gains, the safety layer,
 the window, lookahead, path mode, clearance) are FollowerConfig's and SimConfig's defaults
 for every planner and are not tuned; the file written lists them.
+
+"atstar_history" is AT* whose searches also carry the biased baseline's history cost
+(HistoryATStarPlanner: AT*'s three parameters and the history cost's bias and radius).
 
 Also run at the winners, untuned: plain A* (no parameters) and AT* without odometry
 ("atstar_no_odometry": the follower is given no odometry, so the tracker, the obstacle
@@ -52,6 +55,7 @@ import numpy as np
 
 import atstar
 import atstar.sim as sim
+from atstar._baselines import HistoryATStarPlanner
 from atstar.follow import Follower, FollowerConfig
 from atstar.sim.config import SimConfig
 from atstar.sim.scenarios import random_scenario, static_target_scenario
@@ -110,6 +114,10 @@ SPACES: dict[str, tuple[Param, ...]] = {
     "atstar": (Num("heading_threshold_deg", 5.0, 30.0, 1.0, 90.0),
                Choice("candidate_radii", ((4.0,), (4.0, 8.0), (4.0, 8.0, 12.0), (8.0, 12.0))),
                Choice("commitment", (False, True))),
+    "atstar_history": (Num("heading_threshold_deg", 5.0, 30.0, 1.0, 90.0),
+                       Choice("candidate_radii", ((4.0,), (4.0, 8.0), (4.0, 8.0, 12.0), (8.0, 12.0))),
+                       Choice("commitment", (False, True)),
+                       Num("bias", 0.25, 4.0, 0.01, 100.0, log=True), Num("radius", 3.0, 12.0, 1.0, 25.0)),
     "heading_penalty": (Num("weight", 0.1, 4.0, 0.001, 100.0, log=True),),
     "biased": (Num("bias", 0.25, 4.0, 0.01, 100.0, log=True), Num("radius", 3.0, 12.0, 1.0, 25.0)),
     "hysteresis": (Num("goal_tolerance", 1.0, 6.0, 0.0, 25.0),),
@@ -123,6 +131,7 @@ INFORMATION = {
     "astar": ("-", "-", "-"),
     "atstar": ("yes", "the committed side (commitment on)", "-"),
     "atstar_no_odometry": ("yes", "the committed side (commitment on)", "-"),
+    "atstar_history": ("yes", "the smoothed path (history cost); the committed side", "yes"),
     "heading_penalty": ("yes", "-", "-"),
     "biased": ("-", "the smoothed path", "yes"),
     "hysteresis": ("-", "the smoothed path and goal", "yes"),
@@ -193,6 +202,10 @@ def make(kind: str, params: dict[str, Any]) -> Any:
         return atstar.ATStarPlanner(heading_threshold=math.radians(params["heading_threshold_deg"]),
                                     candidate_radii=params["candidate_radii"], commitment=params["commitment"],
                                     **shared)
+    if kind == "atstar_history":
+        return HistoryATStarPlanner(heading_threshold=math.radians(params["heading_threshold_deg"]),
+                                    candidate_radii=params["candidate_radii"], commitment=params["commitment"],
+                                    bias=params["bias"], radius=params["radius"], window=cfg.window, **shared)
     if kind == "astar":
         return atstar.AStarPlanner(**shared)
     if kind == "heading_penalty":

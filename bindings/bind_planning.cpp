@@ -60,13 +60,18 @@ class PyReplanner {
  public:
   explicit PyReplanner(const atstar::PlannerOptions& o) : planner_(o) {}
 
-  py::dict plan(const py::array& free, atstar::Cell start, atstar::Cell goal, std::optional<double> prev) {
+  py::dict plan(const py::array& free, atstar::Cell start, atstar::Cell goal, std::optional<double> prev,
+                const py::object& cost) {
     BusyGuard guard(busy_, "this planner");
     const FreeMap grid = free_view(free);
     atstar::Branch branch;
-    {
+    if (cost.is_none()) {
       py::gil_scoped_release release;
       branch = planner_.plan(grid, start, goal, prev);
+    } else {
+      const CostMap costs = cost_view(cost.cast<py::array>());
+      py::gil_scoped_release release;
+      branch = planner_.plan(grid, costs, start, goal, prev);
     }
     const atstar::Replanner& p = planner_;
     py::dict out;
@@ -253,11 +258,11 @@ void init_planning(py::module_& m) {
       .def(
           "plan",
           [](PyReplanner& self, const py::array& free, std::int64_t sr, std::int64_t sc, std::int64_t gr,
-             std::int64_t gc, std::optional<double> prev) {
-            return self.plan(free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), prev);
+             std::int64_t gc, std::optional<double> prev, const py::object& cost) {
+            return self.plan(free, to_cell(sr, sc, "start"), to_cell(gr, gc, "goal"), prev, cost);
           },
           py::arg("free"), py::arg("start_row"), py::arg("start_col"), py::arg("goal_row"), py::arg("goal_col"),
-          py::arg("prev_heading"));
+          py::arg("prev_heading"), py::arg("cost") = py::none());
 
   m.def(
       "vfh",

@@ -52,6 +52,14 @@ void Replanner::shape(const std::vector<Cell>& path, const FreeRef& free, std::s
 Replanner::Replanner(const PlannerOptions& options) : options_(options) { check_planner_options(options_); }
 
 Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double> prev_heading) {
+  return run(free, nullptr, start, goal, prev_heading);
+}
+
+Branch Replanner::plan(FreeRef free, CostRef cost, Cell start, Cell goal, std::optional<double> prev_heading) {
+  return run(free, &cost, start, goal, prev_heading);
+}
+
+Branch Replanner::run(FreeRef free, const CostRef* cost, Cell start, Cell goal, std::optional<double> prev_heading) {
   if (prev_heading && !std::isfinite(*prev_heading)) {
     throw std::invalid_argument("prev_heading: " + std::to_string(*prev_heading) + " is not a finite angle");
   }
@@ -71,9 +79,12 @@ Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double
   search.diagonal = options_.diagonal;
   search.corner_cutting = options_.corner_cutting;
   const Point origin = to_point(start);
+  const auto find = [&](Cell from, Cell to) {
+    return cost ? astar_.search(free, *cost, from, to, search) : astar_.search(free, from, to, search);
+  };
 
-  // 1. Plain A*, smoothed, and its LOS heading.
-  const SearchStats first = astar_.search(free, start, goal, search);
+  // 1. Plain A* (with the cost grid, if any), smoothed, and its LOS heading.
+  const SearchStats first = find(start, goal);
   const Clock::time_point t1 = Clock::now();
   timings_.astar = micros(t0, t1);
   if (first.status != SearchStatus::kFound) {
@@ -139,9 +150,9 @@ Branch Replanner::plan(FreeRef free, Cell start, Cell goal, std::optional<double
     (void)key;
     const Cell r = candidates_[i];
     if (!free(r.row, r.col)) continue;  // the kept cells' modification can open cells A* cannot use
-    if (astar_.search(free, start, r, search).status != SearchStatus::kFound) continue;
+    if (find(start, r).status != SearchStatus::kFound) continue;
     leg_.assign(astar_.path().begin(), astar_.path().end());
-    if (astar_.search(free, r, goal, search).status != SearchStatus::kFound) continue;
+    if (find(r, goal).status != SearchStatus::kFound) continue;
     const std::size_t via = leg_.size() - 1;  // the connection point: a vertex of the pulled path
     leg_.insert(leg_.end(), astar_.path().begin() + 1, astar_.path().end());
     shape(leg_, free, via, trial_vertices_, trial_smoothed_);

@@ -32,10 +32,11 @@ import numpy.typing as npt
 from . import _core
 from ._astar import AStar, astar, heading_astar, obstacle_distance, path_length
 from ._convert import as_cell, as_free_grid, as_real, as_reals
-from ._planning import Plan, _path_mode, los_heading, shape_path
+from ._planning import ATStarPlanner, Plan, _path_mode, los_heading, shape_path
 from .frames import Window
 
-__all__ = ["BiasedAStarPlanner", "HeadingPenaltyPlanner", "HomotopyPlanner", "HysteresisPlanner", "carry_points"]
+__all__ = ["BiasedAStarPlanner", "HeadingPenaltyPlanner", "HistoryATStarPlanner", "HomotopyPlanner", "HysteresisPlanner",
+           "carry_points", "history_cost"]
 
 Points = npt.NDArray[np.float64]
 
@@ -126,6 +127,23 @@ class HysteresisPlanner(_Carrying):
                 f"path_mode={self.path_mode!r}, clearance={self.clearance})")
 
 
+def history_cost(shape: tuple[int, ...], points: Points, bias: float, radius: float) -> npt.NDArray[np.float64] | None:
+    """The history cost of the biased baselines: a cell ``d`` cells from the carried ``points``
+    (window cell units) costs ``1 + bias * min(d, radius) / radius``; None when no point lies in
+    the window or ``bias`` is 0."""
+    if bias <= 0:
+        return None
+    cells = np.floor(points + 0.5).astype(int)
+    keep = ((cells >= 0) & (cells < np.array(shape))).all(axis=1)
+    if not keep.any():
+        return None
+    mask = np.ones(shape, dtype=bool)
+    mask[cells[keep, 0], cells[keep, 1]] = False  # "obstacles" = the previous path
+    d = obstacle_distance(mask)
+    cost: npt.NDArray[np.float64] = 1.0 + bias * np.minimum(d, radius) / radius
+    return cost
+
+
 class BiasedAStarPlanner(_Carrying):
     """A* with a history cost: moving into a cell costs ``1 + bias * min(d, radius) / radius``,
     ``d`` its distance in cells from the previous path (carried by odometry)."""
@@ -141,20 +159,51 @@ class BiasedAStarPlanner(_Carrying):
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")
         carried = self._carried(_motion(motion))
-        cost = None
-        if carried is not None and self.bias > 0:
-            cells = np.floor(carried[0] + 0.5).astype(int)
-            keep = ((cells >= 0) & (cells < np.array(grid.shape))).all(axis=1)
-            if keep.any():
-                mask = np.ones(grid.shape, dtype=bool)
-                mask[cells[keep, 0], cells[keep, 1]] = False  # "obstacles" = the previous path
-                d = obstacle_distance(mask)
-                cost = 1.0 + self.bias * np.minimum(d, self.radius) / self.radius
+        cost = None if carried is None else history_cost(grid.shape, carried[0], self.bias, self.radius)
         return self._plain(grid, s, g, cost)
 
     def __repr__(self) -> str:
         return (f"BiasedAStarPlanner(lookahead={self.lookahead}, bias={self.bias}, radius={self.radius}, "
                 f"path_mode={self.path_mode!r}, clearance={self.clearance})")
+
+
+class HistoryATStarPlanner(_Carrying):
+    """AT* whose every A* search also carries the biased baseline's history cost: a move into a
+    cell costs ``1 + bias * min(d, radius) / radius``, ``d`` its distance in cells from the previous
+    smoothed path carried into the window by the odometry ``motion`` (issue 33 §1's AT* that also
+    carries the history cost). ``heading_threshold``, ``candidate_radii`` and ``commitment`` as for
+    [`ATStarPlanner`][atstar.ATStarPlanner]; the plan is AT*'s, so are its branches.
+    """
+
+    def __init__(self, *, heading_threshold: float = math.radians(15.0), candidate_radii: Any = (4.0, 8.0, 12.0),
+                 commitment: bool = False, bias: float = 2.0, radius: float = 6.0, lookahead: float = 4.0,
+                 window: Window | None = None, path_mode: str = "pulled", clearance: float = 1.0) -> None:
+        super().__init__(lookahead, window, path_mode, clearance)
+        self.bias = as_real(bias, "bias", nonnegative=True)
+        self.radius = as_real(radius, "radius", positive=True)
+        self._atstar = ATStarPlanner(heading_threshold=heading_threshold, candidate_radii=candidate_radii,
+                                     commitment=commitment, lookahead=self.lookahead, path_mode=path_mode,
+                                     clearance=self.clearance)
+
+    def reset(self) -> None:
+        super().reset()
+        self._atstar.reset()
+
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
+             motion: Any = None) -> Plan:
+        grid = as_free_grid(free)
+        s, g = as_cell(start, "start"), as_cell(goal, "goal")
+        carried = self._carried(_motion(motion))
+        cost = None if carried is None else history_cost(grid.shape, carried[0], self.bias, self.radius)
+        plan = self._atstar.plan(grid, s, g, prev_heading, cost=cost)
+        if plan.smoothed is None:
+            self._points = self._goal = None
+        else:
+            self._points, self._goal = plan.smoothed, np.array(g, dtype=float)
+        return plan
+
+    def __repr__(self) -> str:
+        return (f"HistoryATStarPlanner({self._atstar!r}, bias={self.bias}, radius={self.radius})")
 
 
 class HeadingPenaltyPlanner:

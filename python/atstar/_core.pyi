@@ -177,6 +177,7 @@ class Replanner:
         goal_row: int,
         goal_col: int,
         prev_heading: float | None,
+        cost: npt.NDArray[np.float64] | None = None,
     ) -> dict[str, Any]: ...
 
 def vfh(

@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._convert import as_cell, as_cells, as_flag, as_free_grid, as_real
+from ._convert import as_cell, as_cells, as_cost, as_flag, as_free_grid, as_real
 
 __all__ = [
     "BRANCHES",
@@ -300,16 +300,20 @@ class _Replanning:
         """Forget what carries between cycles (AT*'s committed side): a new run."""
         self._impl.reset()
 
-    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None) -> Plan:
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
+             cost: Any = None) -> Plan:
         """Plan from ``start`` to ``goal`` on the window ``free``.
 
         ``prev_heading`` is the heading accepted in the previous cycle, already
-        turned into this window's frame (None on the first cycle).
+        turned into this window's frame (None on the first cycle). ``cost``:
+        per-cell cost multipliers (finite, >= 1, the shape of ``free``) for
+        every A* search of the plan, as for [`astar()`][astar] (None: none).
         """
         grid = as_free_grid(free)
         sr, sc = as_cell(start, "start")
         gr, gc = as_cell(goal, "goal")
-        out = self._impl.plan(grid, sr, sc, gr, gc, _prev(prev_heading))
+        costs = None if cost is None else as_cost(cost, grid.shape)
+        out = self._impl.plan(grid, sr, sc, gr, gc, _prev(prev_heading), costs)
         return Plan(
             path=out["path"],
             vertices=out["vertices"],

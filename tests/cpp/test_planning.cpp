@@ -176,6 +176,28 @@ TEST(replanner_branches) {
   CHECK_THROWS(Replanner(PlannerOptions{4.0, -1.0}), std::invalid_argument, "heading_threshold");
 }
 
+TEST(replanner_with_a_cost_grid) {
+  // A box ahead, both sides equally long: a cost grid that makes rows < 25 dear sends every
+  // search (the plain path and the connection legs) the other way.
+  GridU8 g = test::open_grid(50, 50);
+  for (int r = 18; r < 33; ++r)
+    for (int c = 10; c < 16; ++c) g(r, c) = 0;
+  atstar::GridF64 ones = atstar::GridF64::Ones(50, 50);
+  atstar::GridF64 right = ones;
+  for (int r = 0; r < 25; ++r)
+    for (int c = 0; c < 50; ++c) right(r, c) = 3.0;
+  Replanner plain, weighted;
+  CHECK(plain.plan(g, {25, 0}, {25, 49}) == Branch::kAStar);
+  CHECK(weighted.plan(g, ones, {25, 0}, {25, 49}) == Branch::kAStar);
+  CHECK_NEAR(atstar::path_length(weighted.path()), atstar::path_length(plain.path()), 1e-9);
+  CHECK(weighted.plan(g, right, {25, 0}, {25, 49}) == Branch::kAStar);
+  for (const Cell& c : weighted.path()) CHECK(c.row >= 25);
+  // Heading into the dear side (negative: toward row 0): AT* re-plans.
+  const Branch b = weighted.plan(g, right, {25, 0}, {25, 49}, -0.9);
+  CHECK(b == Branch::kConnection || b == Branch::kFallback);
+  CHECK_THROWS(weighted.plan(g, atstar::GridF64::Ones(3, 3), {25, 0}, {25, 49}), std::invalid_argument, "cost: shape");
+}
+
 TEST(connection_branch_and_no_allocation_on_reuse) {
   GridU8 g = test::open_grid(50, 50);
   for (int r = 19; r < 32; ++r)

@@ -120,6 +120,41 @@ def test_homotopy_keeps_its_class_unless_another_is_clearly_cheaper():
     assert h.plan(np.ones((50, 50), bool), ROBOT, GOAL, motion=(0.0, 0.0, 0.0)).heading == pytest.approx(0.0)
 
 
+def test_atstar_with_a_cost_grid():
+    w = wall_ahead()
+    at = atstar.ATStarPlanner(candidate_radii=(4, 8, 12))
+    bare = at.plan(w, ROBOT, GOAL, prev_heading=0.9)
+    ones = at.plan(w, ROBOT, GOAL, prev_heading=0.9, cost=np.ones((50, 50)))
+    assert ones.branch == bare.branch and ones.heading == pytest.approx(bare.heading, abs=1e-9)
+    dear = np.ones((50, 50))
+    dear[25:, :] = 4.0  # rows >= 25 dear: the plain path goes the other way
+    plain = at.plan(w, ROBOT, GOAL, cost=dear)
+    assert plain.branch == "astar" and (plain.path[1:-1, 0] < 25).all()
+    with pytest.raises(ValueError, match="cost"):
+        at.plan(w, ROBOT, GOAL, cost=np.zeros((50, 50)))
+    with pytest.raises(ValueError, match="cost"):
+        at.plan(w, ROBOT, GOAL, cost=np.ones((3, 3)))
+
+
+def test_history_atstar_keeps_its_side_by_the_history_cost():
+    from atstar._baselines import HistoryATStarPlanner
+
+    w = wall_ahead()
+    h = HistoryATStarPlanner(bias=2.0)
+    first = h.plan(w, ROBOT, GOAL, prev_heading=None, motion=(0.0, 0.0, 0.0))
+    assert first.branch == "astar"  # nothing carried yet: AT*'s plan
+    side = math.copysign(1, first.heading)
+    w2 = np.ones((50, 50), bool)
+    w2[17 + (2 if side > 0 else -2): 32 + (2 if side > 0 else -2), 10:16] = False
+    assert math.copysign(1, atstar.AStarPlanner().plan(w2, ROBOT, GOAL).heading) == -side  # plain A* flips
+    kept = h.plan(w2, ROBOT, GOAL, prev_heading=None, motion=(0.0, 0.0, 0.0))
+    assert math.copysign(1, kept.heading) == side  # the carried path's history cost keeps the side
+    h.reset()
+    assert math.copysign(1, h.plan(w2, ROBOT, GOAL, motion=(0.0, 0.0, 0.0)).heading) == -side  # forgotten
+    run = [sim.simulate("static", HistoryATStarPlanner(), seed=3).metrics["max_heading_change_deg"] for _ in range(2)]
+    assert run[0] == run[1]
+
+
 def test_label_obstacles():
     g = np.ones((5, 6), bool)
     g[0, 0] = g[1, 1] = False  # diagonal neighbours: one blob

@@ -82,6 +82,10 @@ class Replanner {
   /// \throws as AStar::search for bad grids or endpoints;
   ///         std::invalid_argument for a non-finite prev_heading.
   Branch plan(FreeRef free, Cell start, Cell goal, std::optional<double> prev_heading = std::nullopt);
+  /// As above, every A* search (the plain path and both legs of a connection path)
+  /// with per-cell cost multipliers (same shape as `free`, finite, >= 1; see
+  /// AStar::search): a history cost, for instance. Same exceptions, and those of a bad cost grid.
+  Branch plan(FreeRef free, CostRef cost, Cell start, Cell goal, std::optional<double> prev_heading = std::nullopt);
 
   const PlannerOptions& options() const { return options_; }
   Branch branch() const { return branch_; }
@@ -110,6 +114,7 @@ class Replanner {
   const PlanTimings& timings() const { return timings_; }
 
  private:
+  Branch run(FreeRef free, const CostRef* cost, Cell start, Cell goal, std::optional<double> prev_heading);
   void shape(const std::vector<Cell>& path, const FreeRef& free, std::size_t via, std::vector<Point>& vertices,
              std::vector<Point>& smoothed);
 
