@@ -8,7 +8,7 @@ edge of its range: the script widens that range once, beyond the edge (by the ra
 width, on a log scale for the log parameters, never past the parameter's hard limits), and
 runs a second round of N configurations with that parameter drawn from the new part. The
 winner over both rounds is reported, and flagged again if it is on an edge of the widened
-range (not widened a second time). A winner on a hard limit (a switch factor of 1, a weight
+range or on an edge of another parameter's range (not widened a second time). A winner on a hard limit (a switch factor of 1, a weight
 of 0) is flagged so and not widened.
 
 Why N = 16, fixed before any tuning run: every one-parameter range gets 16 values (a 1/16
@@ -330,7 +330,7 @@ def main() -> None:
     tuner = Tuner(args.budget, args.scenes, args.workers, lines)
     cfg, scfg = FollowerConfig(), SimConfig()
     label = "" if (args.budget, args.scenes) == (BUDGET, 40) else \
-        f"  (NOT the real budget: the default is N = {BUDGET} on 2 x 40 scenes)"
+        f"  (NOT the default run, N = {BUDGET} on 2 x 40 scenes)"
     tuner.say(f"benchmarks/tune.py on commit {commit()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
               f"{args.workers} workers, load {os.getloadavg()[0]:.1f} at the start")
     tuner.say(f"budget N = {args.budget} configurations per planner and round{label}; "
@@ -380,9 +380,13 @@ def main() -> None:
                 union = {n: (min(nums[n].low, lo), max(nums[n].high, hi)) for n, (lo, hi) in grow.items()}
                 still = {n: s for n, s in edges(space, best.params, args.budget, grow).items()
                          if n in grow and s == edge[n] and best.round == 2}
+                others = {n: s for n, s in edges(space, best.params, args.budget).items() if n not in grow}
                 note = ("widened once: " + ", ".join(f"{n} [{lo}, {hi}]" for n, (lo, hi) in union.items())
                         + ("; STILL on the edge: " + ", ".join(f"{n} {s}" for n, s in still.items()) if still else
-                           "; inside the widened range") + ("; " + "; ".join(at_limit) if at_limit else ""))
+                           "; inside the widened range")
+                        + ("; now on the edge of a range not widened (one widening per planner): "
+                           + ", ".join(f"{n} {s}" for n, s in others.items()) if others else "")
+                        + ("; " + "; ".join(at_limit) if at_limit else ""))
         winners[kind] = (best, note, total)
         tuner.say(f"  -> {kind}: " + (f"{fmt(best.params)}  score {best.score:.2f}  ({note})" if best else note))
     if "atstar" in kinds and winners["atstar"][0] is not None:
