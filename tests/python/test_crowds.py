@@ -19,7 +19,10 @@ pytest.importorskip("pyrvo", reason="pyrvo (the atstar[crowd] extra) is ORCA")
 #: sha256 (first 16 hex digits) of json.dumps(circle_crossing_scenario(index, humans), sort_keys=True) on
 #: main 19c9a73, before the crowd models: the invisible setting stays as it was, bit for bit.
 MAIN_19C9A73 = {(5, 0): "ec8209572e89cc60", (5, 1): "ce190d99e16662e8", (5, 7): "64801ad4bb5be9e4",
-                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a"}
+                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a",
+                # scenes whose starts ORCA rounds (single precision) across a track's 4th decimal or its first
+                # step: they differed while the crowd started from the double-precision starts
+                (5, 22): "5c7b8d853e39d73c", (5, 123): "bf1875cfcf49d1bb", (20, 10): "11eb2bb68b8cff69"}
 
 
 def _digest(spec):
@@ -146,6 +149,13 @@ def test_crowd_section_is_checked():
         OrcaCrowd([[0, 0], [1, 1]], [[1, 1]], reactive=True)
     with pytest.raises(ValueError, match="dt"):
         SocialForceCrowd([[0, 0]], [[1, 1]], reactive=True).step(0.0)
+    for starts, goals, name in (([[0, 0, 1]], [[1, 1, 1]], "starts"), ([[0, math.nan]], [[1, 1]], "starts"),
+                                ([[0, 0]], [[1, math.inf]], "goals"), ([[0, 0], [1, 1]], [[0, 0, 1, 1]], "goals"),
+                                ([["a", 0]], [[1, 1]], "starts")):
+        with pytest.raises(ValueError, match=rf"^{name}: "):  # one error naming the argument, not NaN humans
+            make_crowd("orca", starts, goals, reactive=False)
+    with pytest.raises(ValueError, match="dt"):
+        OrcaCrowd([[0, 0]], [[1, 1]], reactive=True).step(True)
     assert math.isclose(HUMAN_RADIUS, 0.3)
 
 
@@ -206,8 +216,9 @@ def test_mixed_scene_boxes_never_touch_a_track():
         mixed_scenario(path, 24, boxes=-1)
 
 
-def test_people_benchmark_refuses_the_evaluation_scenes():
+def test_people_benchmark_refuses_the_evaluation_scenes(tmp_path, monkeypatch):
     import runpy
+    import sys
 
     _sfm()
     from conftest import REPO
@@ -219,6 +230,16 @@ def test_people_benchmark_refuses_the_evaluation_scenes():
         people["tasks"]([], 0, [], ("atstar",), mixed=["crowds_zara03"])
     with pytest.raises(SystemExit, match="--settings"):
         people["tasks"]([], 0, [], ("atstar",), circle=1, settings=["visible"])
+    # bad crowd sizes and box counts are refused before --out is opened (it would be emptied first)
+    with pytest.raises(SystemExit, match="--humans"):
+        people["tasks"]([], 0, [], ("atstar",), circle=1, humans=[100])
+    out = tmp_path / "people.csv"
+    for flags, name in ((["--circle", "1", "--humans", "5,x"], "--humans"), (["--circle", "1", "--humans", "0"], "--humans"),
+                        (["--mixed", "biwi_hotel", "--boxes", "-1"], "--boxes")):
+        monkeypatch.setattr(sys, "argv", ["people.py", *flags, "--out", str(out)])
+        with pytest.raises(SystemExit, match=name):
+            people["main"]()
+        assert not out.exists()
     got = people["tasks"]([], 0, [], ("atstar",), circle=2, humans=[5, 20], settings=["invisible", "reactive"],
                           models=["orca", "social_force"])
     assert len(got) == 2 * 2 * 2 * 2 and max(t["index"] for t in got) == 1
@@ -255,3 +276,77 @@ def test_irsim_adapter_runs_a_short_scene():
     out = bench["run_irsim"](spec, "atstar", 0)
     assert out["final_distance"] < 1.5 + 0.5  # followed the person off (starts 1.5 m behind them)
     assert out["mean_distance"] > 0.5 and out["max_dgamma"] is not None and out["collisions"] == 0
+
+
+@pytest.mark.parametrize("package", ["pyrvo", "irsim"])
+def test_a_missing_crowd_model_names_the_extra_that_installs_it(package, monkeypatch):
+    import importlib.util
+    import re
+    import sys
+
+    from conftest import REPO
+
+    from atstar import _extras
+    from atstar.sim import crowds
+
+    if package == "pyrvo":
+        monkeypatch.setitem(sys.modules, "pyrvo", None)  # import pyrvo: ImportError
+        load = crowds._pyrvo
+    else:
+        find_spec = importlib.util.find_spec
+        monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "irsim" else
+                            find_spec(name, *a))
+        monkeypatch.setattr(crowds, "_SFM", [])
+        load = crowds._irsim_sfm
+    with pytest.raises(_extras.MissingExtra) as err:
+        load()
+    extra = re.search(r"atstar\[(\w+)\]", str(err.value))
+    assert extra, str(err.value)
+    listed = re.search(rf"^{extra.group(1)} = \[(.*?)\]", (REPO / "pyproject.toml").read_text(),
+                       flags=re.MULTILINE | re.DOTALL)
+    wheel = {"pyrvo": "pyrvo", "irsim": "ir-sim"}[package]
+    assert listed and f'"{wheel}' in listed.group(1), f"atstar[{extra.group(1)}] does not install {wheel}"
+
+
+def test_a_reactive_crowd_sees_a_polygon_robot_as_a_disc_that_holds_it():
+    """The crowd's robot is a disc (ORCA's agents, the social force's neighbours): for a polygon
+    footprint, the disc about the base origin that holds every vertex, not robot_radius."""
+    from atstar.follow import FollowerConfig
+    from atstar.sim import SimConfig
+    from atstar.sim.runner import Cycle
+
+    box = [[0.45, 0.3], [-0.35, 0.3], [-0.35, -0.3], [0.45, -0.3]]  # reach 0.541 m; robot_radius 0.25 m
+    spec = circle_crossing_scenario(0, 5, setting="reactive")
+    sim = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=box)))
+    seen = []
+    step = sim.world.crowd.step
+    sim.world.crowd.step = lambda dt, robot=None: (seen.append(robot), step(dt, robot))[1]
+    follower = atstar.Follower("atstar", sim.config.follower)
+    for _ in range(3):
+        inp = sim.sense()
+        cmd = follower.step(inp["scan"], inp["heading"], inp["target"], bearing=inp["bearing"],
+                            odometry=inp["odometry"], dt=inp["dt"], detections=inp["people"])
+        sim.advance(Cycle.of(cmd))
+    assert len(seen) == 3
+    reach = max(math.hypot(x, y) for x, y in box)
+    assert all(math.isclose(robot[4], reach) for robot in seen), [robot[4] for robot in seen]
+    disc = Simulation(spec, seed=0, config=SimConfig(follower=FollowerConfig(footprint=0.4)))
+    assert disc._crowd_radius == 0.4 and Simulation(spec, seed=0)._crowd_radius == 0.25  # a disc: its radius
+
+
+def test_irsim_adapter_logs_the_robot_and_the_person_at_the_same_time():
+    """benchmarks/irsim_compare.py: a cycle's row pairs the robot with the person where both are at
+    that cycle's start (as atstar's log does), not with the person a step later."""
+    _sfm()
+    import runpy
+
+    from conftest import REPO
+
+    from atstar.sim.world import track_position
+
+    bench = runpy.run_path(str(REPO / "benchmarks" / "irsim_compare.py"), run_name="imported")
+    spec = {**circle_crossing_scenario(0, 5), "duration": 0.1}  # one cycle: the robot at its start
+    out = bench["run_irsim"](spec, "atstar", 0)
+    r = spec["robot"]
+    px, py = track_position(np.array(spec["person"]["track"]), 0.0)
+    assert math.isclose(out["final_distance"], math.hypot(px - r["x"], py - r["y"]), abs_tol=1e-9)
