@@ -489,6 +489,123 @@ TEST(the_search_gives_what_the_exhaustive_scan_gives_bit_for_bit) {
   CHECK(fewer > 150);
 }
 
+TEST(the_search_matches_the_exhaustive_scan_under_other_limits_and_mirrored_scenes) {
+  // The same bit-for-bit check under what the first one keeps at its defaults: the reaction time,
+  // window time, speed, acceleration and turn limits, the people's prediction step and margin, a cycle
+  // longer than the window; and scenes mirrored about the robot's axis with a straight desired and
+  // current command (targets of equal cost and equal collision times, in pairs: the tie rules). A
+  // second call on the same scene gives the same (nothing carried over from call to call).
+  std::mt19937 rng(31025);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int scenes = 0, mirrored = 0, found = 0, infeasible = 0, differ = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const bool mirror = trial % 3 == 0;
+    std::vector<double> xy;
+    if (trial % 5 < 3) {  // a box about the axis, or a star-shaped polygon
+      if (mirror || trial % 5 == 0) {
+        const double a = 0.1 + 0.4 * u(rng), b = 0.1 + 0.3 * u(rng), back = 0.1 + 0.4 * u(rng);
+        xy = {a, b, -back, b, -back, -b, a, -b};
+      } else {
+        const int k = 3 + static_cast<int>(u(rng) * 6);
+        std::vector<double> angles(static_cast<std::size_t>(k));
+        for (double& x : angles) x = u(rng) * 6.283185307179586;
+        std::sort(angles.begin(), angles.end());
+        for (double x : angles) {
+          const double r = 0.1 + 0.6 * u(rng);
+          xy.push_back(r * std::cos(x));
+          xy.push_back(r * std::sin(x));
+        }
+      }
+      try {
+        check_footprint(FootprintView{0.0, xy.data(), xy.size() / 2});
+      } catch (const std::invalid_argument&) {
+        continue;
+      }
+    }
+    const Footprint fp = xy.empty() ? Footprint(0.1 + 0.4 * u(rng)) : Footprint(xy.data(), xy.size() / 2);
+    SafetyOptions o;
+    o.mode = trial % 7 == 6 ? CheckMode::velocity_obstacle : CheckMode::rollout;
+    o.horizon = 0.5 + 3.0 * u(rng);
+    o.people_time = std::min(o.horizon, 0.2 + 2.5 * u(rng));
+    o.margin = trial % 4 == 1 ? 0.0 : 0.15 * u(rng);
+    o.people_margin = 0.3 * u(rng);
+    o.reaction = trial % 4 == 2 ? 0.0 : 0.5 * u(rng);
+    o.v_max = 0.5 + 1.5 * u(rng);
+    o.omega_max = 0.5 + 2.0 * u(rng);
+    o.accel_max = 0.3 + 3.0 * u(rng);
+    o.decel_max = o.accel_max + 3.0 * u(rng);
+    o.alpha_max = 0.5 + 8.0 * u(rng);
+    o.emergency_decel = std::max(o.decel_max, 6.0 * u(rng));
+    o.v_samples = 2 + static_cast<int>(u(rng) * 10);
+    o.omega_samples = 2 + static_cast<int>(u(rng) * 12);
+    o.window_time = 0.05 + u(rng);
+    check_safety_options(o);
+    std::vector<double> pts;
+    auto put = [&](double x, double y) {
+      pts.push_back(x);
+      pts.push_back(y);
+      if (mirror) {
+        pts.push_back(x);
+        pts.push_back(-y);
+      }
+    };
+    const int walls = static_cast<int>(u(rng) * 4);
+    for (int w = 0; w < walls; ++w) {
+      const double d = 0.2 + 2.5 * u(rng), a = u(rng) * 6.283185307179586, half = 0.2 + 2.0 * u(rng);
+      const double cx = d * std::cos(a), cy = d * std::sin(a), tx = -std::sin(a), ty = std::cos(a);
+      const double spacing = u(rng) < 0.5 ? 0.02 : 0.05;
+      for (double s = -half; s <= half; s += spacing) put(cx + s * tx, cy + s * ty);
+    }
+    const int clutter = static_cast<int>(u(rng) * 80);
+    for (int c = 0; c < clutter; ++c) {
+      const double r = (u(rng) < 0.1 ? 0.05 : 0.3) + 4.0 * u(rng), a = u(rng) * 6.283185307179586;
+      put(r * std::cos(a), r * std::sin(a));
+    }
+    People p;
+    p.step = 0.05 + 0.2 * u(rng);
+    const int walkers = mirror ? 0 : static_cast<int>(u(rng) * 7);
+    const std::size_t steps = 1 + static_cast<std::size_t>(u(rng) * 40);
+    for (int w = 0; w < walkers; ++w) {
+      const double r = 0.3 + 3.5 * u(rng), a = u(rng) * 6.283185307179586;
+      p.add(r * std::cos(a), r * std::sin(a), -1.5 + 3.0 * u(rng), -1.5 + 3.0 * u(rng), 0.1 + 0.4 * u(rng),
+            w == 0 && u(rng) < 0.5, steps);
+    }
+    const bool coarse = trial % 2 == 0;
+    auto speed = [&](double lo, double hi) {
+      const double x = lo + (hi - lo) * u(rng);
+      return coarse ? std::round(x * 4.0) / 4.0 : x;
+    };
+    const double v = speed(-0.5, 2.0), v0 = speed(-0.4, 1.6);
+    const double omega = mirror ? 0.0 : speed(-2.0, 2.0), omega0 = mirror ? 0.0 : speed(-1.5, 1.5);
+    const double dt = trial % 6 == 5 ? 0.5 + 0.5 * u(rng) : 0.02 + 0.15 * u(rng);
+    const double v_min = u(rng) < 0.5 ? 0.0 : -0.4 * u(rng);
+    const CheckResult a = check_command(fp, o, v, omega, v0, omega0, dt, v_min, view(pts), p.view());
+    const CheckResult b = check_command_exhaustive(fp, o, v, omega, v0, omega0, dt, v_min, view(pts), p.view());
+    const CheckResult again = check_command(fp, o, v, omega, v0, omega0, dt, v_min, view(pts), p.view());
+    ++scenes;
+    mirrored += mirror;
+    auto equal = [](const CheckResult& x, const CheckResult& y) {
+      return same(x.v, y.v) && same(x.omega, y.omega) && x.passed == y.passed && x.feasible == y.feasible &&
+             same(x.times.stop, y.times.stop) && same(x.times.people, y.times.people) &&
+             same(x.times.gap, y.times.gap);
+    };
+    const bool ok = equal(a, b) && equal(a, again) && a.evaluated == again.evaluated && a.evaluated <= b.evaluated;
+    CHECK(ok);
+    if (!ok && ++differ <= 5) {
+      std::printf("  trial %d: v %.17g / %.17g, omega %.17g / %.17g, passed %d / %d, feasible %d / %d, stop %.17g / "
+                  "%.17g, evaluated %d / %d\n",
+                  trial, a.v, b.v, a.omega, b.omega, a.passed, b.passed, a.feasible, b.feasible, a.times.stop,
+                  b.times.stop, a.evaluated, b.evaluated);
+    }
+    if (!b.passed) {
+      if (b.feasible) ++found; else ++infeasible;
+    }
+  }
+  std::printf("  %d scenes (%d mirrored): %d searched with a safe target, %d without\n", scenes, mirrored, found,
+              infeasible);
+  CHECK(scenes > 2500 && mirrored > 800 && found > 200 && infeasible > 700);
+}
+
 TEST(monitor_zones_approach_and_emergency) {
   SafetyOptions o = options();
   o.horizon = 2.0;
