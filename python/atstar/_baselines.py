@@ -7,8 +7,9 @@ planners' interface ``plan(free, start, goal, prev_heading=None, ...)``
   (Nav2's replan-on-invalid policy).
 - BiasedAStarPlanner: A* with a history cost that makes cells near the
   previous path cheaper (a cost-multiplier grid).
-- HeadingPenaltyPlanner: A* whose first move pays for turning away from the
-  previous heading (the "rotation penalty" of robot soccer path planners).
+- HeadingPenaltyPlanner: A* over (cell, direction) whose every change of
+  direction pays, the first move's against the previous heading (the
+  "rotation penalty" of robot soccer path planners, Smac's change penalty).
 - HomotopyPlanner: the best path of each homotopy class around the largest
   obstacle blobs, switching class only when another is clearly cheaper (TEB's
   homotopy-class selection, ``selection_prefer_initial_plan``).
@@ -29,12 +30,13 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._astar import AStar, astar, obstacle_distance, path_length
+from ._astar import AStar, astar, heading_astar, obstacle_distance, path_length
 from ._convert import as_cell, as_free_grid, as_real, as_reals
-from ._planning import Plan, _path_mode, los_heading, shape_path
+from ._planning import ATStarPlanner, Plan, _path_mode, los_heading, shape_path
 from .frames import Window
 
-__all__ = ["BiasedAStarPlanner", "HeadingPenaltyPlanner", "HomotopyPlanner", "HysteresisPlanner", "carry_points"]
+__all__ = ["BiasedAStarPlanner", "HeadingPenaltyPlanner", "HistoryATStarPlanner", "HomotopyPlanner", "HysteresisPlanner",
+           "carry_points", "history_cost"]
 
 Points = npt.NDArray[np.float64]
 
@@ -125,6 +127,23 @@ class HysteresisPlanner(_Carrying):
                 f"path_mode={self.path_mode!r}, clearance={self.clearance})")
 
 
+def history_cost(shape: tuple[int, ...], points: Points, bias: float, radius: float) -> npt.NDArray[np.float64] | None:
+    """The history cost of the biased baselines: a cell ``d`` cells from the carried ``points``
+    (window cell units) costs ``1 + bias * min(d, radius) / radius``; None when no point lies in
+    the window or ``bias`` is 0."""
+    if bias <= 0:
+        return None
+    cells = np.floor(points + 0.5).astype(int)
+    keep = ((cells >= 0) & (cells < np.array(shape))).all(axis=1)
+    if not keep.any():
+        return None
+    mask = np.ones(shape, dtype=bool)
+    mask[cells[keep, 0], cells[keep, 1]] = False  # "obstacles" = the previous path
+    d = obstacle_distance(mask)
+    cost: npt.NDArray[np.float64] = 1.0 + bias * np.minimum(d, radius) / radius
+    return cost
+
+
 class BiasedAStarPlanner(_Carrying):
     """A* with a history cost: moving into a cell costs ``1 + bias * min(d, radius) / radius``,
     ``d`` its distance in cells from the previous path (carried by odometry)."""
@@ -140,15 +159,7 @@ class BiasedAStarPlanner(_Carrying):
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")
         carried = self._carried(_motion(motion))
-        cost = None
-        if carried is not None and self.bias > 0:
-            cells = np.floor(carried[0] + 0.5).astype(int)
-            keep = ((cells >= 0) & (cells < np.array(grid.shape))).all(axis=1)
-            if keep.any():
-                mask = np.ones(grid.shape, dtype=bool)
-                mask[cells[keep, 0], cells[keep, 1]] = False  # "obstacles" = the previous path
-                d = obstacle_distance(mask)
-                cost = 1.0 + self.bias * np.minimum(d, self.radius) / self.radius
+        cost = None if carried is None else history_cost(grid.shape, carried[0], self.bias, self.radius)
         return self._plain(grid, s, g, cost)
 
     def __repr__(self) -> str:
@@ -156,18 +167,58 @@ class BiasedAStarPlanner(_Carrying):
                 f"path_mode={self.path_mode!r}, clearance={self.clearance})")
 
 
-def _wrap(a: float) -> float:
-    return math.remainder(a, 2 * math.pi)
+class HistoryATStarPlanner(_Carrying):
+    """AT* whose every A* search also carries the biased baseline's history cost: a move into a
+    cell costs ``1 + bias * min(d, radius) / radius``, ``d`` its distance in cells from the previous
+    smoothed path carried into the window by the odometry ``motion`` (issue 33 §1's AT* that also
+    carries the history cost). ``heading_threshold``, ``candidate_radii`` and ``commitment`` as for
+    [`ATStarPlanner`][atstar.ATStarPlanner]; the plan is AT*'s, so are its branches.
+    """
+
+    def __init__(self, *, heading_threshold: float = math.radians(15.0), candidate_radii: Any = (4.0, 8.0, 12.0),
+                 commitment: bool = False, bias: float = 2.0, radius: float = 6.0, lookahead: float = 4.0,
+                 window: Window | None = None, path_mode: str = "pulled", clearance: float = 1.0) -> None:
+        super().__init__(lookahead, window, path_mode, clearance)
+        self.bias = as_real(bias, "bias", nonnegative=True)
+        self.radius = as_real(radius, "radius", positive=True)
+        self._atstar = ATStarPlanner(heading_threshold=heading_threshold, candidate_radii=candidate_radii,
+                                     commitment=commitment, lookahead=self.lookahead, path_mode=path_mode,
+                                     clearance=self.clearance)
+
+    def reset(self) -> None:
+        super().reset()
+        self._atstar.reset()
+
+    def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
+             motion: Any = None) -> Plan:
+        grid = as_free_grid(free)
+        s, g = as_cell(start, "start"), as_cell(goal, "goal")
+        carried = self._carried(_motion(motion))
+        cost = None if carried is None else history_cost(grid.shape, carried[0], self.bias, self.radius)
+        plan = self._atstar.plan(grid, s, g, prev_heading, cost=cost)
+        if plan.smoothed is None:
+            self._points = self._goal = None
+        else:
+            self._points, self._goal = plan.smoothed, np.array(g, dtype=float)
+        return plan
+
+    def __repr__(self) -> str:
+        return (f"HistoryATStarPlanner({self._atstar!r}, bias={self.bias}, radius={self.radius})")
 
 
 class HeadingPenaltyPlanner:
-    """A* whose first move costs an extra ``weight x |wrap(move direction - prev_heading)|``
-    (cells per radian): the path's initial direction is traded against its length, so a side
-    is kept while the other is barely shorter. Needs the previous heading only, like AT*.
+    """A* whose path pays ``weight`` cells per radian for every change of direction, the first
+    move's against the previous heading (the field's rotation / change penalty: robot-soccer
+    path planners, Nav2's Smac planners). A path that keeps the robot's heading is preferred
+    to a barely shorter one that turns, so a side is kept. Needs the previous heading only.
 
-    Exactly: over the walkable 8-neighbours n of the start (no corner cutting),
-    minimise step(start, n) + penalty(n) + d(n, goal), d the optimal A* cost, and
-    return start + the A* path from n; the heading is taken on its pulled path.
+    Exactly: `heading_astar()` (in `atstar._astar`), an A* over (cell, direction) states
+    minimising octile length + ``weight`` x the sum of |heading change| (8 moves, no corner
+    cutting); ``weight=0`` is plain A* (its path). The heading is taken on the pulled path; the
+    branch is "penalty" where the path differs from plain A*'s, else "astar".
+
+    (Until issue 33 only the move leaving the start cell paid, against the previous heading, so the
+    weight barely mattered: weights 1 to 8 tuned to the same score. That planner is gone.)
     """
 
     def __init__(self, *, weight: float = 0.5, lookahead: float = 4.0, path_mode: str = "pulled",
@@ -183,29 +234,14 @@ class HeadingPenaltyPlanner:
         grid = as_free_grid(free)
         s, g = as_cell(start, "start"), as_cell(goal, "goal")
         prev = None if prev_heading is None else as_real(prev_heading, "prev_heading")
-        path = self._search.search(grid, s, g)
-        if path is None:
+        astar_path = self._search.search(grid, s, g)
+        if astar_path is None:
             return Plan(path=None, smoothed=None, heading=None, astar_heading=None, branch="no_path")
-        astar_path = path
-        if prev is not None and self.weight > 0 and len(path) > 1:
-            best: tuple[float, npt.NDArray[np.int32] | None] = (math.inf, None)
-            rows, cols = grid.shape
-            for dr in (-1, 0, 1):
-                for dc in (-1, 0, 1):
-                    n = (s[0] + dr, s[1] + dc)
-                    if (dr, dc) == (0, 0) or not (0 <= n[0] < rows and 0 <= n[1] < cols) or not grid[n]:
-                        continue
-                    if dr and dc and not (grid[s[0] + dr, s[1]] and grid[s[0], s[1] + dc]):
-                        continue  # no corner cutting
-                    rest = self._search.search(grid, n, g)
-                    if rest is None:
-                        continue
-                    step = math.sqrt(2.0) if dr and dc else 1.0
-                    cost = step + self.weight * abs(_wrap(math.atan2(dr, dc) - prev)) + float(self._search.cost or 0.0)
-                    if cost < best[0] - 1e-12:
-                        best = (cost, np.vstack([np.array([s], dtype=np.int32), rest]))
-            if best[1] is not None:
-                path = best[1]
+        path = astar_path
+        if self.weight > 0:
+            penalised = heading_astar(grid, s, g, prev, weight=self.weight)
+            if penalised is not None and not np.array_equal(penalised, astar_path):
+                path = penalised
         vertices, pts = shape_path(path, grid, self.path_mode, self.clearance)
         heading = los_heading(pts, s, self.lookahead)
         astar_heading = heading if path is astar_path else los_heading(
