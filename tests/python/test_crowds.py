@@ -16,22 +16,44 @@ from atstar.sim.schema import ScenarioError
 
 pytest.importorskip("pyrvo", reason="pyrvo (the atstar[crowd] extra) is ORCA")
 
-#: sha256 (first 16 hex digits) of json.dumps(circle_crossing_scenario(index, humans), sort_keys=True) on
-#: main 19c9a73, before the crowd models: the invisible setting stays as it was, bit for bit.
-MAIN_19C9A73 = {(5, 0): "ec8209572e89cc60", (5, 1): "ce190d99e16662e8", (5, 7): "64801ad4bb5be9e4",
-                (10, 0): "11a862304975e21f", (10, 1): "577380aa5ec71c89", (20, 7): "efc84edbf941f36a",
-                # scenes whose starts ORCA rounds (single precision) across a track's 4th decimal or its first
-                # step: they differed while the crowd started from the double-precision starts
-                (5, 22): "5c7b8d853e39d73c", (5, 123): "bf1875cfcf49d1bb", (20, 10): "11eb2bb68b8cff69"}
+#: sha256 (first 16 hex digits) of json.dumps(circle_crossing_scenario(index, humans), sort_keys=True) once
+#: the starts kept CrowdNav's spacing from the other humans' goals as well (2026-12-25): the invisible
+#: scenes stay as they are, bit for bit. Main 19c9a73's generator gave the same (5, 1), (5, 22) and (5, 123),
+#: whose starts it happened to place apart from every goal; (5, 22), (5, 123) and (20, 10) are scenes whose
+#: starts ORCA rounds (single precision) across a track's 4th decimal or its first step.
+PINNED = {(5, 0): "4b17392e337b33a4", (5, 1): "ce190d99e16662e8", (5, 7): "989f7aa18a7a5e76",
+          (10, 0): "0469a2a222740619", (10, 1): "674ed90c3a9f028a", (20, 7): "c9b6a55781d3ed9b",
+          (5, 22): "5c7b8d853e39d73c", (5, 123): "bf1875cfcf49d1bb", (20, 10): "f0f17e4358b71ee7"}
 
 
 def _digest(spec):
     return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def test_invisible_tracks_unchanged_from_main():
-    for (humans, index), want in MAIN_19C9A73.items():
+def test_invisible_tracks_unchanged():
+    for (humans, index), want in PINNED.items():
         assert _digest(circle_crossing_scenario(index, humans)) == want, (humans, index)
+
+
+@pytest.mark.parametrize("humans", [5, 10, 20])
+def test_no_start_within_crowdnavs_spacing_of_another_humans_goal(humans):
+    # CrowdNav's generate_circle_crossing_human redraws a start closer than 2 radii + discomfort to any other
+    # human's start or goal (the goal is minus the start). The generator checked the start twice and the
+    # goals never: 88 of 200 five-human scenes had a start within 0.8 m of another human's goal.
+    gap = 2 * HUMAN_RADIUS + 0.2
+    for index in range(40):
+        tracks = [circle_crossing_scenario(index, humans)["person"]["track"]] + \
+            [o["track"] for o in circle_crossing_scenario(index, humans)["obstacles"]]
+        starts = np.array([t[0][1:] for t in tracks])
+        goals = -starts
+        d = np.hypot(starts[:, None, 0] - goals[None, :, 0], starts[:, None, 1] - goals[None, :, 1])
+        np.fill_diagonal(d, np.inf)
+        assert d.min() >= gap - 2e-4, (index, d.min())  # tracks are rounded to 0.1 mm
+
+
+def test_more_humans_than_the_circle_holds_is_one_clear_error():
+    with pytest.raises(ValueError, match="humans: 40 humans do not fit"):
+        circle_crossing_scenario(0, 40)
 
 
 def _sfm():

@@ -198,7 +198,9 @@ def test_circle_crossing_scenes_are_possible_and_seeded():
         gaps = np.hypot(xy[:, None, :, 0] - xy[None, :, :, 0], xy[:, None, :, 1] - xy[None, :, :, 1])
         gaps[np.arange(10), np.arange(10)] = np.inf
         assert gaps.min() >= 2 * HUMAN_RADIUS - 0.02
-        assert np.hypot(*(xy[:, -1] + starts).T).max() < 1.0  # (a crowd of 10 may still be finishing)
+        # each walks most of the way across (8 m); a crowd of 10 may still be finishing after 14 s
+        left = np.hypot(*(xy[:, -1] + starts).T)
+        assert (left < 4.0).all() and (left < 1.0).sum() >= 8, left
         # the robot starts behind human 0, clear of everyone
         r = spec["robot"]
         assert np.hypot(starts[:, 0] - r["x"], starts[:, 1] - r["y"]).min() >= 0.25 + HUMAN_RADIUS

@@ -4,8 +4,8 @@ scenario, ACM THRI 2025), in two settings and with two crowd models.
 
 ``humans`` humans of radius 0.3 m and preferred speed 1 m/s stand on a circle of radius 4 m
 (CrowdNav's ``circle_radius``), each at a random angle with a position noise of up to +-0.5 m
-(its ``px_noise`` / ``py_noise`` of v_pref / 2), no two closer than their radii plus 0.2 m
-(its discomfort distance); each walks to the point opposite their start and stands there. The
+(its ``px_noise`` / ``py_noise`` of v_pref / 2), no start closer than their radii plus 0.2 m
+(its discomfort distance) to another human's start or goal; each walks to the point opposite their start and stands there. The
 robot starts 1.5 m behind human 0 — the followed person — on their line to their goal, facing
 them, outside the circle; the scene lasts ``duration`` s (the crossing takes about 8 s).
 
@@ -288,16 +288,26 @@ def make_crowd(model: str, starts: npt.ArrayLike, goals: npt.ArrayLike, *, react
     raise ValueError(f"model: expected one of {', '.join(CROWD_MODELS)}, got {model!r}")
 
 
+#: Draws of a start before a scene is refused: the circle holds only so many humans at CrowdNav's spacing.
+_MAX_TRIES = 100_000
+
+
 def _starts(rng: np.random.Generator, humans: int) -> list[tuple[float, float]]:
     """CrowdNav's ``generate_circle_crossing_human``: a random angle on the circle, a noise of
-    +-v_pref / 2 on each coordinate, redrawn while too close to a start or goal already taken."""
+    +-v_pref / 2 on each coordinate, redrawn while too close to a start or to a goal already taken
+    (another human's goal is minus their start: |p - (-q)| = |p + q|)."""
     out: list[tuple[float, float]] = []
+    gap = 2 * HUMAN_RADIUS + DISCOMFORT
+    tries = 0
     while len(out) < humans:
+        tries += 1
+        if tries > _MAX_TRIES:
+            raise ValueError(f"humans: {humans} humans do not fit on the circle with CrowdNav's spacing "
+                             f"(placed {len(out)} in {_MAX_TRIES} draws); use fewer")
         angle = rng.random() * 2 * math.pi
         px = CIRCLE_RADIUS * math.cos(angle) + (rng.random() - 0.5) * HUMAN_SPEED
         py = CIRCLE_RADIUS * math.sin(angle) + (rng.random() - 0.5) * HUMAN_SPEED
-        gap = 2 * HUMAN_RADIUS + DISCOMFORT
-        if all(math.hypot(px - qx, py - qy) >= gap and math.hypot(-px + qx, -py + qy) >= gap for qx, qy in out):
+        if all(math.hypot(px - qx, py - qy) >= gap and math.hypot(px + qx, py + qy) >= gap for qx, qy in out):
             out.append((px, py))
     return out
 
