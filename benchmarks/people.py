@@ -18,7 +18,8 @@ both rates and name the runs.
 Rows go to a CSV as they come (``--resume`` continues one); the tables are printed at the end
 (``--report`` prints them from the CSV). "drove into" is a counted contact with a person that the
 robot's own motion closed (the contact's "at fault" label: over the last cycle the robot came
-nearer to the body held where it is, by more than 0.1 m/s).
+nearer to the body held where it is, by more than 0.01 m/s: atstar.sim.contacts.MOVING, stricter than
+the 0.1 m/s of issue 30's wording).
 
     python benchmarks/people.py --families crossing,walking,static,lcorridor --scenes 200
     python benchmarks/people.py --pedestrians biwi_eth,biwi_hotel,crowds_zara02
