@@ -5,8 +5,8 @@ ValueError / TypeError / IndexError with a message; never a crash or a hang."""
 from __future__ import annotations
 
 import math
-import os
-import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -45,19 +45,36 @@ def test_max_expansions_status():
         atstar.astar(free, (0, 0), (0, 1), max_expansions=2.5)
 
 
+_CTRL_C = """
+import os, signal, sys, threading, time
+import numpy as np
+import atstar
+signal.signal(signal.SIGINT, signal.default_int_handler)
+rng = np.random.default_rng(0)
+free = np.ones((3000, 3000), bool)
+cost = rng.uniform(1.0, 20.0, free.shape)  # weighted: no jumps, a long search (seconds)
+sent = []
+def ctrl_c():
+    sent.append(time.perf_counter())
+    os.kill(os.getpid(), signal.SIGINT)
+threading.Timer(0.3, ctrl_c).start()
+try:
+    atstar.astar(free, (0, 0), (2999, 2999), cost=cost)
+except KeyboardInterrupt:
+    print(f"interrupted {time.perf_counter() - sent[0]:.3f}")
+    sys.exit(0)
+print("finished" if sent else "finished before Ctrl-C")
+sys.exit(1)
+"""
+
+
 def test_ctrl_c_interrupts_a_long_search_within_a_second():
-    if threading.current_thread() is not threading.main_thread():  # pragma: no cover
-        pytest.skip("signals reach the main thread only")
-    rng = np.random.default_rng(0)
-    free = np.ones((3000, 3000), bool)
-    cost = rng.uniform(1.0, 20.0, free.shape)  # weighted: no jumps, a long search
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    t0 = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        atstar.astar(free, (0, 0), (2999, 2999), cost=cost)
-    waited = time.perf_counter() - t0 - 0.3
-    timer.cancel()
+    # In a fresh interpreter: signal handling is process-wide state, and a test run's worker process is
+    # shared with whatever ran before (a library that installed its own SIGINT handler there would swallow
+    # the Ctrl-C: on a clean clone's CI run the search once went on to its end).
+    done = subprocess.run([sys.executable, "-c", _CTRL_C], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, (done.stdout, done.stderr[-2000:])
+    waited = float(done.stdout.split()[-1])
     assert waited < 1.0, f"Ctrl-C took {waited:.2f} s to stop the search"
 
 
