@@ -72,18 +72,6 @@ inline std::uint64_t packed_fixed(std::uint64_t packed) {
          static_cast<std::uint64_t>(diagonal_count(packed)) * detail::kFixedDiagonal;
 }
 
-
-void check_endpoint(const Cell& cell, const FreeRef& free, const char* name) {
-  if (!in_bounds(cell, free.rows(), free.cols())) {
-    throw std::out_of_range(std::string(name) + " " + to_string(cell) + " is outside the grid of shape " +
-                            std::to_string(free.rows()) + "x" + std::to_string(free.cols()));
-  }
-  if (free(cell.row, cell.col) == 0) {
-    throw std::invalid_argument(std::string(name) + " " + to_string(cell) +
-                                " is an obstacle cell; it must be walkable (nonzero in free)");
-  }
-}
-
 void check_cost(const FreeRef& free, const CostRef& cost) {
   if (cost.rows() != free.rows() || cost.cols() != free.cols()) {
     throw std::invalid_argument("cost: shape " + std::to_string(cost.rows()) + "x" + std::to_string(cost.cols()) +

@@ -40,17 +40,6 @@ const TurnTable& turns() {
   return table;
 }
 
-void check_endpoint(const Cell& cell, const FreeRef& free, const char* name) {
-  if (!in_bounds(cell, free.rows(), free.cols())) {
-    throw std::out_of_range(std::string(name) + " " + to_string(cell) + " is outside the grid of shape " +
-                            std::to_string(free.rows()) + "x" + std::to_string(free.cols()));
-  }
-  if (free(cell.row, cell.col) == 0) {
-    throw std::invalid_argument(std::string(name) + " " + to_string(cell) +
-                                " is an obstacle cell; it must be walkable (nonzero in free)");
-  }
-}
-
 void check_prev_heading(const std::optional<double>& prev_heading) {
   if (prev_heading && !std::isfinite(*prev_heading)) {
     throw std::invalid_argument("prev_heading: " + std::to_string(*prev_heading) + " is not a finite angle (radians)");

@@ -20,6 +20,17 @@ void check_grid_shape(Eigen::Index rows, Eigen::Index cols, const char* name) {
   }
 }
 
+void check_endpoint(const Cell& cell, const FreeRef& free, const char* name) {
+  if (!in_bounds(cell, free.rows(), free.cols())) {
+    throw std::out_of_range(std::string(name) + " " + to_string(cell) + " is outside the grid of shape " +
+                            std::to_string(free.rows()) + "x" + std::to_string(free.cols()));
+  }
+  if (free(cell.row, cell.col) == 0) {
+    throw std::invalid_argument(std::string(name) + " " + to_string(cell) +
+                                " is an obstacle cell; it must be walkable (nonzero in free)");
+  }
+}
+
 void check_finite_positive(double v, const char* name) {
   if (!std::isfinite(v) || !(v > 0.0)) {
     throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " must be a finite number > 0");

@@ -144,6 +144,16 @@ def history_cost(shape: tuple[int, ...], points: Points, bias: float, radius: fl
     return cost
 
 
+def _history_inputs(planner: Any, free: Any, start: Any, goal: Any, motion: Any) -> tuple[Any, Any, Any, Any]:
+    """A history-cost planner's checked grid, start, goal and cost: its carried path (moved by ``motion``)
+    made into `history_cost()` with its ``bias`` and ``radius`` (None with nothing carried)."""
+    grid = as_free_grid(free)
+    s, g = as_cell(start, "start"), as_cell(goal, "goal")
+    carried = planner._carried(_motion(motion))
+    cost = None if carried is None else history_cost(grid.shape, carried[0], planner.bias, planner.radius)
+    return grid, s, g, cost
+
+
 class BiasedAStarPlanner(_Carrying):
     """A* with a history cost: moving into a cell costs ``1 + bias * min(d, radius) / radius``,
     ``d`` its distance in cells from the previous path (carried by odometry)."""
@@ -156,10 +166,7 @@ class BiasedAStarPlanner(_Carrying):
 
     def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
              motion: Any = None) -> Plan:
-        grid = as_free_grid(free)
-        s, g = as_cell(start, "start"), as_cell(goal, "goal")
-        carried = self._carried(_motion(motion))
-        cost = None if carried is None else history_cost(grid.shape, carried[0], self.bias, self.radius)
+        grid, s, g, cost = _history_inputs(self, free, start, goal, motion)
         return self._plain(grid, s, g, cost)
 
     def __repr__(self) -> str:
@@ -191,10 +198,7 @@ class HistoryATStarPlanner(_Carrying):
 
     def plan(self, free: Any, start: Any, goal: Any, prev_heading: float | None = None, *,
              motion: Any = None) -> Plan:
-        grid = as_free_grid(free)
-        s, g = as_cell(start, "start"), as_cell(goal, "goal")
-        carried = self._carried(_motion(motion))
-        cost = None if carried is None else history_cost(grid.shape, carried[0], self.bias, self.radius)
+        grid, s, g, cost = _history_inputs(self, free, start, goal, motion)
         plan = self._atstar.plan(grid, s, g, prev_heading, cost=cost)
         if plan.smoothed is None:
             self._points = self._goal = None

@@ -52,6 +52,10 @@ constexpr std::int64_t kMaxGridCells = 2147483647;  // 2^31 - 1
 /// index with 32 bits. `name` is the argument's name, used in the message.
 void check_grid_shape(Eigen::Index rows, Eigen::Index cols, const char* name);
 
+/// Throws std::out_of_range when `cell` lies outside `free`, std::invalid_argument when it is an obstacle;
+/// `name` is the argument's name ("start", "goal"), used in the message.
+void check_endpoint(const Cell& cell, const FreeRef& free, const char* name);
+
 /// Throws std::invalid_argument unless `v` is finite and > 0; `name` is the option's name.
 void check_finite_positive(double v, const char* name);
 
