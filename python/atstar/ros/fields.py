@@ -74,8 +74,38 @@ def yaw_from_quaternion(q: Any, name: str = "orientation") -> float:
     """
     x, y, z, w = (_number(v, f"{name}.{k}") for k, v in zip("xyzw", _require(q, ("x", "y", "z", "w"),
                                                                               "geometry_msgs/Quaternion", name)))
+    return _yaw(x, y, z, w)
+
+
+def _yaw(x: float, y: float, z: float, w: float) -> float:
+    """`yaw_from_quaternion()`'s formula on checked numbers (the one place it is written)."""
     yaw = math.atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
     return math.pi if yaw == -math.pi else yaw
+
+
+_RCLPY: dict[type, bool] = {}  # whether a type is an rclpy message class, asked once per type
+
+
+def _is_rclpy(msg: Any) -> bool:
+    """Whether ``msg`` is an instance of an rclpy (rosidl-generated) message class: every field an
+    attribute, nested messages of such classes, numbers as Python ints and floats. The readers'
+    fast paths take only these (and still check every value; anything unusual goes the generic way)."""
+    kind = type(msg)
+    known = _RCLPY.get(kind)
+    if known is None:
+        known = _RCLPY[kind] = (callable(getattr(kind, "get_fields_and_field_types", None))
+                                and hasattr(kind, "__slots__") and hasattr(kind, "SLOT_TYPES"))
+    return known
+
+
+def _stamp_fast(msg: Any) -> int | None:
+    """An rclpy message's ``header.stamp`` in ns when it is plainly valid (Python ints, ``sec`` >= 0,
+    ``nanosec`` in 0..999999999), else None (the generic path then says what is wrong)."""
+    stamp = getattr(getattr(msg, "header", None), "stamp", None)
+    sec, ns = getattr(stamp, "sec", None), getattr(stamp, "nanosec", None)
+    if type(sec) is int and type(ns) is int and sec >= 0 and 0 <= ns < 1_000_000_000:
+        return sec * 1_000_000_000 + ns
+    return None
 
 
 def quaternion_from_yaw(yaw: float) -> dict[str, float]:

@@ -46,9 +46,10 @@ from ..sim import Cycle
 from .fields import _has
 from .odometry import OdometryBuffer, _inverse, carry_point, relative_pose
 from .reading import (
+    _odometry_with_stamp,
+    _scan_with_stamp,
     check_imu,
     check_odometry,
-    check_scan,
     frame_of,
     people_from_msg,
     point_from_msg,
@@ -213,8 +214,7 @@ class FollowerInputs:
         """An odometry message; the cycle of a scan that waited for it (its stamp covers the scan's), or None."""
         self.received["odom"] += 1
         try:
-            pose = check_odometry(msg)
-            t = stamp_ns(msg, "odom.header")
+            pose, t = _odometry_with_stamp(msg, "odom")
         except (TypeError, ValueError) as exc:
             self._drop("odom", exc)
             return None
@@ -311,8 +311,7 @@ class FollowerInputs:
         role = "scan" if laser == 0 else f"scan_{laser}"
         self.received[role] += 1
         try:
-            scan = check_scan(msg, role)
-            t = stamp_ns(msg, f"{role}.header")
+            scan, t = _scan_with_stamp(msg, role)
         except (TypeError, ValueError) as exc:
             self._drop(role, exc)
             return None

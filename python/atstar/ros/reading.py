@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import array
 import math
 from typing import Any
 
@@ -25,7 +26,18 @@ import numpy.typing as npt
 from ..follow.scan import Scan, as_scan
 from ..frames import wrap
 from ..maps import UNKNOWN_POLICIES, GridMap, occupancy_to_free
-from .fields import _MISSING, _field, _has, _number, _require, stamp_to_msg, yaw_from_quaternion
+from .fields import (
+    _MISSING,
+    _field,
+    _has,
+    _is_rclpy,
+    _number,
+    _require,
+    _stamp_fast,
+    _yaw,
+    stamp_to_msg,
+    yaw_from_quaternion,
+)
 from .odometry import _compose
 
 __all__ = ["MAX_POSITION_M", "check_imu", "check_odometry", "check_scan", "frame_of", "grid_from_msg",
@@ -52,6 +64,10 @@ def yaw_from_msg(msg: Any, name: str = "heading") -> float:
 def point_from_msg(msg: Any, name: str = "target") -> tuple[float, float]:
     """(x, y) metres from geometry_msgs/PointStamped (``point``), PoseStamped
     (``pose.position``), Pose (``position``) or Point (``x``, ``y``)."""
+    if _is_rclpy(msg):
+        xy = _point_fast(msg)
+        if xy is not None:
+            return xy
     for path in ("point", "pose.position", "position", ""):
         p = msg if not path else _field(msg, path)
         if p is not _MISSING and _has(p, "x") and _has(p, "y"):
@@ -59,6 +75,20 @@ def point_from_msg(msg: Any, name: str = "target") -> tuple[float, float]:
             return (_number(_field(p, "x"), f"{where}.x"), _number(_field(p, "y"), f"{where}.y"))
     raise TypeError(f"{name}: expected geometry_msgs/PointStamped, PoseStamped, Pose or Point, "
                     f"got {type(msg).__name__}")
+
+
+def _point_fast(msg: Any) -> tuple[float, float] | None:
+    """`point_from_msg()` of an rclpy message by attribute, when its x and y are plainly finite floats;
+    else None (the generic path then reads it, or says what is wrong)."""
+    p = getattr(msg, "point", None)
+    if p is None:
+        p = getattr(getattr(msg, "pose", None), "position", None)
+        if p is None:
+            p = getattr(msg, "position", None)
+    x, y = getattr(p, "x", None), getattr(p, "y", None)
+    if type(x) is float and type(y) is float and math.isfinite(x + y):  # a NaN or inf makes the sum one
+        return (x, y)
+    return None
 
 
 def pose2d_from_msg(msg: Any, name: str = "odometry") -> tuple[float, float, float]:
@@ -150,6 +180,10 @@ def stamp_ns(msg: Any, name: str = "header") -> int:
     Raises ValueError (TypeError for a message without a header) naming ``name``:
     a node catches it, drops the message and counts it.
     """
+    if _is_rclpy(msg):
+        fast = _stamp_fast(msg)
+        if fast is not None:
+            return fast
     stamp = _field(msg, "header.stamp")
     if stamp is _MISSING:
         raise TypeError(f"{name}: expected a message with header.stamp, got {type(msg).__name__}")
@@ -161,7 +195,9 @@ def stamp_ns(msg: Any, name: str = "header") -> int:
 
 def frame_of(msg: Any) -> str:
     """``header.frame_id`` without a leading "/" (ROS 1's tf prefix), "" if absent."""
-    frame = _field(msg, "header.frame_id")
+    frame = getattr(getattr(msg, "header", None), "frame_id", None) if _is_rclpy(msg) else None
+    if frame is None:
+        frame = _field(msg, "header.frame_id")
     return frame.lstrip("/") if isinstance(frame, str) else ""
 
 
@@ -171,6 +207,10 @@ def check_scan(msg: Any, name: str = "scan") -> Scan:
     NaN, +-inf and 0.0 in ``ranges`` are readings (REP-117) and pass; a NaN
     or out-of-range stamp, angle, increment or range limit is a ValueError.
     """
+    if _is_rclpy(msg):
+        fast = _scan_fast(msg)
+        if fast is not None:
+            return fast[0]
     stamp_ns(msg, f"{name}.header")
     for key in ("angle_min", "angle_increment", "range_min"):
         _number(_field(msg, key), f"{name}.{key}")
@@ -188,12 +228,46 @@ def check_scan(msg: Any, name: str = "scan") -> Scan:
         raise ValueError(f"{name}: {exc}") from None
 
 
+def _scan_fast(msg: Any) -> tuple[Scan, int] | None:
+    """`check_scan()` and `stamp_ns()` of an rclpy LaserScan by attribute, when every check plainly passes
+    (the same checks, the same Scan: float32 ranges as float64, ``range_max`` 0 as no limit); else None
+    (the generic path then says what is wrong)."""
+    t = _stamp_fast(msg)
+    a0, inc = getattr(msg, "angle_min", None), getattr(msg, "angle_increment", None)
+    low, high, ranges = getattr(msg, "range_min", None), getattr(msg, "range_max", None), getattr(msg, "ranges", None)
+    if t is None or not (type(a0) is float and type(inc) is float and type(low) is float and type(high) is float
+                         and type(ranges) is array.array and ranges.typecode == "f"):
+        return None
+    if high == 0.0:  # a driver that does not set it: no upper limit (as_scan)
+        high = math.inf
+    n = len(ranges)
+    if not (math.isfinite(a0) and math.isfinite(inc) and inc != 0.0 and math.isfinite(low) and low >= 0.0
+            and high > low and n and abs(inc) * (n - 1) <= 2 * math.pi + 1e-6):
+        return None
+    return Scan.checked(np.frombuffer(ranges, dtype=np.float32).astype(np.float64), a0, inc, low, high), t
+
+
+def _scan_with_stamp(msg: Any, name: str = "scan") -> tuple[Scan, int]:
+    """`check_scan()` and `stamp_ns()` together (an rclpy message's stamp read once)."""
+    if _is_rclpy(msg):
+        fast = _scan_fast(msg)
+        if fast is not None:
+            return fast
+    return check_scan(msg, name), stamp_ns(msg, f"{name}.header")
+
+
 def check_imu(msg: Any, name: str = "imu") -> float:
     """The yaw of a sensor_msgs/Imu, after checking its header and orientation.
 
     An IMU that does not give an orientation (``orientation_covariance[0] ==
     -1``, as sensor_msgs/Imu says) or gives the zero quaternion is a ValueError.
     """
+    if _is_rclpy(msg) and _stamp_fast(msg) is not None:
+        cov = getattr(msg, "orientation_covariance", None)
+        if cov is not None and len(cov) and float(cov[0]) != -1.0:
+            yaw = _unit_yaw_fast(getattr(msg, "orientation", None))
+            if yaw is not None:
+                return yaw
     stamp_ns(msg, f"{name}.header")
     cov = _field(msg, "orientation_covariance")
     if cov is not _MISSING and len(cov) and float(cov[0]) == -1.0:
@@ -203,6 +277,17 @@ def check_imu(msg: Any, name: str = "imu") -> float:
         raise TypeError(f"{name}: expected sensor_msgs/Imu (orientation), got {type(msg).__name__}")
     _check_quaternion(q, f"{name}.orientation")
     return yaw_from_quaternion(q, f"{name}.orientation")
+
+
+def _unit_yaw_fast(q: Any) -> float | None:
+    """The yaw of an rclpy Quaternion that `_check_quaternion()` plainly passes (finite floats, norm
+    in (0.5, 1.5), summed in its order), else None."""
+    x, y, z, w = (getattr(q, "x", None), getattr(q, "y", None), getattr(q, "z", None), getattr(q, "w", None))
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float
+            and math.isfinite(x + y + z + w)):
+        return None
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    return _yaw(x, y, z, w) if 0.5 < norm < 1.5 else None
 
 
 def _check_quaternion(q: Any, name: str) -> None:
@@ -222,6 +307,10 @@ def check_odometry(msg: Any, name: str = "odom") -> tuple[float, float, float]:
     """(x, y, yaw) of a nav_msgs/Odometry, after checking its header, pose and twist (finite) and
     its position (within `MAX_POSITION_M` of the origin: two finite poses whose difference
     overflows, x = 1e308 then -1e308, would make a step fail)."""
+    if _is_rclpy(msg):
+        fast = _odometry_fast(msg)
+        if fast is not None:
+            return fast[0]
     stamp_ns(msg, f"{name}.header")
     q = _field(msg, "pose.pose.orientation")
     if q is _MISSING:
@@ -240,6 +329,36 @@ def check_odometry(msg: Any, name: str = "odom") -> tuple[float, float, float]:
                 if v is not _MISSING:
                     _number(v, f"{name}.twist.twist.{part}.{k}")
     return pose
+
+
+def _odometry_fast(msg: Any) -> tuple[tuple[float, float, float], int] | None:
+    """`check_odometry()` and `stamp_ns()` of an rclpy Odometry by attribute, when every check plainly
+    passes; else None (the generic path then says what is wrong)."""
+    t = _stamp_fast(msg)
+    pose = getattr(getattr(msg, "pose", None), "pose", None)
+    twist = getattr(getattr(msg, "twist", None), "twist", None)
+    position, linear, angular = (getattr(pose, "position", None), getattr(twist, "linear", None),
+                                 getattr(twist, "angular", None))
+    if t is None or position is None or linear is None or angular is None:
+        return None
+    yaw = _unit_yaw_fast(getattr(pose, "orientation", None))
+    x, y = getattr(position, "x", None), getattr(position, "y", None)
+    rates = (getattr(linear, "x", None), getattr(linear, "y", None), getattr(linear, "z", None),
+             getattr(angular, "x", None), getattr(angular, "y", None), getattr(angular, "z", None))
+    if yaw is None or not (type(x) is float and type(y) is float and all(type(v) is float for v in rates)
+                           and math.isfinite(x + y + sum(rates))  # type: ignore[arg-type]
+                           and abs(x) <= MAX_POSITION_M and abs(y) <= MAX_POSITION_M):
+        return None
+    return (x, y, yaw), t
+
+
+def _odometry_with_stamp(msg: Any, name: str = "odom") -> tuple[tuple[float, float, float], int]:
+    """`check_odometry()` and `stamp_ns()` together (an rclpy message's stamp read once)."""
+    if _is_rclpy(msg):
+        fast = _odometry_fast(msg)
+        if fast is not None:
+            return fast
+    return check_odometry(msg, name), stamp_ns(msg, f"{name}.header")
 
 
 # ---------------------------------------------------------------------------
