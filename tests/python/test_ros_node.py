@@ -208,3 +208,38 @@ def test_a_follower_parameter_changed_at_run_time_keeps_the_inputs_flowing(bench
     b.test.spin_until(lambda: b.node.follower.config.v_max == 1.0 and "branch" in b.states[-1], 5,
                       "cycle of the new follower")
     assert b.states[-1]["state"] != "stale"  # its odometry and IMU reach the new follower's inputs
+
+
+def test_path_window_and_markers_are_built_only_for_a_subscriber(bench):
+    """Nobody subscribed: neither built nor published (the state is, always); a subscriber to the markers
+    gets them, each cycle, and the path and window are still left out."""
+    from collections import Counter
+
+    from visualization_msgs.msg import MarkerArray
+
+    b = bench()
+    built: Counter[str] = Counter()
+    def counting(name):
+        build = getattr(b.node.outputs, name)
+
+        def counted(*args):
+            built[name] += 1
+            return build(*args)
+
+        return counted
+
+    for name in ("path", "window", "markers"):
+        setattr(b.node.outputs, name, counting(name))
+    t0 = 5 * 10**9
+    for k in range(3):
+        b.cycle(t0 + k * 100 * MS)
+    b.test.spin_until(lambda: sum("branch" in s for s in b.states) >= 3, 5, "three stepped cycles")
+    assert built == Counter()
+    got: list = []
+    b.test.node.create_subscription(MarkerArray, "atstar_follower/markers", got.append, RELIABLE)
+    b.test.spin_until(lambda: b.node.count_subscribers("/atstar_follower/markers"), 10, "the markers' subscriber")
+    for k in range(3, 6):
+        b.cycle(t0 + k * 100 * MS)
+    b.test.spin_until(lambda: len(got) >= 3, 5, "three marker arrays")
+    assert built["markers"] >= 3 and built["path"] == built["window"] == 0
+    assert got[-1].markers[0].action == 3 and got[-1].markers[0].header.frame_id == "base_link"

@@ -56,8 +56,8 @@ from ..follow import Follower
 from ..sim import Cycle
 from . import messages as m
 from .inputs import FollowerInputs, choose_nearest_ahead, choose_track, describe
+from .outputs import NodeOutputs
 from .params import follower_config, mounts, parameters
-from .rosmsg import to_ros
 
 __all__ = ["NODE_NAME", "FollowerNode", "main", "sensor_qos"]
 
@@ -112,7 +112,9 @@ class FollowerNode(LifecycleNode):
         self._cycles = 0
         self._rebuild = False
         self._changed: set[str] = set()
-        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)  # its now() is time.monotonic_ns() (CLOCK_MONOTONIC)
+        self.outputs = NodeOutputs()
+        self._name: str | None = None  # the fully qualified name, asked once
 
     # -- parameters ---------------------------------------------------------
 
@@ -282,11 +284,17 @@ class FollowerNode(LifecycleNode):
         return bool(self.get_parameter("use_sim_time").value)
 
     def _now(self) -> int:
-        """Receive time (ns): the steady clock, or /clock under use_sim_time."""
-        return (self.get_clock() if self._sim_time() else self._steady).now().nanoseconds
+        """Receive time (ns): the steady clock, or /clock under use_sim_time (the node's clock is on ROS time
+        exactly then: rclpy's TimeSource switches it with the parameter). ``time.monotonic_ns()`` reads the
+        steady clock's CLOCK_MONOTONIC without ``Clock.now()``'s Time object (~25 µs on a loaded machine)."""
+        clock: Any = self.get_clock()  # a ROSClock
+        if clock.ros_time_is_active:
+            return clock.now().nanoseconds
+        return time.monotonic_ns()
 
     def _stamp_now(self) -> int:
-        return self.get_clock().now().nanoseconds
+        clock: Any = self.get_clock()  # a ROSClock
+        return clock.now().nanoseconds if clock.ros_time_is_active else time.time_ns()
 
     # -- the cycle ----------------------------------------------------------
 
@@ -412,11 +420,14 @@ class FollowerNode(LifecycleNode):
 
     def _publish_twist(self, command: Any, stamp_ns: int) -> None:
         values = self._values
-        if values["enable_stamped_cmd_vel"]:
-            msg = to_ros(TwistStamped, m.twist_stamped_to_msg(command, values["base_frame"], _stamp(stamp_ns)))
-        else:
-            msg = to_ros(Twist, m.twist_to_msg(command))
-        self._pubs["cmd_vel"].publish(msg)
+        self._pubs["cmd_vel"].publish(self.outputs.twist(command, stamped=values["enable_stamped_cmd_vel"],
+                                                      frame_id=values["base_frame"], stamp_ns=stamp_ns))
+
+    def _wanted(self, name: str) -> bool:
+        """Whether output ``name`` (path, window, markers) has a subscriber: nobody sees it otherwise (they
+        are volatile: a later subscriber gets the next cycle's), and building it costs the executor time
+        that the next scan waits for."""
+        return bool(self._pubs[name].get_subscription_count())
 
     def _publish(self, stamp_ns: int, cmd: Any, given: dict[str, Any], began: float) -> None:
         self._cycles += 1
@@ -424,7 +435,6 @@ class FollowerNode(LifecycleNode):
         self._publish_twist(cmd, stamp_ns)
         to_cmd_us = (time.perf_counter() - began) * 1e6
         values, window = self._values, self.follower.config.window  # type: ignore[union-attr]
-        stamp = _stamp(stamp_ns)
         plan = cmd.plan
         report: dict[str, Any] = {
             "state": cmd.state, "planner": values["planner"], "branch": "none" if plan is None else plan.branch,
@@ -452,13 +462,13 @@ class FollowerNode(LifecycleNode):
         }
         level = m.OK if cmd.state in ("following", "close") else m.WARN
         self._publish_state(stamp_ns, cmd.state, cmd.state, level, report)
-        self._pubs["path"].publish(to_ros(Path, m.path_to_msg(plan, window, values["base_frame"], stamp)))
-        if values["publish_window"]:
-            self._pubs["window"].publish(to_ros(OccupancyGrid, m.window_to_msg(cmd.window, window,
-                                                                                 values["base_frame"], stamp)))
-        if values["publish_markers"]:
-            self._pubs["markers"].publish(to_ros(MarkerArray, m.markers_to_msg(cmd, window, values["base_frame"],
-                                                                                stamp)))
+        frame, out = values["base_frame"], self.outputs
+        if self._wanted("path"):
+            self._pubs["path"].publish(out.path(plan, window, frame, stamp_ns))
+        if values["publish_window"] and self._wanted("window"):
+            self._pubs["window"].publish(out.window(cmd.window, window, frame, stamp_ns))
+        if values["publish_markers"] and self._wanted("markers"):
+            self._pubs["markers"].publish(out.markers(cmd, window, frame, stamp_ns))
 
     def _publish_state(self, stamp_ns: int, state: str, message: str, level: int,
                        report: dict[str, Any] | None = None) -> None:
@@ -472,8 +482,9 @@ class FollowerNode(LifecycleNode):
             values["errors"] = inputs.errors
             if inputs.errors:
                 values["last_error"] = inputs.last_error
-        self._pubs["state"].publish(to_ros(DiagnosticArray, m.state_to_msg(
-            values, _stamp(stamp_ns), name=self.get_fully_qualified_name(), level=level, message=message)))
+        if self._name is None:
+            self._name = self.get_fully_qualified_name()
+        self._pubs["state"].publish(self.outputs.state(values, stamp_ns, name=self._name, level=level, message=message))
 
     def _on_target_id(self, msg: Any) -> None:
         ok, text = choose_track(self.follower, int(msg.data))
@@ -486,10 +497,6 @@ class FollowerNode(LifecycleNode):
             ok, text = False, f"set_target raised {describe(exc)}"
         response.success, response.message = ok, text
         return response
-
-
-def _stamp(stamp_ns: int) -> dict[str, int]:
-    return {"sec": stamp_ns // 1_000_000_000, "nanosec": stamp_ns % 1_000_000_000}
 
 
 def _executor() -> Any:
