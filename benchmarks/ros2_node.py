@@ -119,8 +119,12 @@ def run(cycles: int, subscribed: bool, profile: bool) -> dict[str, list[float]]:
     checks = "_scan_with_stamp" if hasattr(inputs_module, "_scan_with_stamp") else "check_scan"
     step, check_scan, inner_on_scan = inputs.follower.step, getattr(inputs_module, checks), inputs.on_scan
 
+    given: list[tuple[Any, Any]] = []  # each step's arguments, replayed on a fresh follower after the run
+
     def timed(fn: Any, key: str) -> Any:
         def call(*args: Any, **kwargs: Any) -> Any:
+            if key == "step":
+                given.append((args, kwargs))
             t = time.perf_counter()
             try:
                 return fn(*args, **kwargs)
@@ -171,6 +175,23 @@ def run(cycles: int, subscribed: bool, profile: bool) -> dict[str, list[float]]:
     if profiler is not None:
         profiler.disable()
         pstats.Stats(profiler, stream=sys.stderr).sort_stats("tottime").print_stats(30)
+    # the same steps again on a fresh follower of the same configuration, back to back, nothing else between
+    fresh = type(inputs.follower)(node._values["planner"], inputs.follower.config)
+    alone = []
+    for k, (args, kwargs) in enumerate(given):
+        t = time.perf_counter()
+        fresh.step(*args, **kwargs)
+        if k >= 20:
+            alone.append((time.perf_counter() - t) * 1e6)
+    stages["step alone (the same inputs, a fresh follower, back to back)"] = alone
+    fresh, paced = type(inputs.follower)(node._values["planner"], inputs.follower.config), []
+    for k, (args, kwargs) in enumerate(given):
+        time.sleep(0.01)  # the machine's other work between steps, as between scans
+        t = time.perf_counter()
+        fresh.step(*args, **kwargs)
+        if k >= 20:
+            paced.append((time.perf_counter() - t) * 1e6)
+    stages["step alone, 10 ms apart"] = paced
     executor.shutdown()
     other.destroy_node()
     node.destroy_node()

@@ -193,8 +193,9 @@ NODE_PARAMETERS = (
           "message filter tolerance; 0: no wait)", low=0.0, high=sys.float_info.max, runtime=True),
     Param("person_max_range", 20.0, "a person farther from the robot is dropped (m), > 0", low=0.0,
           high=sys.float_info.max, runtime=True),
-    Param("publish_window", True, "publish ~/window (nav_msgs/OccupancyGrid) each cycle", runtime=True),
-    Param("publish_markers", True, "publish ~/markers (visualization_msgs/MarkerArray) each cycle", runtime=True),
+    Param("publish_window", True, "publish ~/window (nav_msgs/OccupancyGrid) each cycle it has a subscriber", runtime=True),
+    Param("publish_markers", True, "publish ~/markers (visualization_msgs/MarkerArray) each cycle it has a "
+          "subscriber", runtime=True),
 )
 
 
