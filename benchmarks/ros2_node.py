@@ -14,13 +14,16 @@ without it only ``cmd_vel`` and ``~/state`` have a subscriber (as in benchmarks/
 Stages (median µs per cycle): ``check_scan`` (the scan's checks and its Scan), ``step`` (Follower.step),
 ``inputs other`` (the rest of FollowerInputs.on_scan: stamps, odometry at the stamp, the person, the
 inputs), ``cmd_vel`` (building and publishing the Twist), ``to cmd_vel`` (callback entry to the publish's
-return: the node's share of the latency), then each output after it and the callback's total.
+return: the node's share of the latency), then each output after it and the callback's total; then the
+same steps replayed on a fresh follower (back to back, and 10 ms apart), and Python's garbage collections
+during the timed cycles.
 """
 
 from __future__ import annotations
 
 import argparse
 import cProfile
+import gc
 import math
 import os
 import pstats
@@ -70,6 +73,21 @@ def messages(cycles: int) -> list[dict[str, Any]]:
                     "person": to_ros(PointStamped, ros.point_to_msg((2.0, 0.0), "base_link", stamp)),
                     "scan": to_ros(LaserScan, ros.scan_to_msg(scan, "laser", stamp))})
     return out
+
+
+class _Collections:
+    """Python's garbage collections while ``timing`` is set: per generation, each one's duration (µs)."""
+
+    def __init__(self) -> None:
+        self.timing = False
+        self.spans: dict[int, list[float]] = {0: [], 1: [], 2: []}
+        self._began = 0.0
+
+    def __call__(self, phase: str, info: dict[str, Any]) -> None:
+        if phase == "start":
+            self._began = time.perf_counter()
+        elif self.timing:
+            self.spans[info["generation"]].append((time.perf_counter() - self._began) * 1e6)
 
 
 def run(cycles: int, subscribed: bool, profile: bool) -> dict[str, list[float]]:
@@ -140,9 +158,13 @@ def run(cycles: int, subscribed: bool, profile: bool) -> dict[str, list[float]]:
         "path", "window", "markers", "after cmd_vel", "scan callback total")}
     msgs = messages(cycles + 20)
     profiler = cProfile.Profile() if profile else None
+    collections = _Collections()
+    gc.callbacks.append(collections)
     for k, cycle in enumerate(msgs):
-        if profiler is not None and k == 20:
-            profiler.enable()
+        if k == 20:
+            collections.timing = True
+            if profiler is not None:
+                profiler.enable()
         for key in spent:
             spent[key] = 0.0
         marks.clear()
@@ -172,6 +194,10 @@ def run(cycles: int, subscribed: bool, profile: bool) -> dict[str, list[float]]:
                 last = marks[name]
         stages["after cmd_vel"].append((t2 - marks["cmd_vel"]) * us)
         stages["scan callback total"].append((t2 - t1) * us)
+    collections.timing = False
+    gc.callbacks.remove(collections)
+    for generation, spans in collections.spans.items():
+        stages[f"garbage collections of generation {generation} (each)"] = spans
     if profiler is not None:
         profiler.disable()
         pstats.Stats(profiler, stream=sys.stderr).sort_stats("tottime").print_stats(30)
@@ -212,14 +238,14 @@ def main() -> int:
           f"{'all' if args.subscribed else 'cmd_vel and state'}")
     print()
     stages = run(args.cycles, args.subscribed, args.profile)
-    print("| stage | median µs | p90 µs | cycles |")
-    print("|---|---:|---:|---:|")
+    print("| stage | median µs | p90 µs | max µs | cycles |")
+    print("|---|---:|---:|---:|---:|")
     for name, values in stages.items():
         if values:
             a = np.array(values)
-            print(f"| {name} | {np.median(a):.0f} | {np.percentile(a, 90):.0f} | {len(a)} |")
+            print(f"| {name} | {np.median(a):.0f} | {np.percentile(a, 90):.0f} | {a.max():.0f} | {len(a)} |")
         else:
-            print(f"| {name} | not published | | 0 |")
+            print(f"| {name} | none | | | 0 |")
     return 0
 
 

@@ -16,7 +16,9 @@ lifecycle, the clock and the watchdog.
 - Publishers: ``cmd_vel`` first (Twist, or TwistStamped with
   ``enable_stamped_cmd_vel``), then ``~/state`` (diagnostic_msgs, reliable and
   transient local: a late subscriber gets the last state), ``~/path``,
-  ``~/window`` and ``~/markers``.
+  ``~/window`` and ``~/markers`` (built and published only in a cycle in which
+  they have a subscriber). The messages are filled in place
+  ([`atstar.ros.outputs.NodeOutputs`][atstar.ros.outputs.NodeOutputs]).
 - The watchdog runs every 0.05 s on the steady clock (on ``/clock`` under
   ``use_sim_time``): no scan for ``stale_timeout`` or a heading that old
   publishes a zero command and state "stale". Deactivation and shutdown

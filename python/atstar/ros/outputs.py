@@ -2,12 +2,12 @@
 
 [`atstar.ros.writing`][atstar.ros.writing] writes every message as a dict, which
 ``atstar.ros.rosmsg.to_ros`` copies into an rclpy message: one message object per nested field, built
-through each class's ``__init__`` (about 20 µs a pose: a 40-pose path cost ~3 ms a cycle on a loaded
-machine). [`NodeOutputs`][NodeOutputs] fills the same messages in place: one message object per output,
+through each class's ``__init__`` (a 41-pose path cost 1.6-2.3 ms a cycle at load 10, measured on
+bb3a44f with ``benchmarks/ros2_node.py``). [`NodeOutputs`][NodeOutputs] fills the same messages in place: one message object per output,
 kept and refilled each cycle (rclpy serializes a message when it is published, so the object is free again
 when ``publish`` returns), its poses, markers, points and key/values taken from pools that grow to the
-largest cycle seen. The messages are the dict writers' field for field, the same bytes once serialized
-(tests/python/test_ros_outputs.py); the dict writers stay the reference and what the bags and the
+largest cycle seen. The messages are the dict writers' field for field, the same message once serialized
+and read back (tests/python/test_ros_outputs.py); the dict writers stay the reference and what the bags and the
 in-process link use.
 
 Not thread-safe: one node's single executor calls it.
