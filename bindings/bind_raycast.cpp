@@ -105,6 +105,32 @@ void init_raycast(py::module_& m) {
       },
       py::arg("x0"), py::arg("y0"), py::arg("x1"), py::arg("y1"), py::arg("segments"), py::arg("polygon_ends"));
   m.def(
+      "closest_approach",
+      [](const py::array& robot, const py::array& bodies, const py::array& reach) {
+        std::size_t points = 0, rows = 0, k = 0;
+        const double* r = f64_rows(robot, 2, "robot", points);
+        const double* b = f64_rows(bodies, 2, "bodies", rows);
+        const double* e = f64_rows(reach, 0, "reach", k);
+        if (points < 2) {
+          throw py::value_error("robot: expected at least 2 points (one piece), got " + std::to_string(points));
+        }
+        const std::size_t pieces = points - 1;
+        if (rows != points * k) {
+          throw py::value_error("bodies: expected " + std::to_string(points) + " x " + std::to_string(k) +
+                                " points (one per instant and body), got " + std::to_string(rows));
+        }
+        py::array_t<double> distance({static_cast<py::ssize_t>(pieces), static_cast<py::ssize_t>(k)});
+        py::array_t<double> onset({static_cast<py::ssize_t>(pieces), static_cast<py::ssize_t>(k)});
+        double* d = distance.mutable_data();
+        double* o = onset.mutable_data();
+        {
+          py::gil_scoped_release release;  // the inputs are views the caller holds; the outputs are new
+          atstar::closest_approach(r, pieces, b, k, e, d, o);
+        }
+        return py::make_tuple(distance, onset);
+      },
+      py::arg("robot"), py::arg("bodies"), py::arg("reach"));
+  m.def(
       "grid_clearance",
       [](double x, double y, const py::array& obstacles, double resolution, double map_x, double map_y,
          double map_yaw, double reach) {

@@ -403,4 +403,33 @@ double grid_clearance(double x, double y, FreeRef obstacles, const MapPose& pose
   return best * pose.resolution;
 }
 
+void closest_approach(const double* robot, std::size_t pieces, const double* bodies, std::size_t body_count,
+                      const double* reach, double* distance, double* onset) {
+  // numpy's _closest, operation for operation (this file is built without fused multiply-adds)
+  for (std::size_t p = 0; p < pieces; ++p) {
+    const double rx0 = robot[2 * p], ry0 = robot[2 * p + 1];
+    const double rx1 = robot[2 * p + 2], ry1 = robot[2 * p + 3];
+    const double* c0 = bodies + 2 * p * body_count;
+    const double* c1 = c0 + 2 * body_count;
+    for (std::size_t j = 0; j < body_count; ++j) {
+      const double d0x = rx0 - c0[2 * j], d0y = ry0 - c0[2 * j + 1];
+      const double dvx = (rx1 - rx0) - (c1[2 * j] - c0[2 * j]);
+      const double dvy = (ry1 - ry0) - (c1[2 * j + 1] - c0[2 * j + 1]);
+      const double a = dvx * dvx + dvy * dvy;
+      const double b = d0x * dvx + d0y * dvy;
+      const double c = d0x * d0x + d0y * d0y;
+      const bool moving = a > 0;
+      // np.clip is np.minimum(np.maximum(x, lo), hi): NaN passes through, as it does here
+      const double tau = moving ? std::min(std::max(-b / a, 0.0), 1.0) : 0.0;
+      const double dx = d0x + tau * dvx, dy = d0y + tau * dvy;
+      const double r2 = reach[j] * reach[j];
+      const double disc = std::max(b * b - a * (c - r2), 0.0);
+      const double first = moving ? (-b - std::sqrt(disc)) / a : 0.0;
+      const std::size_t at = p * body_count + j;
+      distance[at] = std::sqrt(dx * dx + dy * dy);
+      onset[at] = c <= r2 ? 0.0 : std::min(std::max(first, 0.0), 1.0);
+    }
+  }
+}
+
 }  // namespace atstar

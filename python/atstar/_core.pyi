@@ -373,6 +373,11 @@ def swept_polygon_clearance(
     segments: npt.NDArray[np.float64],
     polygon_ends: npt.NDArray[np.int32],
 ) -> float: ...
+def closest_approach(
+    robot: npt.NDArray[np.float64],
+    bodies: npt.NDArray[np.float64],
+    reach: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def grid_clearance(
     x: float,
     y: float,

@@ -84,6 +84,18 @@ double signed_clearance(double x, double y, const double* segments, const std::i
 double swept_polygon_clearance(double x0, double y0, double x1, double y1, const double* segments,
                                const std::int32_t* polygon_ends, std::size_t polygon_count);
 
+/// The closest approach of the robot to moving bodies over linear pieces (the simulator's swept
+/// contact count, atstar.sim.contacts). `robot` holds pieces + 1 points (x, y): piece p runs from
+/// point p to point p + 1. `bodies` holds (pieces + 1) x `body_count` points (x, y), instant-major:
+/// body j at instant p is at `bodies` + 2 (p body_count + j), moving linearly between instants.
+/// `reach` holds one distance (m) per body. For each piece p and body j, `distance`[p body_count + j]
+/// receives the least distance (m) between the two over the piece and `onset`[p body_count + j]
+/// the first moment (0..1 of the piece) they come within `reach`[j] of each other (0 when already
+/// within it at the start, 1 when they do not). The arithmetic is the same, operation for
+/// operation, as the numpy reference `_closest` in atstar.sim.contacts (same results).
+void closest_approach(const double* robot, std::size_t pieces, const double* bodies, std::size_t body_count,
+                      const double* reach, double* distance, double* onset);
+
 /// Distance (m) from (x, y) to the nearest obstacle cell of a grid map (the
 /// cells as squares, `pose` as for cast_rays_grid), 0 in or on one, looked for
 /// within `reach` m (`reach` when none is nearer).

@@ -97,6 +97,18 @@ def _closest(r0: Array, r1: Array, c0: Array, c1: Array, reach: Array | float = 
     return np.sqrt((d * d).sum(-1)), onset
 
 
+def _pieces(robot: Array, bodies: Array, reach: Array) -> tuple[Array, Array]:
+    """`_closest()` over every piece of the robot's path ``robot`` ((S + 1, 2): the pieces' ends)
+    against every body of ``bodies`` ((S + 1, k, 2): each at the same instants), within ``reach``
+    (k,) of each: the least distances and the onsets, (S, k) each. In C++
+    (``atstar._core.closest_approach``), the same arithmetic as `_closest()`, which stays as the
+    tests' oracle."""
+    out: tuple[Array, Array] = _core.closest_approach(np.ascontiguousarray(robot, dtype=np.float64),
+                                                      np.ascontiguousarray(bodies, dtype=np.float64).reshape(-1, 2),
+                                                      np.ascontiguousarray(reach, dtype=np.float64))
+    return out
+
+
 class Contacts:
     """Counts the contacts of one run. Call [`step()`][step] once per cycle with the robot's pose
     and command over it and the followed person's positions at its start and end."""
@@ -163,7 +175,7 @@ class Contacts:
         if len(self._disc_r):
             c0, on0 = w.disc_states(t0)
             c1, on1 = w.disc_states(t0 + dt)
-            whole, _ = _closest(robot[0], robot[-1], c0, c1)
+            whole = _pieces(robot[[0, -1]], np.stack([c0, c1]), np.zeros(len(c0)))[0][0]
             gap = whole - self._disc_r - r
             people = self._disc_person & (on0 | on1)
             if people.any():
@@ -173,8 +185,7 @@ class Contacts:
                 states = [w.disc_states(t0 + s) for s in taus[1:-1]]
                 centres = np.stack([c0] + [c for c, _ in states] + [c1])[:, near]  # (S + 1, k, 2)
                 present = np.stack([on0] + [p for _, p in states] + [on1])[:, near]
-                d, onset = _closest(robot[:-1, None], robot[1:, None], centres[:-1], centres[1:],
-                                    self._disc_r[near] + r)  # (S, k)
+                d, onset = _pieces(robot, centres, self._disc_r[near] + r)  # (S, k)
                 d = np.where(present[:-1] | present[1:], d - self._disc_r[near], np.inf)
                 for j, i in enumerate(near):
                     dist[("disc", int(i))] = d[:, j]
@@ -185,9 +196,9 @@ class Contacts:
         p0, p1 = np.asarray(person0, dtype=float), np.asarray(person1, dtype=float)
         self._person = (t0, p0, p1)
         pe = p0 + (p1 - p0) * (taus / dt)[:, None]
-        d, onset = _closest(robot[:-1], robot[1:], pe[:-1], pe[1:], w.person.radius + r)
-        dist[("person", 0)] = d - w.person.radius
-        self._onset[("person", 0)] = onset
+        d, onset = _pieces(robot, pe[:, None, :], np.array([w.person.radius + r]))
+        dist[("person", 0)] = d[:, 0] - w.person.radius
+        self._onset[("person", 0)] = onset[:, 0]
         # the map's walls, at the pieces' ends and at most 1 cm apart along the robot's path
         if w.map is not None:
             dist[("map", 0)] = self._map_pieces(robot)
@@ -304,20 +315,22 @@ class Contacts:
         r = self.radius if threshold is None else threshold
         new: list[Contact] = []
         touching_now: set[tuple[str, int]] = set()
-        any_piece = np.zeros(len(robot) - 1, dtype=bool)
+        any_piece = [False] * (len(robot) - 1)
         for body, d in dist.items():
-            hit = d < r
-            any_piece |= hit
-            touching = body in self._touching
-            for k in np.nonzero(hit != np.concatenate([[touching], hit[:-1]]))[0]:  # where it changes
-                if hit[k]:  # a contact begins in piece k
-                    onset = self._onset.get(body)
-                    new.append(self._event(body, t0 + (k + (0.0 if onset is None else onset[k])) * h, robot,
-                                           int(k), v))
+            hit: list[bool] = (d < r).tolist()
+            before = body in self._touching
+            for k, now in enumerate(hit):
+                if now:
+                    any_piece[k] = True
+                    if not before:  # a contact begins in piece k (its time a numpy float, as round() takes it)
+                        onset = self._onset.get(body)
+                        t = t0 + (np.intp(k) + (0.0 if onset is None else onset[k])) * h
+                        new.append(self._event(body, t, robot, k, v))
+                before = now
             if hit[-1]:
                 touching_now.add(body)
         self._touching = touching_now
-        self.contact_s += float(any_piece.sum()) * h
+        self.contact_s += float(sum(any_piece)) * h
         self._previous = robot
         if self.footprint is not None:
             self._before = self._poses[0]
