@@ -235,4 +235,24 @@ TEST(visible_fraction_counts_the_rays_that_reach_each_body) {
   CHECK_EQ(out[0], 0.0);
 }
 
+TEST(closest_approach_over_pieces_against_moving_bodies) {
+  // the robot drives along x from (-2, 0) to (2, 0) in two pieces; body 0 stands at (0, 1), body 1
+  // walks from (1, -1) to (1, 1) (at (1, 0) halfway through the second piece), body 2 moves with the robot
+  const double robot[] = {-2.0, 0.0, 0.0, 0.0, 2.0, 0.0};
+  const double bodies[] = {0.0, 1.0, 1.0, -3.0, -2.0, 3.0,   // instant 0
+                           0.0, 1.0, 1.0, -1.0, 0.0, 3.0,    // instant 1
+                           0.0, 1.0, 1.0, 1.0, 2.0, 3.0};    // instant 2
+  const double reach[] = {0.5, 0.3, 4.0};
+  double distance[6], onset[6];
+  closest_approach(robot, 2, bodies, 3, reach, distance, onset);
+  CHECK_EQ(distance[0], 1.0);  // piece 0 ends beneath the standing body
+  CHECK_EQ(onset[0], 1.0);     // never within 0.5 of it
+  CHECK_EQ(distance[3], 1.0);
+  CHECK_EQ(distance[4], 0.0);  // piece 1: robot and walker meet at (1, 0)
+  CHECK_NEAR(onset[4], 0.5 - 0.3 / std::sqrt(8.0), 1e-12);  // closing at sqrt(8) per piece
+  CHECK_EQ(distance[2], 3.0);  // no relative motion: the distance stands
+  CHECK_EQ(onset[2], 0.0);     // within reach from the start
+  CHECK_EQ(onset[5], 0.0);
+}
+
 ATSTAR_TEST_MAIN
