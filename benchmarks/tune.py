@@ -41,6 +41,7 @@ the commit) and prints it as it goes.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import subprocess
@@ -318,6 +319,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--planners", default=",".join(SPACES), help="the tuned planners (default: all)")
     ap.add_argument("--out", default=str(REPO / "docs" / "tuning.txt"), help="the file written ('-': none)")
+    ap.add_argument("--json", default="", help="also write the winners here as JSON (benchmarks/final.py reads it)")
     args = ap.parse_args()
     if args.budget < 2 or args.scenes < 1 or args.workers < 1:
         ap.error("--budget must be >= 2, --scenes and --workers >= 1")
@@ -410,6 +412,24 @@ def main() -> None:
     if args.out != "-":
         Path(args.out).write_text("\n".join(lines) + "\n", encoding="utf-8")
         print(f"wrote {args.out}", file=sys.stderr)
+    if args.json:
+        Path(args.json).write_text(json.dumps(winners_json(winners, base_path, args), indent=1) + "\n",
+                                   encoding="utf-8")
+        print(f"wrote {args.json}", file=sys.stderr)
+
+
+def winners_json(winners: dict[str, tuple[Result | None, str, int]], base_path: float,
+                 args: argparse.Namespace) -> dict[str, Any]:
+    """The winners as plain data: each planner's parameters (tuples as lists), score, measures and note."""
+    out: dict[str, Any] = {"commit": commit(), "budget": args.budget, "scenes": args.scenes,
+                           "astar_path_m": base_path, "winners": {}}
+    for kind, (best, note, total) in winners.items():
+        out["winners"][kind] = None if best is None else {
+            "params": {k: list(v) if isinstance(v, tuple) else v for k, v in best.params.items()},
+            "score": best.score, "round": best.round, "configurations": total, "note": note,
+            "qualifies": bool(best.at_fault_runs == 0 and best.mean("path_length_m") <= PATH_SLACK * base_path),
+            "means": {k: best.mean(k) for k in MEASURES}}
+    return out
 
 
 if __name__ == "__main__":
