@@ -73,6 +73,8 @@ nav:
       - Every contact counted: contacts.md
       - The evaluation's tables: evaluation.md
       - Tuning: tuning.md
+      - The final evaluation's plan: evaluation-plan.md
+      - The final evaluation: results-final.md
   - Benchmarks: benchmarks.md
   - Hardening: hardening.md
   - Conventions: conventions.md

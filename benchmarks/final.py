@@ -580,12 +580,14 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
 
 
 def _describe(f: Family) -> str:
+    """A family's scenes in words (a rehearsal's: its development stand-ins)."""
     if f.kind == "generated":
         return f"generated `{f.family}`, indices {f.indices[0]}-{f.indices[1]}, {f.duration:g} s"
     if f.kind == "circle":
         return (f"circle crossing, {f.humans} humans, {f.setting}, {f.model}, indices "
                 f"{f.indices[0]}-{f.indices[1]}")
-    return f"`{f.file}.txt`, every track of 10 s or more" + (f", {f.boxes} boxes" if f.kind == "mixed" else "")
+    return f"`{f.file}.txt`, every track of 10 s or more (a rehearsal: the first few)" + (
+        f", {f.boxes} boxes" if f.kind == "mixed" else "")
 
 
 def target_check(plan: Plan, fams: dict[str, Family], rows: dict[str, list[dict]], rec: str) -> list[str]:
@@ -600,7 +602,8 @@ def target_check(plan: Plan, fams: dict[str, Family], rows: dict[str, list[dict]
         others = [c for c in f.planners if c != rec and any(r["config"] == c for r in rs)]
         for m in PRIMARY:
             verdicts = {c: paired(rs, rec, c, m, ties.get(m, 0.0)) for c in others}
-            missed = [f"{c} {s['mean']:+.2f} [{s['lo']:+.2f}, {s['hi']:+.2f}] ({s['verdict']})"
+            missed = [f"{c}: fewer than two paired scenes" if s is None else
+                      f"{c} {s['mean']:+.2f} [{s['lo']:+.2f}, {s['hi']:+.2f}] ({s['verdict']})"
                       for c, s in verdicts.items() if s is None or s["verdict"] != "below"]
             out.append(f"| §5 smallest mean {LABEL[m]} | {name} | {len(others) - len(missed)} of {len(others)} "
                        f"intervals below zero | {'met' if not missed else 'missed: ' + '; '.join(missed)} |")
@@ -672,7 +675,7 @@ def anchors_section(plan: Plan, rows: dict[str, list[dict]], rec: str) -> list[s
 
 def report(plan: Plan, commit: str, tuning: dict[str, Any], rec: str, why: str, rows: dict[str, list[dict]],
            rehearsal: bool, load: str) -> str:
-    fams = {f.name: f for f in plan.families}
+    fams = {f.name: rehearsal_family(f, plan.rehearsal) if rehearsal else f for f in plan.families}
     title = "Rehearsal (development scenes only, NOT the final result)" if rehearsal else "Final evaluation"
     out = [f"# {title}: commit {commit}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", "",
            f"`python benchmarks/final.py{' --rehearse' if rehearsal else ''}` on commit {commit}; {load}. "
@@ -703,6 +706,7 @@ def add_to_results(text: str, commit: str, path: Path) -> None:
             f"{'run' if same == 1 else 'runs'} on it stay{'s' if same == 1 else ''} above, not overwritten.\n"
             if same else "")
     header = "" if old else "# Final evaluation (issue 33 §4)\n\nWritten by `benchmarks/final.py`; every run stays.\n"
+    # (docs/results-final.md starts as a page saying so; a run is added after what is there)
     path.write_text(old + header + f"\n<!-- final run {runs + 1} on {commit} -->\n" + note
                     + "\n" + _demote(text) + "\n", encoding="utf-8")
 
@@ -720,9 +724,9 @@ def rehearsal_family(f: Family, r: dict[str, Any]) -> Family:
     from dataclasses import replace
 
     if f.kind == "generated":
-        return replace(f, indices=tuple(r["indices"]))  # type: ignore[arg-type]
+        return replace(f, indices=tuple(r["indices"]))
     if f.kind == "circle":
-        return replace(f, indices=tuple(r["circle_indices"]))  # type: ignore[arg-type]
+        return replace(f, indices=tuple(r["circle_indices"]))
     return replace(f, file=r["files"].get(f.file, f.file))
 
 
@@ -769,6 +773,17 @@ def _tuning_runs(plan: Plan) -> int:
 
 # --------------------------------------------------------------------------------- the command
 
+def run_folder(base: Path, commit: str) -> Path:
+    """The output folder of a run on ``commit``: final/COMMIT, an unfinished run's to resume it;
+    after a finished run (its report.md written) a re-run gets final/COMMIT-run2, -run3, ..."""
+    k = 1
+    while True:
+        path = base / (commit if k == 1 else f"{commit}-run{k}")
+        if not (path / "report.md").exists():
+            return path
+        k += 1
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--rehearse", action="store_true", help="the pipeline on development scenes, into a temp folder")
@@ -803,7 +818,7 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     commit = git(REPO, "rev-parse", "--short", "HEAD").stdout.strip() or "unknown"
-    out = Path(args.out) if args.out else (REPO / "final" / commit if final else
+    out = Path(args.out) if args.out else (run_folder(REPO / "final", commit) if final else
                                            Path(tempfile.mkdtemp(prefix="atstar-final-")))
     out.mkdir(parents=True, exist_ok=True)
     log = open(out / "progress.log", "a", encoding="utf-8")

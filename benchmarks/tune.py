@@ -32,7 +32,7 @@ Also run at the winners, untuned: plain A* (no parameters) and AT* without odome
 ("atstar_no_odometry": the follower is given no odometry, so the tracker, the obstacle
 memory and the window are carried by its own last command, executed for dt).
 
-    python benchmarks/tune.py [--budget 16] [--scenes 40] [--workers 2] [--out docs/tuning.txt]
+    python benchmarks/tune.py [--budget 16] [--scenes 40] [--workers 2] [--out docs/tuning.txt] [--json FILE]
 
 writes ``--out`` (ranges, budgets, every configuration's measures, winners, edge flags,
 the commit) and prints it as it goes.
