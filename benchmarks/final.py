@@ -737,32 +737,38 @@ def rehearsal_tasks(f: Family, r: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def estimate(plan: Plan, winners: dict[str, Any], workers: int, per: int, say: Callable[[str], None]) -> float:
-    """Per-run wall times on ``per`` development scenes of every family and configuration (one
-    process), times the plan's counts, over ``workers`` cores: the final run's estimated seconds."""
+    """CPU seconds per run on ``per`` development scenes of every family and configuration (one
+    process; CPU time, not wall time, so that the other users of a shared machine inflate it
+    less), their mean times the plan's counts, over ``workers`` free cores: the final run's
+    estimated seconds."""
     r = plan.rehearsal
     total = 0.0
-    say(f"{'family':<24} {'configuration':<20} {'s / run':>8} {'runs':>6} {'core-s':>8}")
+    say(f"{'family':<24} {'configuration':<20} {'cpu s/run':>9} {'runs':>6} {'core-s':>8}")
     for f in plan.families:
         dev = rehearsal_tasks(f, r)[:per]
         final_count = len(family_tasks(f))  # (a file's scenes are counted from its tracks: nothing runs)
         for c in f.planners:
-            kind = c
-            walls = [run_task((t, c, kind, planner_params(kind, winners), False))["wall_s"] for t in dev]
-            s = float(np.median(walls))
+            cpu = []
+            for t in dev:
+                t0 = time.process_time()
+                run_task((t, c, c, planner_params(c, winners), False))
+                cpu.append(time.process_time() - t0)
+            s = float(np.mean(cpu))
             total += s * final_count
-            say(f"{f.name:<24} {c:<20} {s:8.3f} {final_count:6d} {s * final_count:8.0f}")
+            say(f"{f.name:<24} {c:<20} {s:9.3f} {final_count:6d} {s * final_count:8.0f}")
     tune_runs = _tuning_runs(plan)
-    walls = []
-    for spec in tune.scenes(2)[:1] + tune.scenes(2)[2:3]:
-        for k in ("astar", "atstar", "biased"):
-            t0 = time.perf_counter()
-            tune.one((k, planner_params(k, winners) if k != "astar" else {}, spec, 0))
-            walls.append(time.perf_counter() - t0)
-    tune_s = float(np.median(walls)) * tune_runs
-    say(f"{'tuning':<24} {'(every planner)':<20} {np.median(walls):8.3f} {tune_runs:6d} {tune_s:8.0f}"
+    cpu = []
+    for spec in tune.scenes(per):  # (the tuning scenes: indices 10000 on)
+        for k in ("astar", "atstar", "atstar_history", "biased", "homotopy", "vfh"):
+            t0 = time.process_time()
+            tune.one((k, planner_params(k, winners), spec, 0))
+            cpu.append(time.process_time() - t0)
+    tune_s = float(np.mean(cpu)) * tune_runs
+    say(f"{'tuning':<24} {'(every planner)':<20} {np.mean(cpu):9.3f} {tune_runs:6d} {tune_s:8.0f}"
         "  (at most: every planner widened once)")
     wall = (total + tune_s) / workers
-    say(f"estimate: {total:.0f} + {tune_s:.0f} core-s = {wall / 60:.0f} min on {workers} free cores")
+    say(f"estimate: {total:.0f} s of families + {tune_s:.0f} s of tuning = {total + tune_s:.0f} CPU s: "
+        f"{wall / 60:.0f} min on {workers} free cores")
     return wall
 
 

@@ -28,7 +28,8 @@ def test_the_plan_parses_and_holds_what_section_5_needs() -> None:
     assert set(roles) == {"static", "walking", "ucy", "crowd"}
     for f in roles.values():  # §5 compares the recommended with every other planner there
         assert f.planners == plan.configurations
-    crowd = roles["crowd"]
+    crowd = next(f for f in plan.families if f.name == plan.targets["circle_contacts"]["family"])
+    assert crowd.role == "crowd"
     assert (crowd.humans, crowd.setting, crowd.count()) == (5, "invisible", 500)
     assert plan.targets["circle_contacts"]["min_runs"] <= crowd.count()
     for f in plan.families:  # the recommended is one of the candidates: every family runs both
