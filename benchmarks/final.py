@@ -430,12 +430,14 @@ def scene(task: dict[str, Any]) -> dict[str, Any]:
     return pedestrian_scenario(task["path"], task["follow"])
 
 
-COLUMNS = ["family", "scenario", "seed", "config", "kind", *METRICS, "drove_into", "final_distance_m", "wall_s"]
+COLUMNS = ["family", "scenario", "seed", "config", "kind", *METRICS, "drove_into", "struck_stopped", "struck_driving",
+           "avoidable", "not_avoidable", "final_distance_m", "wall_s"]
 
 
 def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool]) -> dict[str, Any]:
     """One scene with one configuration -> one row. Refuses a held-out scene unless ``final``."""
     from atstar.sim import simulate
+    from atstar.sim.avoidability import label_contacts
 
     task, config, kind, params, final = job
     if not final and is_held_out(task):
@@ -446,23 +448,33 @@ def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool]) -> dict
     wall = time.perf_counter() - t0
     m = r.metrics
     d = np.hypot(r.log["person_x"] - r.log["robot_x"], r.log["person_y"] - r.log["robot_y"])
+    labels = label_contacts(r)  # each counted contact's cause and avoidability (after the timed run)
+    causes = [lab.cause for lab in labels]
     return {"family": task["family"], "scenario": task["scenario"], "seed": task["seed"], "config": config,
             "kind": kind, **{k: m[k] for k in METRICS},
             "drove_into": sum(c.person and c.at_fault for c in r.contacts if not c.appeared),
+            "struck_stopped": causes.count("struck while stopped"), "struck_driving": causes.count("struck while driving"),
+            "avoidable": sum(lab.avoidable for lab in labels), "not_avoidable": sum(not lab.avoidable for lab in labels),
             "final_distance_m": round(float(d[-1]), 4) if len(d) else None, "wall_s": round(wall, 4)}
 
 
 def run_family(jobs: list[tuple[Any, ...]], path: Path, workers: int, say: Callable[[str], None]) -> list[dict]:
     """Run ``jobs`` into the CSV at ``path``, skipping those already in it (resumable); all its rows."""
     done: set[tuple[str, str, str]] = set()
-    if path.exists():
+    if path.exists():  # resumed: keep the whole rows (an interrupted write may have left half of one)
         with open(path, newline="") as fh:
-            done = {(r["scenario"], r["seed"], r["config"]) for r in csv.DictReader(fh)}
+            whole = [r for r in csv.DictReader(fh) if None not in r.values() and None not in r]
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=COLUMNS)
+            w.writeheader()
+            w.writerows(whole)
+        done = {(r["scenario"], r["seed"], r["config"]) for r in whole}
+        say(f"  {path.stem}: resumed, {len(done)} runs there")
     todo = [j for j in jobs if (j[0]["scenario"], str(j[0]["seed"]), j[1]) not in done]
     t0 = time.time()
     with open(path, "a", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=COLUMNS)
-        if not done:
+        if fh.tell() == 0:
             w.writeheader()
         with multiprocessing.Pool(workers) as pool:
             for i, row in enumerate(pool.imap(run_task, todo, chunksize=2), 1):
@@ -547,10 +559,10 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
     configs = [c for c in f.planners if any(r["config"] == c for r in rows)]
     n_scenes = len({(r["scenario"], r["seed"]) for r in rows})
     out = [f"### {f.name} ({n_scenes} scenes; {_describe(f)})", ""]
-    out += ["| configuration | runs | with a contact | drove into | success | timeouts | path vs A\\* | "
-            + " | ".join(LABEL[m] for m in PRIMARY + ("omega_limit_s", "stalled_s", "min_gap_people_m",
-                                                       "following_zone_ratio")) + " |",
-            "|---|---:|---:|---:|---:|---:|---:|" + "---:|" * 8]
+    out += ["| configuration | runs | with a contact | drove into | contacts: avoidable / not | success | timeouts | "
+            "path vs A\\* | " + " | ".join(LABEL[m] for m in PRIMARY + ("omega_limit_s", "stalled_s", "min_gap_people_m",
+                                                                       "following_zone_ratio")) + " |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|" + "---:|" * 8]
     for c in configs:
         rs = [r for r in rows if r["config"] == c]
         n = len(rs)
@@ -559,7 +571,9 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
                                                                  "following_zone_ratio")]
         out.append(f"| {c}{' (recommended)' if c == rec else ''} | {n} | "
                    f"{rate(sum((r['collisions'] or 0) > 0 for r in rs), n)} | "
-                   f"{rate(sum((r['drove_into'] or 0) > 0 for r in rs), n)} | {rate(sum(r['success'] for r in rs), n)} | "
+                   f"{rate(sum((r['drove_into'] or 0) > 0 for r in rs), n)} | "
+                   f"{int(sum(r['avoidable'] or 0 for r in rs))} / {int(sum(r['not_avoidable'] or 0 for r in rs))} | "
+                   f"{rate(sum(r['success'] for r in rs), n)} | "
                    f"{sum(r['timeout'] for r in rs)} | {'-' if p is None else f'{100 * p:+.1f} %'} | "
                    + " | ".join(cells) + " |")
     out += ["", f"Paired per scene, {rec} minus each configuration: mean [95 % t interval]; wins / ties / "
@@ -706,7 +720,6 @@ def add_to_results(text: str, commit: str, path: Path) -> None:
             f"{'run' if same == 1 else 'runs'} on it stay{'s' if same == 1 else ''} above, not overwritten.\n"
             if same else "")
     header = "" if old else "# Final evaluation (issue 33 §4)\n\nWritten by `benchmarks/final.py`; every run stays.\n"
-    # (docs/results-final.md starts as a page saying so; a run is added after what is there)
     path.write_text(old + header + f"\n<!-- final run {runs + 1} on {commit} -->\n" + note
                     + "\n" + _demote(text) + "\n", encoding="utf-8")
 
@@ -823,7 +836,9 @@ def main(argv: list[str] | None = None) -> int:
         print("final.py: --tuning: the final run tunes on its own commit (rehearsal and estimate only)",
               file=sys.stderr)
         return 2
-    commit = git(REPO, "rev-parse", "--short", "HEAD").stdout.strip() or "unknown"
+    head = git(REPO, "rev-parse", "--short", "HEAD").stdout.strip() or "unknown"
+    # the final run names the plan's commit (HEAD differs from it in docs/ at most); a rehearsal HEAD
+    commit = git(REPO, "rev-parse", "--short", plan.commit).stdout.strip() if final and plan.commit else head
     out = Path(args.out) if args.out else (run_folder(REPO / "final", commit) if final else
                                            Path(tempfile.mkdtemp(prefix="atstar-final-")))
     out.mkdir(parents=True, exist_ok=True)
@@ -834,7 +849,8 @@ def main(argv: list[str] | None = None) -> int:
         log.write(line + "\n")
         log.flush()
 
-    load = f"load {os.getloadavg()[0]:.1f} at the start"
+    load = f"load {os.getloadavg()[0]:.1f} at the start" + ("" if commit == head else f"; run from HEAD {head}, "
+                                                              "the same code (docs/ may differ)")
     say(f"final.py {'rehearsal' if args.rehearse else 'estimate' if args.estimate else 'FINAL RUN'} on {commit}, "
         f"{args.workers} workers, {load}; output {out}")
     r = plan.rehearsal

@@ -197,3 +197,19 @@ def test_a_rerun_gets_its_own_folder_and_an_unfinished_one_is_resumed(tmp_path) 
     assert final.run_folder(tmp_path, "abc1234") == tmp_path / "abc1234"
     (tmp_path / "abc1234" / "report.md").write_text("done")
     assert final.run_folder(tmp_path, "abc1234") == tmp_path / "abc1234-run2"
+
+
+def test_a_resumed_family_keeps_its_whole_rows_and_drops_a_half_written_one(tmp_path) -> None:
+    path = tmp_path / "static.csv"
+    row = {k: "1" for k in final.COLUMNS}
+    lines = [",".join(final.COLUMNS)]
+    for i in range(2):
+        lines.append(",".join({**row, "scenario": f"static-{i}", "seed": str(i), "config": "astar",
+                               "success": "True", "timeout": "False"}[k] for k in final.COLUMNS))
+    lines.append("static-2,2,astar")  # the run that was being written when the sweep stopped
+    path.write_text("\n".join(lines) + "\n")
+    jobs = [({"scenario": f"static-{i}", "seed": i}, "astar", "astar", {}, False) for i in range(2)]
+    said: list[str] = []
+    rows = final.run_family(jobs, path, 1, said.append)  # both done: nothing runs
+    assert [r["scenario"] for r in rows] == ["static-0", "static-1"]
+    assert path.read_text().count("\n") == 3 and "resumed, 2 runs" in said[0]
