@@ -546,13 +546,16 @@ def path_ratio(rows: list[dict[str, Any]], config: str) -> float | None:
 # --------------------------------------------------------------------------------- the report
 
 PRIMARY = ("angular_jerk_applied_mean", "omega_swings", "max_heading_change_deg", "p95_heading_change_deg")
+FIELD = ("path_length_m", "speed_mean_mps", "accel_max_mps2", "jerk_applied_mean", "jerk_applied_max", "min_ttc_s",
+         "intrusion_s", "max_heading_change_unchanged_deg", "p95_heading_change_unchanged_deg")
 LABEL = {"angular_jerk_applied_mean": "angular jerk (rad/s³)", "omega_swings": "ω swings / run",
          "omega_limit_s": "at the ω limit (s)", "max_heading_change_deg": "max \\|Δγ\\| (°)",
          "p95_heading_change_deg": "p95 \\|Δγ\\| (°)", "max_heading_change_unchanged_deg": "max \\|Δγ\\| unchanged (°)",
          "p95_heading_change_unchanged_deg": "p95 \\|Δγ\\| unchanged (°)", "path_length_m": "path (m)",
          "stalled_s": "stalled (s)", "min_gap_people_m": "min gap to people (m)", "intrusion_s": "intrusion (s)",
          "min_ttc_s": "min TTC (s)", "speed_mean_mps": "mean speed (m/s)", "jerk_applied_mean": "jerk (m/s³)",
-         "following_zone_ratio": "following zone"}
+         "following_zone_ratio": "following zone", "accel_max_mps2": "max accel. (m/s²)",
+         "jerk_applied_max": "max jerk (m/s³)"}
 
 
 def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[str, float]) -> list[str]:
@@ -576,6 +579,14 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
                    f"{rate(sum(r['success'] for r in rs), n)} | "
                    f"{sum(r['timeout'] for r in rs)} | {'-' if p is None else f'{100 * p:+.1f} %'} | "
                    + " | ".join(cells) + " |")
+    out += ["", "The field's measures (Francis et al., ACM THRI 2025) and the heading over the cycles the safety "
+                "layer left alone; means ± the 95 % t half-width:", "",
+            "| configuration | " + " | ".join(LABEL[m] for m in FIELD) + " | safety changed the command |",
+            "|---|" + "---:|" * (len(FIELD) + 1)]
+    for c in configs:
+        rs = [r for r in rows if r["config"] == c]
+        out.append(f"| {c} | " + " | ".join(mean_ci([r[m] for r in rs]) for m in FIELD)
+                   + f" | {mean_ci([r['safety_changed_ratio'] for r in rs])} |")
     out += ["", f"Paired per scene, {rec} minus each configuration: mean [95 % t interval]; wins / ties / "
                 "losses of the recommended (a tie: within the plan's tolerance); below / tie / above zero.", "",
             "| against | " + " | ".join(LABEL[m] for m in PRIMARY) + " | runs with a contact (rec. / other) |",
