@@ -67,8 +67,8 @@ class PlanError(ValueError):
 # ---------------------------------------------------------------------------------------------- the plan
 
 #: The plan's keys and what each must be (the doc's yaml block; nothing else is read).
-TOP_KEYS = ("commit", "configurations", "tuning", "recommendation", "statistics", "families", "targets",
-            "anchors", "rehearsal", "output")
+TOP_KEYS = ("commit", "configurations", "labelled", "tuning", "recommendation", "statistics", "families",
+            "targets", "anchors", "rehearsal", "output")
 CONFIGURATIONS = ("atstar", "atstar_history", "atstar_no_odometry", "astar", "heading_penalty", "biased",
                   "hysteresis", "homotopy", "vfh")
 FAMILY_KINDS = ("generated", "pedestrians", "mixed", "circle")
@@ -108,6 +108,7 @@ class Family:
 class Plan:
     commit: str | None
     configurations: tuple[str, ...]
+    labelled: tuple[str, ...]  # the configurations whose contacts are labelled (cause, avoidability)
     tuning: dict[str, int]
     recommendation: dict[str, Any]
     statistics: dict[str, Any]
@@ -203,7 +204,8 @@ def parse_plan(text: str) -> Plan:
     _check_rehearsal(raw["rehearsal"])
     if not isinstance(raw["output"], dict) or not str(raw["output"].get("results", "")).startswith("docs/"):
         raise _bad("output.results", raw["output"], "a page under docs/ ({results: docs/results-final.md})")
-    return Plan(commit, configs, tuning, {**rec, "candidates": cands}, stats, families, dict(raw["targets"]),
+    labelled = _names("labelled", raw["labelled"], configs)
+    return Plan(commit, configs, labelled, tuning, {**rec, "candidates": cands}, stats, families, dict(raw["targets"]),
                 list(raw["anchors"]), dict(raw["rehearsal"]), dict(raw["output"]),
                 _section(text, "What changed since the last release"))
 
@@ -434,12 +436,13 @@ COLUMNS = ["family", "scenario", "seed", "config", "kind", *METRICS, "drove_into
            "avoidable", "not_avoidable", "final_distance_m", "wall_s"]
 
 
-def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool]) -> dict[str, Any]:
-    """One scene with one configuration -> one row. Refuses a held-out scene unless ``final``."""
+def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool, bool]) -> dict[str, Any]:
+    """One scene with one configuration -> one row. Refuses a held-out scene unless ``final``;
+    labels the counted contacts (cause, avoidability) when ``label``."""
     from atstar.sim import simulate
     from atstar.sim.avoidability import label_contacts
 
-    task, config, kind, params, final = job
+    task, config, kind, params, final, label = job
     if not final and is_held_out(task):
         raise RuntimeError(f"{task['scenario']}: a held-out scene outside the final run")
     link = tune.NoOdometry if kind == "atstar_no_odometry" else None
@@ -448,13 +451,15 @@ def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool]) -> dict
     wall = time.perf_counter() - t0
     m = r.metrics
     d = np.hypot(r.log["person_x"] - r.log["robot_x"], r.log["person_y"] - r.log["robot_y"])
-    labels = label_contacts(r)  # each counted contact's cause and avoidability (after the timed run)
+    # each counted contact's cause and avoidability (after the timed run; seconds a contact in a dense crowd)
+    labels = label_contacts(r) if label else []
     causes = [lab.cause for lab in labels]
     return {"family": task["family"], "scenario": task["scenario"], "seed": task["seed"], "config": config,
             "kind": kind, **{k: m[k] for k in METRICS},
             "drove_into": sum(c.person and c.at_fault for c in r.contacts if not c.appeared),
             "struck_stopped": causes.count("struck while stopped"), "struck_driving": causes.count("struck while driving"),
-            "avoidable": sum(lab.avoidable for lab in labels), "not_avoidable": sum(not lab.avoidable for lab in labels),
+            "avoidable": sum(lab.avoidable for lab in labels) if label else None,
+            "not_avoidable": sum(not lab.avoidable for lab in labels) if label else None,
             "final_distance_m": round(float(d[-1]), 4) if len(d) else None, "wall_s": round(wall, 4)}
 
 
@@ -575,7 +580,7 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
         out.append(f"| {c}{' (recommended)' if c == rec else ''} | {n} | "
                    f"{rate(sum((r['collisions'] or 0) > 0 for r in rs), n)} | "
                    f"{rate(sum((r['drove_into'] or 0) > 0 for r in rs), n)} | "
-                   f"{int(sum(r['avoidable'] or 0 for r in rs))} / {int(sum(r['not_avoidable'] or 0 for r in rs))} | "
+                   f"{_labels(rs)} | "
                    f"{rate(sum(r['success'] for r in rs), n)} | "
                    f"{sum(r['timeout'] for r in rs)} | {'-' if p is None else f'{100 * p:+.1f} %'} | "
                    + " | ".join(cells) + " |")
@@ -602,6 +607,13 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
         hits = [sum((r["collisions"] or 0) > 0 for r in rows if r["config"] == x) for x in (rec, c)]
         out.append(f"| {c} | " + " | ".join(cells) + f" | {hits[0]} / {hits[1]} |")
     return out + [""]
+
+
+def _labels(rs: list[dict[str, Any]]) -> str:
+    """Avoidable / not avoidable counted contacts, or "not labelled" (a configuration the plan does not label)."""
+    if any(r["avoidable"] is None for r in rs):
+        return "not labelled"
+    return f"{int(sum(r['avoidable'] for r in rs))} / {int(sum(r['not_avoidable'] for r in rs))}"
 
 
 def _describe(f: Family) -> str:
@@ -775,7 +787,7 @@ def estimate(plan: Plan, winners: dict[str, Any], workers: int, per: int, say: C
             cpu = []
             for t in dev:
                 t0 = time.process_time()
-                run_task((t, c, c, planner_params(c, winners), False))
+                run_task((t, c, c, planner_params(c, winners), False, c in plan.labelled))
                 cpu.append(time.process_time() - t0)
             s = float(np.mean(cpu))
             total += s * final_count
@@ -883,7 +895,7 @@ def main(argv: list[str] | None = None) -> int:
     rows: dict[str, list[dict]] = {}
     for f in plan.families:
         ts = family_tasks(f) if final else rehearsal_tasks(f, r)
-        jobs = [(t, c, c, planner_params(c, winners), final) for t in ts for c in f.planners]
+        jobs = [(t, c, c, planner_params(c, winners), final, c in plan.labelled) for t in ts for c in f.planners]
         say(f"{f.name}: {len(ts)} scenes x {len(f.planners)} configurations = {len(jobs)} runs")
         rows[f.name] = run_family(jobs, out / f"{f.name}.csv", args.workers, say)
     text = report(plan, commit, tuning, rec, why, rows, not final,

@@ -177,7 +177,7 @@ def test_a_held_out_scene_is_refused_outside_the_final_run() -> None:
     plan = final.parse_plan(PLAN_TEXT)
     task = final.family_tasks(plan.families[0])[0]
     with pytest.raises(RuntimeError, match="held-out"):
-        final.run_task((task, "astar", "astar", {}, False))
+        final.run_task((task, "astar", "astar", {}, False, False))
 
 
 def test_a_rerun_on_the_same_commit_keeps_both(tmp_path) -> None:
@@ -208,7 +208,7 @@ def test_a_resumed_family_keeps_its_whole_rows_and_drops_a_half_written_one(tmp_
                                "success": "True", "timeout": "False"}[k] for k in final.COLUMNS))
     lines.append("static-2,2,astar")  # the run that was being written when the sweep stopped
     path.write_text("\n".join(lines) + "\n")
-    jobs = [({"scenario": f"static-{i}", "seed": i}, "astar", "astar", {}, False) for i in range(2)]
+    jobs = [({"scenario": f"static-{i}", "seed": i}, "astar", "astar", {}, False, False) for i in range(2)]
     said: list[str] = []
     rows = final.run_family(jobs, path, 1, said.append)  # both done: nothing runs
     assert [r["scenario"] for r in rows] == ["static-0", "static-1"]
