@@ -160,6 +160,11 @@ def run(cycles: int, subscribed: bool, profile: bool) -> dict[str, list[float]]:
     profiler = cProfile.Profile() if profile else None
     collections = _Collections()
     gc.callbacks.append(collections)
+    import atstar.ros.node as node_module
+
+    gc.collect()  # the messages built above: not a collection for the timed cycles to meet
+    if hasattr(node_module, "settle_memory"):  # what the node's run() does before it spins (not on bb3a44f)
+        node_module.settle_memory()
     for k, cycle in enumerate(msgs):
         if k == 20:
             collections.timing = True

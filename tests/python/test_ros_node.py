@@ -243,3 +243,16 @@ def test_path_window_and_markers_are_built_only_for_a_subscriber(bench):
     b.test.spin_until(lambda: len(got) >= 3, 5, "three marker arrays")
     assert built["markers"] >= 3 and built["path"] == built["window"] == 0
     assert got[-1].markers[0].action == 3 and got[-1].markers[0].header.frame_id == "base_link"
+
+
+def test_settle_memory_leaves_the_objects_made_so_far_out_of_later_collections():
+    import gc
+
+    from atstar.ros.node import settle_memory
+
+    assert gc.get_freeze_count() == 0  # pytest's process has not frozen anything
+    try:
+        settle_memory()
+        assert gc.get_freeze_count() > 10_000  # the interpreter, rclpy, numpy, atstar
+    finally:
+        gc.unfreeze()

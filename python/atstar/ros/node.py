@@ -31,6 +31,7 @@ lifecycle, the clock and the watchdog.
 
 from __future__ import annotations
 
+import gc
 import math
 import signal
 import sys
@@ -61,7 +62,7 @@ from .inputs import FollowerInputs, choose_nearest_ahead, choose_track, describe
 from .outputs import NodeOutputs
 from .params import follower_config, mounts, parameters
 
-__all__ = ["NODE_NAME", "FollowerNode", "main", "sensor_qos"]
+__all__ = ["NODE_NAME", "FollowerNode", "main", "sensor_qos", "settle_memory"]
 
 NODE_NAME = "atstar_follower"
 #: The watchdog's period (s): a stream stopped for stale_timeout (0.5 s) is answered within 0.55 s.
@@ -501,6 +502,17 @@ class FollowerNode(LifecycleNode):
         return response
 
 
+def settle_memory() -> None:
+    """Collect Python's garbage once, then leave every object made so far (rclpy, numpy, the messages'
+    classes, the follower: some 40,000) out of the later collections (``gc.freeze()``), as ``run()`` does
+    before it spins. A full collection walks them all, from inside whichever callback triggers it: in
+    the node's process it took 33-36 ms at load 2.7 (``benchmarks/ros2_node.py`` on bb3a44f and d034071,
+    2026-12-25; 170-220 ms at load 13), and 0.005 ms after the freeze. In the steady state they are rare
+    (none in 2,000 cycles of that benchmark): this bounds a rare long stall, not the median."""
+    gc.collect()
+    gc.freeze()
+
+
 def _executor() -> Any:
     """rclpy's EventsExecutor (Jazzy's, experimental; callbacks in the order their events arrived, without the
     per-wake-up wait-set rebuild that costs the default executor ~1 ms here), else the single-threaded one."""
@@ -536,6 +548,7 @@ def run(autostart: bool = True, args: list[str] | None = None) -> int:
                 node.trigger_activate()
         executor = _executor()
         executor.add_node(node)
+        settle_memory()
         while rclpy.ok() and not stop:  # not executor.spin(): the EventsExecutor's does not return at Ctrl-C
             executor.spin_once(timeout_sec=0.1)
     except ExternalShutdownException:
