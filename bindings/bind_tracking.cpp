@@ -135,6 +135,47 @@ void init_tracking(py::module_& m) {
       py::arg("points"), py::arg("gap"), py::arg("body_radius"), py::arg("segments"), py::arg("old"),
       py::arg("previous"));
 
+  m.def(
+      "predict_bodies",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& xy,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& velocity,
+         const py::array_t<bool, py::array::c_style | py::array::forcecast>& confirmed,
+         const py::array_t<bool, py::array::c_style | py::array::forcecast>& seen,
+         const py::array_t<bool, py::array::c_style | py::array::forcecast>& still,
+         const py::array_t<bool, py::array::c_style | py::array::forcecast>& followed,
+         std::optional<std::array<double, 4>> first,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& times) -> py::object {
+        std::size_t k = 0, kv = 0, steps = 0;
+        const double* p = f64_rows(xy, 2, "xy", k);
+        const double* v = f64_rows(velocity, 2, "velocity", kv);
+        const double* t = f64_rows(times, 0, "times", steps);
+        if (kv != k) {
+          throw py::value_error("velocity: expected " + std::to_string(k) + " rows (one per track), got " +
+                                std::to_string(kv));
+        }
+        const std::pair<const char*, const py::array_t<bool, py::array::c_style | py::array::forcecast>*> flags[] = {
+            {"confirmed", &confirmed}, {"seen", &seen}, {"still", &still}, {"followed", &followed}};
+        for (const auto& [name, a] : flags) {
+          if (a->ndim() != 1 || static_cast<std::size_t>(a->shape(0)) != k) {
+            throw py::value_error(std::string(name) + ": expected " + std::to_string(k) +
+                                  " flags (one per track), got shape " + shape_of(*a));
+          }
+        }
+        if (steps == 0) throw py::value_error("times: expected at least one prediction time, got none");
+        auto flag = [](const py::array_t<bool, py::array::c_style | py::array::forcecast>& a) {
+          return reinterpret_cast<const std::uint8_t*>(a.data());
+        };
+        thread_local std::vector<double> out;  // scratch: its buffer is kept from call to call
+        const std::size_t rows = atstar::predict_bodies(p, v, flag(confirmed), flag(seen), flag(still), flag(followed), k,
+                                                        first ? first->data() : nullptr, t, steps, out);
+        if (rows == 0) return py::none();
+        py::array_t<double> a({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(steps), py::ssize_t{2}});
+        std::memcpy(a.mutable_data(), out.data(), out.size() * sizeof(double));
+        return std::move(a);
+      },
+      py::arg("xy"), py::arg("velocity"), py::arg("confirmed"), py::arg("seen"), py::arg("still"), py::arg("followed"),
+      py::arg("first"), py::arg("times"));
+
   py::class_<PyTracker>(m, "TrackerCore")
       .def(py::init([](double cluster_gap, double person_radius, double person_max_width, double detector_gate,
                        double gate_min, double gate_growth, double gate_max, double accel_noise, double coast_time,

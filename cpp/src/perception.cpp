@@ -6,6 +6,7 @@
 #include <string>
 
 #include "atstar/detail/hypot_compare.hpp"
+#include "atstar/detail/view_cone.hpp"
 #include "atstar/frames.hpp"
 
 namespace atstar {
@@ -133,12 +134,14 @@ double Perception::build(const double* xy, std::size_t count, const PersonView* 
     obstacles.push_back(xy[2 * i + 1]);
   }
   // Remembered points no laser can see now (outside every field of view: beside and behind the robot).
+  // (each view as a cone: the same answer as the bearing test, detail::in_view_by_bearing, without
+  // its atan2 for the points clearly inside or outside)
+  thread_local std::vector<detail::ViewCone> cones;  // scratch: its buffer is kept from call to call
+  cones.clear();
+  for (std::size_t v = 0; v < view_count; ++v) cones.emplace_back(views[v]);
   auto in_view = [&](double x, double y) {
-    for (std::size_t v = 0; v < view_count; ++v) {
-      const LaserView& w = views[v];
-      const double lo = std::min(w.fov_low, w.fov_high), hi = std::max(w.fov_low, w.fov_high);
-      const double b = std::atan2(y - w.y, x - w.x) - w.yaw;
-      if (!(heading_change(b, (lo + hi) / 2) > (hi - lo) / 2)) return true;
+    for (const detail::ViewCone& cone : cones) {
+      if (cone.contains(x, y)) return true;
     }
     return false;
   };

@@ -1236,4 +1236,37 @@ std::optional<TrackEstimate> Tracker::report(bool seen) {
   return e;
 }
 
+std::size_t predict_bodies(const double* xy, const double* velocity, const std::uint8_t* confirmed,
+                           const std::uint8_t* seen, const std::uint8_t* still, const std::uint8_t* followed,
+                           std::size_t count, const double* first, const double* times, std::size_t steps,
+                           std::vector<double>& out) {
+  out.clear();
+  std::size_t taken = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if ((confirmed[i] != 0 || (seen[i] != 0 && still[i] == 0)) && followed[i] == 0) ++taken;
+  }
+  if (taken == 0) return 0;
+  const std::size_t rows = taken + (first != nullptr ? 1 : 0);
+  out.resize(rows * steps * 2);
+  std::size_t row = 0;
+  auto put = [&](double x, double y, double vx, double vy) {
+    double* o = out.data() + row * steps * 2;
+    for (std::size_t k = 0; k < steps; ++k) {
+      double px = vx * times[k], py = vy * times[k];  // two roundings, as numpy's multiply then add
+      px += x;
+      py += y;
+      o[2 * k] = px;
+      o[2 * k + 1] = py;
+    }
+    ++row;
+  };
+  if (first != nullptr) put(first[0], first[1], first[2], first[3]);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!((confirmed[i] != 0 || (seen[i] != 0 && still[i] == 0)) && followed[i] == 0)) continue;
+    const bool moving = confirmed[i] != 0;  // a tentative track stands until it moves
+    put(xy[2 * i], xy[2 * i + 1], moving ? velocity[2 * i] : 0.0, moving ? velocity[2 * i + 1] : 0.0);
+  }
+  return rows;
+}
+
 }  // namespace atstar

@@ -246,6 +246,16 @@ def cluster_points(
     _BoolGrid,
     _BoolGrid,
 ]: ...
+def predict_bodies(
+    xy: _Points,
+    velocity: _Points,
+    confirmed: npt.NDArray[np.bool_],
+    seen: npt.NDArray[np.bool_],
+    still: npt.NDArray[np.bool_],
+    followed: npt.NDArray[np.bool_],
+    first: tuple[float, float, float, float] | None,
+    times: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64] | None: ...
 
 class TrackerCore:
     def __init__(

@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "atstar/detail/view_cone.hpp"
 #include "atstar/perception.hpp"
 #include "check.hpp"
 
@@ -161,3 +163,46 @@ TEST(perception_remembers_only_what_no_laser_sees) {
 }
 
 ATSTAR_TEST_MAIN
+
+// Perception::build's field-of-view test of the remembered points (detail::ViewCone, which skips the
+// atan2 for points clearly inside or outside) decides every point as the bearing test it replaced:
+// seeded views (one laser ahead, mounted off-centre and turned, narrow, 270 degrees, 360 degrees, the
+// bounds given either way round) against random points, and against points on each edge of the field
+// of view and 1e-15 .. 1e-3 rad to either side of it, the laser's own position among them.
+TEST(view_cone_decides_every_point_as_the_bearing_test) {
+  std::mt19937_64 rng(30);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<LaserView> views = {centred(-kPi / 2, kPi / 2), centred(kPi / 2, -kPi / 2), centred(-kPi, kPi),
+                                  centred(-0.75 * kPi, 0.75 * kPi), centred(-0.01, 0.01), centred(0.0, 0.0)};
+  for (int k = 0; k < 40; ++k) {
+    LaserView v;
+    v.x = 0.3 * u(rng);
+    v.y = 0.3 * u(rng);
+    v.yaw = kPi * u(rng);
+    v.fov_low = kPi * u(rng);
+    v.fov_high = v.fov_low + 1.2 * kPi * (u(rng) + 1.0);
+    views.push_back(v);
+  }
+  std::size_t checked = 0, inside = 0;
+  for (const LaserView& v : views) {
+    const detail::ViewCone cone(v);
+    auto same = [&](double x, double y) {
+      const bool want = detail::in_view_by_bearing(v, x, y);
+      CHECK(cone.contains(x, y) == want);
+      ++checked;
+      inside += want ? 1 : 0;
+    };
+    for (int k = 0; k < 2000; ++k) same(8.0 * u(rng), 8.0 * u(rng));
+    same(v.x, v.y);
+    for (const double edge : {v.fov_low, v.fov_high}) {
+      for (const double off : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-10, -1e-10, 1e-9, -1e-9, 1e-8, -1e-8, 1e-6,
+                               -1e-6, 1e-3, -1e-3}) {
+        for (const double r : {0.05, 1.0, 7.5}) {
+          const double a = v.yaw + edge + off;
+          same(v.x + r * std::cos(a), v.y + r * std::sin(a));
+        }
+      }
+    }
+  }
+  CHECK(inside > checked / 10 && inside < checked * 9 / 10);  // both answers were asked for
+}

@@ -168,3 +168,71 @@ def _estimate_with_points(indices):
     from atstar.follow import Estimate
 
     return Estimate((1.0, 0.0), (0.0, 0.0), True, 0.0, np.asarray(indices, dtype=np.intp))
+
+
+def numpy_safety_people(f, estimate, people):
+    """Follower._safety_people in numpy, as atstar computed it before _core.predict_bodies: the
+    positions (n, K, 2) of the bodies the safety layer takes, None when there are none."""
+    followed_seen = estimate is not None and estimate.seen
+    others = np.zeros(0, dtype=np.intp)
+    if f.config.track_people and len(people):
+        others = np.flatnonzero((people.confirmed | (people.seen & ~people.still)) & ~people.followed)
+    if not len(others):
+        return None
+    first = 1 if followed_seen else 0
+    n = first + len(others)
+    xy0, vel = np.empty((n, 2)), np.empty((n, 2))
+    if followed_seen:
+        xy0[0], vel[0] = estimate.xy, estimate.velocity
+    people.xy.take(others, axis=0, out=xy0[first:])
+    people.velocity.take(others, axis=0, out=vel[first:])
+    vel[first:][~people.confirmed[others]] = 0.0
+    xy = vel[:, None, :] * f._people_t[:, None]
+    xy += xy0[:, None, :]
+    return xy
+
+
+def same_bodies(f, estimate, people):
+    """The follower's prediction of ``people`` equals the numpy one bit for bit; how many bodies."""
+    got = f._safety_people(estimate, people)
+    want = numpy_safety_people(f, estimate, people)
+    if want is None:  # the followed person alone, or no one
+        seen = estimate is not None and estimate.seen
+        assert len(got) == (1 if seen else 0)
+        return 0
+    assert got.xy.shape == want.shape and got.xy.tobytes() == want.tobytes()
+    assert got.radius.shape == want.shape[:2] and got.followed.tolist() == [estimate is not None and estimate.seen] \
+        + [False] * (len(want) - 1)
+    return len(want)
+
+
+def test_safety_people_equal_numpy_on_recorded_walkers_and_seeded_tracks():
+    """The bodies the safety layer takes (Follower._safety_people, in C++ since predict_bodies) equal
+    the former numpy code's bit for bit: on every step of a run with ten walkers crossing the view
+    (benchmarks/people_step.py's scene) and on seeded sets of tracks with every mix of flags, signed
+    zeros among their numbers, with and without the followed person seen."""
+    walkers = [{"type": "disc", "r": 0.3, "person": True, "x": 1.5 + 0.45 * k, "y": (-1) ** k * 2.0, "vx": 0.0,
+                "vy": (-1) ** (k + 1) * (0.6 + 0.07 * k)} for k in range(10)]
+    scene = {"name": "walkers", "duration": 6.0, "person": {"kind": "line", "x": 2.0, "y": 0.0, "velocity": [0.8, 0.0]},
+             "obstacles": walkers}
+    run = sim.simulate(scene, "atstar", seed=0, record_inputs=True)
+    f = Follower("atstar")
+    bodies = 0
+    for i in run.inputs:
+        f.step(i["scan"], i["heading"], i["target"], bearing=i["bearing"], odometry=i["odometry"], dt=i["dt"],
+               detections=i.get("people"))
+        bodies += same_bodies(f, f._estimate, f.tracker.people)
+    assert bodies > 5 * len(run.inputs)  # several walkers a step were bodies
+    rng = np.random.default_rng(30)
+    from atstar.follow.tracker import Estimate, People
+    for k in range(300):
+        n = int(rng.integers(0, 8))
+        flags = [rng.random(n) < 0.5 for _ in range(5)]
+        xy, vel = rng.normal(0, 3, (n, 2)), rng.normal(0, 1, (n, 2))
+        xy[rng.random((n, 2)) < 0.1] = -0.0
+        vel[rng.random((n, 2)) < 0.2] = -0.0
+        people = People(np.arange(n), xy, vel, np.zeros((n, 3)), flags[0], flags[1], flags[2], np.zeros(n),
+                        np.zeros((n, 2), dtype=np.int64), flags[3])
+        est = None if k % 3 == 0 else Estimate((float(rng.normal(2, 1)), -0.0), (-0.0, float(rng.normal())),
+                                               bool(k % 3 == 1), 0.0, np.zeros(0, dtype=np.intp))
+        same_bodies(f, est, people)

@@ -290,6 +290,19 @@ class Tracker {
   std::vector<std::uint8_t> used_;
 };
 
+/// The tracks that reach the safety layer as bodies, predicted (atstar.follow's
+/// `Follower._safety_people`, its arithmetic): of `count` tracks (robot frame: positions `xy` and
+/// velocities `velocity`, pairs; flags 0 / 1), those `confirmed`, or `seen` and not `still`, and not
+/// `followed`, in their order; a confirmed one at its velocity, a tentative one standing. `first`
+/// (x, y, vx, vy; nullptr: none) comes before them. Row i of `out` (replaced: rows x `steps` x 2) is
+/// body i at each of the `steps` `times` (s): velocity x time, then plus the position, each rounded
+/// as numpy's `vel[:, None, :] * t[:, None]` then `+= xy[:, None, :]` rounds it. Returns the rows
+/// (0 when no track is taken, whatever `first`).
+std::size_t predict_bodies(const double* xy, const double* velocity, const std::uint8_t* confirmed,
+                           const std::uint8_t* seen, const std::uint8_t* still, const std::uint8_t* followed,
+                           std::size_t count, const double* first, const double* times, std::size_t steps,
+                           std::vector<double>& out);
+
 /// The Hungarian method on an `rows` x `cols` cost matrix (row-major): the assignment of rows to
 /// columns of least total cost, each row and column used at most once; a cost of +infinity is a
 /// pair that may not be assigned. `out[r]` is row r's column or -1.

@@ -12,6 +12,7 @@ from typing import Any, Union
 import numpy as np
 import numpy.typing as npt
 
+from .. import _core
 from .._baselines import BiasedAStarPlanner, HeadingPenaltyPlanner, HomotopyPlanner, HysteresisPlanner
 from .._convert import as_reals
 from .._planning import AStarPlanner, ATStarPlanner, Plan, VFHPlanner, select_goal
@@ -117,7 +118,6 @@ def _pair(value: Any, name: str) -> tuple[float, float]:
 
 
 _NO_DETECTIONS: npt.NDArray[np.float64] = np.zeros((0, 2))
-_NO_INDEX: npt.NDArray[np.intp] = np.zeros(0, dtype=np.intp)
 
 
 def _detections(value: Any) -> npt.NDArray[np.float64]:
@@ -349,25 +349,18 @@ class Follower:
         obstacle as its points. With ``config.track_people`` off, the followed
         person alone (everyone else is in the obstacle points)."""
         followed_seen = estimate is not None and estimate.seen
-        others = _NO_INDEX
+        xy = None
         if self.config.track_people and len(people):
-            others = np.flatnonzero((people.confirmed | (people.seen & ~people.still)) & ~people.followed)
-        if not len(others):
+            # the others taken (confirmed, or seen where nothing stood; not the followed one), after the
+            # followed person when seen, each at velocity x t + position (tentative ones standing), in C++
+            first = (*estimate.xy, *estimate.velocity) if followed_seen else None  # type: ignore[union-attr]
+            xy = _core.predict_bodies(people.xy, people.velocity, people.confirmed, people.seen, people.still,
+                                      people.followed, first, self._people_t)
+        if xy is None:
             if not followed_seen:
                 return self._no_people
             return self._followed_alone(estimate)  # type: ignore[arg-type]
-        first = 1 if followed_seen else 0
-        n = first + len(others)
-        xy0, vel = np.empty((n, 2)), np.empty((n, 2))
-        if followed_seen:
-            assert estimate is not None
-            xy0[0], vel[0] = estimate.xy, estimate.velocity
-        people.xy.take(others, axis=0, out=xy0[first:])
-        people.velocity.take(others, axis=0, out=vel[first:])
-        vel[first:][~people.confirmed[others]] = 0.0  # tentative: standing until it moves
-        xy = vel[:, None, :] * self._people_t[:, None]
-        xy += xy0[:, None, :]
-        radius, followed = self._people_arrays(n, followed_seen)
+        radius, followed = self._people_arrays(len(xy), followed_seen)
         return PredictedPeople(xy, radius, followed, self.config.check_step)
 
     def _people_arrays(self, n: int, followed_seen: bool) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
