@@ -239,9 +239,14 @@ void fill_clusters(const double* xy, std::size_t n, double gap, double body_radi
     }
     out.span.push_back(lo);
     out.span.push_back(hi);
-    auto range = [&](std::size_t k) { return std::hypot(xy[2 * k] - ox, xy[2 * k + 1] - oy); };
-    const bool before = (a > seg_begin ? range(a - 1) : kInf) > range(a);
-    const bool after = (b < seg_end ? range(b) : kInf) > range(b - 1);
+    // (range(k) > range(j) of the ranges from the laser, and kInf > range(j), without std::hypot where the
+    // squares decide: detail::hypot_greater)
+    auto farther = [&](std::size_t k, std::size_t j) {
+      return detail::hypot_greater(xy[2 * k] - ox, xy[2 * k + 1] - oy, xy[2 * j] - ox, xy[2 * j + 1] - oy);
+    };
+    auto finite = [&](std::size_t j) { return detail::hypot_finite(xy[2 * j] - ox, xy[2 * j + 1] - oy); };
+    const bool before = a > seg_begin ? farther(a - 1, a) : finite(a);
+    const bool after = b < seg_end ? farther(b, b - 1) : finite(b - 1);
     out.foreground.push_back(before && after ? 1 : 0);
   }
   overlaps(xy, out, old, old_count, gap, box, out.is_static);
@@ -567,9 +572,11 @@ struct PersonGeometry {
     const std::size_t own = laser_of(i);
     const ScanSegment& s = segs[own];
     const double ri = std::hypot(cx - s.origin_x, cy - s.origin_y);
-    const double bi = std::atan2(cy - s.origin_y, cx - s.origin_x);
     // a centroid within leg_pair_distance of i's lies within this bearing of it (clusters run in bearing)
     const double reach = ri > o.leg_pair_distance ? std::asin(o.leg_pair_distance / ri) : kPi;
+    // (the bearing test |remainder(atan2(j) - atan2(i), 2 pi)| > reach, by the cosine where it is certain)
+    const detail::BearingApart apart(cx - s.origin_x, cy - s.origin_y, reach, std::cos(reach));
+    const detail::RadiusTest pair(o.leg_pair_distance);
     const long count = static_cast<long>(cl.size());
     for (long step : {-1L, 1L}) {
       for (long j = static_cast<long>(i) + step; j >= 0 && j < count; j += step) {
@@ -577,10 +584,10 @@ struct PersonGeometry {
         if (laser_of(u) != own) break;
         double x, y;
         centroid(u, x, y);
-        if (std::fabs(std::remainder(std::atan2(y - s.origin_y, x - s.origin_x) - bi, 2.0 * kPi)) > reach) break;
+        if (apart.beyond(x - s.origin_x, y - s.origin_y)) break;
         if (!seen_between(std::min(i, u), std::max(i, u))) break;
-        const double d = std::hypot(x - cx, y - cy);
-        if (leg(u) && !(taken != nullptr && (*taken)[u]) && d <= o.leg_pair_distance) {
+        if (leg(u) && !(taken != nullptr && (*taken)[u]) && pair.within(x - cx, y - cy)) {
+          const double d = std::hypot(x - cx, y - cy);
           if (d <= best_d) {
             best_d = d;
             best = j;
@@ -620,17 +627,21 @@ struct PersonGeometry {
     const std::size_t begin = segs[s].begin, end = s + 1 < seg_count ? segs[s + 1].begin : n;
     const auto a = static_cast<std::size_t>(cl.start[lo]), b = static_cast<std::size_t>(cl.stop[hi]);
     const double ox = segs[s].origin_x, oy = segs[s].origin_y;
-    auto range = [&](std::size_t k) { return std::hypot(xy[2 * k] - ox, xy[2 * k + 1] - oy); };
-    // a neighbour counts only when it is the next return in bearing: past a gap of no returns (open
-    // space, beyond the range) the body stands before nothing
-    auto beside = [&](std::size_t k, std::size_t end_point) {
-      const double d = std::remainder(std::atan2(xy[2 * k + 1] - oy, xy[2 * k] - ox) -
-                                          std::atan2(xy[2 * end_point + 1] - oy, xy[2 * end_point] - ox),
-                                      2.0 * kPi);
-      return std::fabs(d) <= kAdjacent;
+    // (range(k) > range(j) and kInf > range(j) of the ranges from the laser: detail::hypot_greater)
+    auto farther = [&](std::size_t k, std::size_t j) {
+      return detail::hypot_greater(xy[2 * k] - ox, xy[2 * k + 1] - oy, xy[2 * j] - ox, xy[2 * j + 1] - oy);
     };
-    const bool before = (a > begin && beside(a - 1, a) ? range(a - 1) : kInf) > range(a);
-    const bool after = (b < end && beside(b, b - 1) ? range(b) : kInf) > range(b - 1);
+    auto finite = [&](std::size_t j) { return detail::hypot_finite(xy[2 * j] - ox, xy[2 * j + 1] - oy); };
+    // a neighbour counts only when it is the next return in bearing: past a gap of no returns (open
+    // space, beyond the range) the body stands before nothing (|remainder(atan2(k) - atan2(end), 2 pi)|
+    // <= kAdjacent, by the cosine where it is certain: detail::BearingApart)
+    static const double cos_adjacent = std::cos(kAdjacent);
+    auto beside = [&](std::size_t k, std::size_t end_point) {
+      const detail::BearingApart apart(xy[2 * end_point] - ox, xy[2 * end_point + 1] - oy, kAdjacent, cos_adjacent);
+      return apart.within(xy[2 * k] - ox, xy[2 * k + 1] - oy);
+    };
+    const bool before = a > begin && beside(a - 1, a) ? farther(a - 1, a) : finite(a);
+    const bool after = b < end && beside(b, b - 1) ? farther(b, b - 1) : finite(b - 1);
     return before && after;
   }
 };
@@ -767,8 +778,10 @@ void Tracker::describe_clusters() {
 long Tracker::nearest_track(double zx, double zy, bool others_only) const {
   long near = -1;
   double best = options_.detector_gate;
+  const detail::RadiusTest gate(options_.detector_gate);  // farther never beats `best`
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     if (others_only && static_cast<long>(k) == followed_) continue;
+    if (!gate.within(tracks_[k].x[0] - zx, tracks_[k].x[1] - zy)) continue;
     const double d = std::hypot(tracks_[k].x[0] - zx, tracks_[k].x[1] - zy);
     if (d <= best) {
       best = d;
@@ -992,7 +1005,9 @@ void Tracker::add_detection(double detx, double dety, std::size_t laser_candidat
   const double zx = step_.odom_x(detx, dety), zy = step_.odom_y(detx, dety);
   long near = -1;
   double best = options_.detector_gate;
+  const detail::RadiusTest gate(options_.detector_gate);  // farther never beats `best`
   for (std::size_t k = 0; k < laser_candidates; ++k) {
+    if (!gate.within(cand_[k].x - zx, cand_[k].y - zy)) continue;
     const double d = std::hypot(cand_[k].x - zx, cand_[k].y - zy);
     if (d <= best) {
       best = d;
@@ -1059,7 +1074,7 @@ void Tracker::gather_candidates(const double* rejected, const double* target, co
   for (std::size_t k = 0; k < other_count; ++k) {
     const double dx = others[2 * k], dy = others[2 * k + 1];
     if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
-    if (target != nullptr && std::hypot(dx - target[0], dy - target[1]) <= o.detector_gate) {
+    if (target != nullptr && detail::RadiusTest(o.detector_gate).within(dx - target[0], dy - target[1])) {
       continue;  // the followed person's own detection, given twice
     }
     add_detection(dx, dy, laser_candidates);
@@ -1074,11 +1089,12 @@ void Tracker::associate_others() {
   for (std::size_t i = 0; i < tracks_.size(); ++i)
     if (static_cast<long>(i) != followed_) rows_.push_back(i);
   cost_.assign(rows_.size() * m, kInf);
+  const detail::RadiusTest gate(o.gate_max);
   for (std::size_t a = 0; a < rows_.size(); ++a) {
     const Track& t = tracks_[rows_[a]];
     for (std::size_t k = 0; k < m; ++k) {
       const PersonCandidate& q = cand_[k];
-      if (std::hypot(q.x - t.x[0], q.y - t.x[1]) > o.gate_max) continue;
+      if (gate.beyond(q.x - t.x[0], q.y - t.x[1])) continue;
       const double d2 = mahalanobis2(t, q.x, q.y, q.r00, q.r01, q.r11);
       if (d2 <= o.mahalanobis_gate) cost_[a * m + k] = d2;
     }

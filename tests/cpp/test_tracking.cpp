@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "atstar/detail/hypot_compare.hpp"
 #include "atstar/tracking.hpp"
 #include "atstar/frames.hpp"
 #include "check.hpp"
@@ -451,3 +452,64 @@ TEST(clusters_of_two_lasers_never_chain_and_use_their_own_origin) {
 }
 
 ATSTAR_TEST_MAIN
+
+// The tracker's geometry without most of its std::hypot and atan2 calls (detail::hypot_greater,
+// hypot_finite, BearingApart, RadiusTest in partner / foreground / the gates) answers as the plain
+// expressions it replaced: seeded pairs of vectors at every scale from 1e-8 to 1e8 m, pairs of
+// equal length and lengths 1 ulp .. 1e-9 apart, bearings on each limit and 1e-15 .. 1e-3 rad to
+// either side of it (limits of 2 degrees, the leg-pair reaches, 0 and pi), zero vectors and NaN.
+TEST(tracker_geometry_tests_answer_as_hypot_and_atan2) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double two_pi = 2.0 * 3.14159265358979323846;
+  std::size_t greater = 0, apart = 0, ranges = 0, bearings = 0;
+  auto same_ranges = [&](double ax, double ay, double bx, double by) {
+    const bool want = std::hypot(ax, ay) > std::hypot(bx, by);
+    CHECK(detail::hypot_greater(ax, ay, bx, by) == want);
+    CHECK(detail::hypot_finite(ax, ay) == (std::numeric_limits<double>::infinity() > std::hypot(ax, ay)));
+    greater += want ? 1 : 0;
+    ++ranges;
+  };
+  auto same_bearings = [&](double px, double py, double qx, double qy, double limit) {
+    const double d = std::fabs(std::remainder(std::atan2(qy, qx) - std::atan2(py, px), two_pi));
+    const detail::BearingApart test(px, py, limit, std::cos(limit));
+    CHECK(test.beyond(qx, qy) == (d > limit));
+    CHECK(test.within(qx, qy) == (d <= limit));
+    apart += d > limit ? 1 : 0;
+    ++bearings;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 20000; ++k) {
+    const double scale = std::pow(10.0, 16.0 * (u(rng) + 1.0) / 2.0 - 8.0);
+    const double ax = scale * u(rng), ay = scale * u(rng);
+    same_ranges(ax, ay, scale * u(rng), scale * u(rng));
+    same_ranges(ax, ay, ay, ax);  // equal lengths
+    same_ranges(ax, ay, -ax, ay);
+    for (const double f : {1.0 + 1e-16, 1.0 - 1e-16, 1.0 + 1e-13, 1.0 - 1e-13, 1.0 + 1e-9, 1.0 - 1e-9}) {
+      same_ranges(ax, ay, ax * f, ay);
+      same_ranges(ax, ay, std::nextafter(ax, 2 * ax), ay);
+    }
+    const double limit = k % 4 == 0 ? 2.0 * 3.14159265358979323846 / 180.0 : std::asin(0.55 / (0.6 + 5.0 * (u(rng) + 1.0)));
+    const double b = std::atan2(ay, ax);
+    for (const double off : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-7, -1e-7, 1e-3, -1e-3}) {
+      for (const double side : {1.0, -1.0}) {
+        const double r = scale * (u(rng) + 1.5);
+        same_bearings(ax, ay, r * std::cos(b + side * (limit + off)), r * std::sin(b + side * (limit + off)), limit);
+      }
+    }
+    same_bearings(ax, ay, scale * u(rng), scale * u(rng), limit);
+    same_bearings(ax, ay, -ax, -ay, limit);  // opposite: pi apart
+    same_bearings(ax, ay, ax, ay, 0.0);
+    same_bearings(ax, ay, -ax, ay, 3.14159265358979323846);
+  }
+  same_ranges(0.0, 0.0, 0.0, 0.0);
+  same_ranges(nan, 1.0, 1.0, 1.0);
+  same_ranges(1.0, 1.0, nan, 0.0);
+  same_ranges(1e300, 1e300, 1.0, 1.0);
+  same_bearings(0.0, 0.0, 1.0, 0.0, 0.1);
+  same_bearings(1.0, 0.0, 0.0, 0.0, 0.1);
+  same_bearings(1.0, 0.0, nan, 1.0, 0.1);
+  same_bearings(nan, 0.0, 1.0, 1.0, 0.1);
+  CHECK(greater > ranges / 10 && greater < ranges * 9 / 10);  // both answers were asked for
+  CHECK(apart > bearings / 10 && apart < bearings * 9 / 10);
+}

@@ -64,4 +64,75 @@ class NearestDistance {
   double best_ = HUGE_VAL, bound_ = HUGE_VAL;
 };
 
+// std::hypot(ax, ay) > std::hypot(bx, by), decided from the squared sums wherever they differ by
+// more than their rounding (a relative 1e-12 band) and by std::hypot itself otherwise, and for sums
+// that may underflow or overflow. NaN compares as std::hypot does (false).
+inline bool hypot_greater(double ax, double ay, double bx, double by) {
+  const double qa = ax * ax + ay * ay, qb = bx * bx + by * by;
+  if (qb > 1e-200 && qb < 1e200 && qa < 1e200) {
+    if (qa > qb * (1.0 + 1e-12)) return true;
+    if (qa < qb * (1.0 - 1e-12)) return false;
+  }
+  return std::hypot(ax, ay) > std::hypot(bx, by);
+}
+
+// std::hypot(x, y) < +infinity: any finite pair short of overflow without std::hypot.
+inline bool hypot_finite(double x, double y) {
+  if (std::fabs(x) < 1e300 && std::fabs(y) < 1e300) return true;
+  return std::hypot(x, y) < HUGE_VAL;
+}
+
+// Whether the bearing of q differs from that of p by more than `limit` (radians): the test
+// std::fabs(std::remainder(std::atan2(qy, qx) - std::atan2(py, px), 2 pi)) > limit — decided from the
+// cosine of the angle between p and q (dot / (|p| |q|) against cos(limit), which `cos_limit` gives to
+// within 1e-12) where it lies more than 1e-9 from cos(limit), and by the atan2 test itself nearer the
+// limit, for vectors of length outside (1e-6, 1e6) and for limits not inside (1e-6, pi - 1e-6). The
+// atan2 test's rounding (about 1e-15 rad) is far inside that margin (at least 1e-9 rad of angle).
+class BearingApart {
+ public:
+  static constexpr double kMargin = 1e-9;
+
+  BearingApart(double px, double py, double limit, double cos_limit) : px_(px), py_(py), limit_(limit) {
+    pp_ = px * px + py * py;
+    fast_ = limit > 1e-6 && limit < kTwoPi / 2 - 1e-6 && pp_ > 1e-12 && pp_ < 1e12;
+    apart_ = cos_limit - kMargin;
+    close_ = cos_limit + kMargin;
+  }
+
+  bool beyond(double qx, double qy) const {
+    if (fast_) {
+      const double qq = qx * qx + qy * qy;
+      if (qq > 1e-12 && qq < 1e12) {
+        const double n = std::sqrt(pp_ * qq), dot = px_ * qx + py_ * qy;
+        if (dot < apart_ * n) return true;
+        if (dot > close_ * n) return false;
+      }
+    }
+    return std::fabs(difference(qx, qy)) > limit_;
+  }
+
+  /// The opposite question as the atan2 test asks it: |remainder(...)| <= limit (false for NaN).
+  bool within(double qx, double qy) const {
+    if (fast_) {
+      const double qq = qx * qx + qy * qy;
+      if (qq > 1e-12 && qq < 1e12) {
+        const double n = std::sqrt(pp_ * qq), dot = px_ * qx + py_ * qy;
+        if (dot < apart_ * n) return false;
+        if (dot > close_ * n) return true;
+      }
+    }
+    return std::fabs(difference(qx, qy)) <= limit_;
+  }
+
+  /// The atan2 test's bearing difference, remainder(atan2(qy, qx) - atan2(py, px), 2 pi) (the reference).
+  double difference(double qx, double qy) const {
+    return std::remainder(std::atan2(qy, qx) - std::atan2(py_, px_), kTwoPi);
+  }
+
+ private:
+  static constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  double px_, py_, limit_, pp_ = 0.0, apart_ = 1.0, close_ = 1.0;
+  bool fast_ = false;
+};
+
 }  // namespace atstar::detail
