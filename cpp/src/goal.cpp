@@ -1,5 +1,7 @@
 #include "atstar/goal.hpp"
 
+#include "atstar/detail/hypot_compare.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -74,12 +76,16 @@ std::optional<Cell> select_goal(FreeRef free, Cell robot, Point target, std::opt
     // The walkable cell nearest the target (ties: smaller row, then column).
     double best = std::numeric_limits<double>::infinity();
     std::optional<Cell> found;
+    detail::NearerThan nearer;  // std::hypot only for cells whose square could beat the best
     for (Eigen::Index r = 0; r < rows; ++r)
       for (Eigen::Index c = 0; c < cols; ++c) {
         if (!free(r, c)) continue;
-        const double d = std::hypot(static_cast<double>(r) - target.row, static_cast<double>(c) - target.col);
+        const double dr = static_cast<double>(r) - target.row, dc = static_cast<double>(c) - target.col;
+        if (nearer.farther(dr, dc)) continue;
+        const double d = std::hypot(dr, dc);
         if (d < best) {
           best = d;
+          nearer.set(d);
           found = Cell{static_cast<std::int32_t>(r), static_cast<std::int32_t>(c)};
         }
       }
@@ -183,10 +189,13 @@ std::optional<Cell> select_reachable_goal(FreeRef free, Cell robot, Point target
   // A pocket: the reachable cell nearest the target (the first in row-major order among equals).
   double best = std::numeric_limits<double>::infinity();
   Cell pick = robot;
+  detail::NearerThan nearer;  // std::hypot only for cells whose square could come to the best
   auto consider = [&](int r, int c) {
+    if (nearer.farther(r - target.row, c - target.col)) return;
     const double d = std::hypot(r - target.row, c - target.col);
     if (d < best || (d == best && (r < pick.row || (r == pick.row && c < pick.col)))) {
       best = d;
+      nearer.set(d);
       pick = Cell{r, c};
     }
   };

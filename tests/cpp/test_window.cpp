@@ -168,3 +168,40 @@ TEST(reachable_goal_replaces_a_pocket) {
 }
 
 ATSTAR_TEST_MAIN
+
+// select_goal's nearest walkable cell to a target inside the window whose own cell is blocked (std::hypot
+// only for cells whose square could beat the best so far, detail::NearerThan) is the plain search's: the
+// first cell in row-major order of least std::hypot. Random grids and targets, half-integer targets
+// among them (many cells at exactly equal distances: the ties).
+TEST(select_goal_inside_equals_the_plain_nearest_cell_search) {
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int blocked = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int rows = 2 + trial % 40, cols = 2 + (trial * 7) % 61;
+    const GridU8 g = test::random_grid(rng, rows, cols, 0.2 + 0.75 * unit(rng));
+    const Cell robot{static_cast<int>(unit(rng) * rows), static_cast<int>(unit(rng) * cols)};
+    Point target{-0.5 + rows * unit(rng) * 0.999, -0.5 + cols * unit(rng) * 0.999};
+    if (trial % 3 == 0) target = Point{std::floor(target.row) + 0.5, std::floor(target.col) + 0.5};
+    if (trial % 3 == 1) target = Point{std::floor(target.row + 0.5), std::floor(target.col + 0.5) + 0.5};
+    if (target.row >= rows - 0.5 || target.col >= cols - 0.5) continue;
+    const Cell own{static_cast<int>(std::floor(target.row + 0.5)), static_cast<int>(std::floor(target.col + 0.5))};
+    if (g(own.row, own.col)) continue;
+    ++blocked;
+    double best = 1e300;
+    std::optional<Cell> want;
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        if (!g(r, c)) continue;
+        const double d = std::hypot(static_cast<double>(r) - target.row, static_cast<double>(c) - target.col);
+        if (d < best) {
+          best = d;
+          want = Cell{r, c};
+        }
+      }
+    const auto got = select_goal(g, robot, target);
+    CHECK_EQ(got.has_value(), want.has_value());
+    if (got && want) CHECK(*got == *want);
+  }
+  CHECK(blocked > 1000);
+}

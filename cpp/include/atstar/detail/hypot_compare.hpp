@@ -64,6 +64,18 @@ class NearestDistance {
   double best_ = HUGE_VAL, bound_ = HUGE_VAL;
 };
 
+// A running nearest distance: farther(x, y) is true only when std::hypot(x, y) > the distance last
+// set, for certain (its square beyond the set distance's square by more than their rounding); false
+// otherwise (std::hypot must say). Nothing set: never farther.
+class NearerThan {
+ public:
+  void set(double d) { bound_ = d > 1e-100 && d < 1e100 ? d * d * (1.0 + 1e-12) : HUGE_VAL; }
+  bool farther(double x, double y) const { return x * x + y * y > bound_; }
+
+ private:
+  double bound_ = HUGE_VAL;
+};
+
 // std::hypot(ax, ay) > std::hypot(bx, by), decided from the squared sums wherever they differ by
 // more than their rounding (a relative 1e-12 band) and by std::hypot itself otherwise, and for sums
 // that may underflow or overflow. NaN compares as std::hypot does (false).
