@@ -57,17 +57,16 @@ void nonnegative(double v, const char* name) {
 // taken as a step at its middle, which puts the robot where the ramp does on a straight line).
 struct Motion {
   double v0 = 0.0, w0 = 0.0, tau = 0.0, v1 = 0.0, w1 = 0.0;
-  // the pose where the first piece ends (x, y, cos and sin of its heading), set by `at`
-  double x1 = 0.0, y1 = 0.0, c1 = 1.0, s1 = 0.0;
+  // the pose where the first piece ends (x, y, its heading, the heading's cos and sin), set by `at`
+  double x1 = 0.0, y1 = 0.0, c1 = 1.0, s1 = 0.0, th1 = 0.0;
 };
 
 
 Motion at(double v0, double w0, double tau, double v1, double w1) {
   Motion m{v0, w0, tau, v1, w1};
-  double th;
-  arc_pose(v0, w0, tau, m.x1, m.y1, th);
-  m.c1 = std::cos(th);
-  m.s1 = std::sin(th);
+  arc_pose(v0, w0, tau, m.x1, m.y1, m.th1);
+  m.c1 = std::cos(m.th1);
+  m.s1 = std::sin(m.th1);
   return m;
 }
 
@@ -78,13 +77,13 @@ void motion_pose(const Motion& m, double t, double& x, double& y, double& th) {
     arc_pose(m.v0, m.w0, t, x, y, th);
     return;
   }
-  double x1, y1, th1, dx, dy, dth;
-  arc_pose(m.v0, m.w0, m.tau, x1, y1, th1);
+  // the first piece's end as `at` computed it (the same arc_pose, cos and sin: the same numbers)
+  double dx, dy, dth;
   arc_pose(m.v1, m.w1, t - m.tau, dx, dy, dth);
-  const double c = std::cos(th1), sn = std::sin(th1);
-  x = x1 + c * dx - sn * dy;
-  y = y1 + sn * dx + c * dy;
-  th = th1 + dth;
+  const double c = m.c1, sn = m.s1;
+  x = m.x1 + c * dx - sn * dy;
+  y = m.y1 + sn * dx + c * dy;
+  th = m.th1 + dth;
 }
 
 // First time (s, within `horizon`) the centre of a robot driving (v, omega) from the origin comes within
