@@ -192,7 +192,7 @@ class Follower:
         cfg = self.config
         steps = int(round(cfg.check_horizon / cfg.check_step)) + 1
         self._no_people = PredictedPeople.none(steps, cfg.check_step)
-        self._people_t = np.arange(steps) * cfg.check_step
+        self._people_t = np.arange(steps, dtype=np.float64) * np.float64(cfg.check_step)
         self._people_xy = np.zeros((1, steps, 2))
         self._spread = cfg.person_radius + cfg.people_spread * self._people_t
         self._people_cache: dict[tuple[int, bool], tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]] = {}
