@@ -230,17 +230,22 @@ def _number(v: Any) -> bool:
     return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
 
 
+def _got(v: Any) -> str:
+    """A value as a message shows it: '1e-2' in quotes, or from a dict (made only for a message: the
+    repr of a recorded pedestrian's track is not made for each key that passes)."""
+    return f"{v!r} (a string)" if isinstance(v, str) else repr(v)
+
+
 def _check(where: str, key: str, spec: Key, v: Any) -> None:
     k = spec.kind
-    got = f"{v!r} (a string)" if isinstance(v, str) else repr(v)  # '1e-2' in quotes, or from a dict
     if k == "number" and not _number(v):
-        raise _fail(where, key, f"expected a number ({spec.unit or 'no unit'}), got {got}")
+        raise _fail(where, key, f"expected a number ({spec.unit or 'no unit'}), got {_got(v)}")
     if k == "positive" and not (_number(v) and v > 0):
-        raise _fail(where, key, f"expected a number > 0 ({spec.unit}), got {got}")
+        raise _fail(where, key, f"expected a number > 0 ({spec.unit}), got {_got(v)}")
     if k == "nonnegative" and not (_number(v) and v >= 0):
-        raise _fail(where, key, f"expected a number >= 0 ({spec.unit}), got {got}")
+        raise _fail(where, key, f"expected a number >= 0 ({spec.unit}), got {_got(v)}")
     if k == "count" and not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
-        raise _fail(where, key, f"expected a whole number >= 0, got {got}")
+        raise _fail(where, key, f"expected a whole number >= 0, got {_got(v)}")
     if k == "bool" and not isinstance(v, bool):
         raise _fail(where, key, f"expected true or false, got {v!r}")
     if k in ("str", "path") and not isinstance(v, str):
