@@ -3,7 +3,9 @@ atstar._core (issue 31): the tests' oracle, which the simulator must match bit f
 
 `NumpyContacts` is `atstar.sim.contacts.Contacts` with the disc footprint's ``step`` and
 ``_record`` of main bb3a44f, verbatim: the closest approaches by `_closest` (numpy), the
-contacts' beginnings by numpy over each body's pieces.
+contacts' beginnings by numpy over each body's pieces. `note_people` is bb3a44f's
+``Simulation._note_people``, verbatim: each cycle's truth and tracks for the MOT scores, by
+numpy per cycle.
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ from typing import Any
 import numpy as np
 
 from atstar import _core
-from atstar.frames import arc_pose
+from atstar.frames import arc_pose, robot_to_world, wrap
 from atstar.sim.contacts import _NEAR, SUBSTEPS, Contact, Contacts, _closest
+from atstar.sim.sensors import mounted
 
 Array = Any
 
@@ -102,3 +105,32 @@ class NumpyContacts(Contacts):
             self._before = self._poses[0]
         self.events.extend(new)
         return new
+
+
+def note_people(self: Any, x: float, y: float, theta: float, cmd: Any) -> None:
+    """This cycle's people for the tracking scores (world frame): truth, everyone present within some
+    laser's range and field of view from where the robot sensed (occlusion not taken out); the
+    follower's confirmed tracks."""
+    world = self.world
+    keys: list[Any] = ["person"]
+    pts = np.array([[world.person.x, world.person.y]])
+    if world.discs:
+        xy, present = world.disc_states(world.t)
+        idx = np.flatnonzero(present & world.disc_arrays().person)
+        keys += idx.tolist()
+        pts = np.vstack([pts, xy[idx]])
+    visible = np.zeros(len(pts), dtype=bool)
+    for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
+        lx, ly, _ = mounted((x, y, theta), (mx, my, myaw))
+        d = np.hypot(pts[:, 0] - lx, pts[:, 1] - ly)
+        bearing = np.abs(wrap(np.arctan2(pts[:, 1] - ly, pts[:, 0] - lx) - theta - myaw))
+        visible |= (d <= lz.max_range) & (bearing <= math.radians(lz.fov_deg) / 2)
+    truth = {keys[k]: (float(pts[k, 0]), float(pts[k, 1])) for k in np.flatnonzero(visible)}
+    tracks: dict[int, tuple[float, float]] = {}
+    people_now = getattr(cmd, "people", None) if cmd is not None else None
+    if people_now is not None and len(people_now):
+        keep = people_now.confirmed
+        world_xy = robot_to_world(people_now.xy[keep], (x, y, theta))
+        tracks = {int(t): (float(a), float(b)) for t, (a, b) in zip(people_now.ids[keep], world_xy)}
+    self.truth_frames.append(truth)
+    self.track_frames.append(tracks)

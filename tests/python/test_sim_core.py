@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from shared_data import PEDESTRIANS
-from sim_reference import NumpyContacts
+from sim_reference import NumpyContacts, note_people
 
 import atstar.sim as sim
 import atstar.sim.runner as runner
@@ -107,20 +107,22 @@ def _run(spec, oracle: bool, monkeypatch: pytest.MonkeyPatch):
     with monkeypatch.context() as m:
         if oracle:
             m.setattr(runner, "Contacts", NumpyContacts)
+            m.setattr(runner.Simulation, "_note_people", note_people)
         return sim.simulate(spec, "atstar", seed=3)
 
 
 def _scene(name: str):
-    if name != "biwi_eth":
+    if not name.startswith("biwi_eth"):
         return name
     path = PEDESTRIANS / "biwi_eth.txt"
     if not path.is_file():
         pytest.skip(f"{path} is missing (set ATSTAR_PEDESTRIANS)")
     tracks = pedestrian_tracks(path, default_step(path))
-    return pedestrian_scenario(path, followable(tracks)[7])  # three contacts at seed 3
+    spec = pedestrian_scenario(path, followable(tracks)[7])  # three contacts at seed 3
+    return {**spec, "rear_laser": {"fov_deg": 180}} if name.endswith("rear") else spec
 
 
-@pytest.mark.parametrize("name", ["moving", "crossing", "cluttered", "biwi_eth"])
+@pytest.mark.parametrize("name", ["moving", "crossing", "cluttered", "biwi_eth", "biwi_eth_rear"])
 def test_a_run_is_the_oracles_run_bit_for_bit(name, monkeypatch):
     spec = _scene(name)
     ours, oracle = _run(spec, False, monkeypatch), _run(spec, True, monkeypatch)
@@ -131,3 +133,7 @@ def test_a_run_is_the_oracles_run_bit_for_bit(name, monkeypatch):
     assert ours.log.keys() == oracle.log.keys()
     assert all(same(ours.log[k], oracle.log[k]) for k in ours.log if k not in timed)
     assert ours.truth_frames == oracle.truth_frames and ours.track_frames == oracle.track_frames
+    assert [list(f) for f in ours.truth_frames] == [list(f) for f in oracle.truth_frames]  # in the same order
+    assert sum(map(len, ours.track_frames)) > 0  # tracks were compared
+    if name.startswith("biwi_eth"):
+        assert any(len(f) > 1 for f in ours.truth_frames)  # others than the followed person in view

@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from .._files import open_replacing, replacing
 from ..follow import PLANNERS, Follower, FollowerConfig, Scan, make_planner
-from ..frames import arc_pose, robot_to_world, wrap
+from ..frames import arc_pose, wrap
 from ..mot import GATE as MOT_GATE
 from ..stats import heading_change_stats
 from .config import SimConfig
@@ -505,6 +505,7 @@ class Simulation:
         #: per cycle, world frame: the people a laser could see (truth) and the follower's tracks
         self.truth_frames: list[dict[Any, tuple[float, float]]] = []
         self.track_frames: list[dict[int, tuple[float, float]]] = []
+        self._noted: list[tuple[Any, ...]] = []  # per cycle, what _frames() makes them of
         self.snapshots: list[dict[str, Any]] = []
         self.inputs: list[dict[str, Any]] = []
         footprint = cfg.follower.footprint
@@ -610,35 +611,73 @@ class Simulation:
         return (v, omega)
 
     def _note_people(self, x: float, y: float, theta: float, cmd: Any) -> None:
-        """This cycle's people for the tracking scores (world frame): truth, everyone present within some
-        laser's range and field of view from where the robot sensed (occlusion not taken out); the
-        follower's confirmed tracks."""
+        """Keep this cycle's people for the tracking scores: where the robot sensed from, the people
+        present (the world's disc states now: arrays nothing writes to) and the follower's confirmed
+        tracks (robot frame). `_frames()` turns them into ``truth_frames`` and
+        ``track_frames`` after the run, every cycle at once."""
         world = self.world
-        keys: list[Any] = ["person"]
-        pts = np.array([[world.person.x, world.person.y]])
-        if world.discs:
-            xy, present = world.disc_states(world.t)
-            idx = np.flatnonzero(present & world.disc_arrays().person)
-            keys += idx.tolist()
-            pts = np.vstack([pts, xy[idx]])
-        visible = np.zeros(len(pts), dtype=bool)
-        for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
-            lx, ly, _ = mounted((x, y, theta), (mx, my, myaw))
-            d = np.hypot(pts[:, 0] - lx, pts[:, 1] - ly)
-            bearing = np.abs(wrap(np.arctan2(pts[:, 1] - ly, pts[:, 0] - lx) - theta - myaw))
-            visible |= (d <= lz.max_range) & (bearing <= math.radians(lz.fov_deg) / 2)
-        truth = {keys[k]: (float(pts[k, 0]), float(pts[k, 1])) for k in np.flatnonzero(visible)}
-        tracks: dict[int, tuple[float, float]] = {}
+        states = world.disc_states(world.t) if world.discs else None
         people_now = getattr(cmd, "people", None) if cmd is not None else None
+        tracks = None
         if people_now is not None and len(people_now):
             keep = people_now.confirmed
-            world_xy = robot_to_world(people_now.xy[keep], (x, y, theta))
-            tracks = {int(t): (float(a), float(b)) for t, (a, b) in zip(people_now.ids[keep], world_xy)}
-        self.truth_frames.append(truth)
-        self.track_frames.append(tracks)
+            tracks = (people_now.ids[keep], people_now.xy[keep])  # copies: the follower's arrays may be reused
+        self._noted.append((x, y, theta, world.person.x, world.person.y, states, tracks))
+
+    def _frames(self) -> None:
+        """``truth_frames`` and ``track_frames`` (world frame) of the cycles noted since the last call:
+        truth, everyone present within some laser's range and field of view from where the robot
+        sensed (occlusion not taken out); the follower's confirmed tracks. The arithmetic of each
+        cycle's own numpy, element for element, over every cycle at once."""
+        noted = self._noted[len(self.truth_frames):]
+        if not noted:
+            return
+        n = len(noted)
+        x, y, theta = (np.array([c[i] for c in noted], dtype=np.float64) for i in range(3))
+        # the people of each cycle: the followed person first, then the discs that are people present then
+        cycle = np.arange(n)
+        key: list[Any] = ["person"] * n
+        px = np.array([c[3] for c in noted], dtype=np.float64)
+        py = np.array([c[4] for c in noted], dtype=np.float64)
+        if self.world.discs:
+            xy = np.stack([c[5][0] for c in noted])  # (n, m, 2)
+            on = np.stack([c[5][1] for c in noted]) & self.world.disc_arrays().person
+            rows, cols = np.nonzero(on)  # by cycle, then disc index: each cycle's flatnonzero
+            order = np.argsort(np.concatenate([cycle, rows]), kind="stable")  # each cycle's person, then its discs
+            cycle = np.concatenate([cycle, rows])[order]
+            key = [key[k] if k < n else int(cols[k - n]) for k in order.tolist()]
+            px = np.concatenate([px, xy[rows, cols, 0]])[order]
+            py = np.concatenate([py, xy[rows, cols, 1]])[order]
+        visible = np.zeros(len(cycle), dtype=bool)
+        for lz, (mx, my, myaw) in zip(self.config.lasers, self.config.follower.mounts):
+            at = [mounted((c[0], c[1], c[2]), (mx, my, myaw)) for c in noted]
+            lx = np.array([m[0] for m in at], dtype=np.float64)[cycle]
+            ly = np.array([m[1] for m in at], dtype=np.float64)[cycle]
+            d = np.hypot(px - lx, py - ly)
+            bearing = np.abs(wrap(np.arctan2(py - ly, px - lx) - theta[cycle] - myaw))
+            visible |= (d <= lz.max_range) & (bearing <= math.radians(lz.fov_deg) / 2)
+        truth: list[dict[Any, tuple[float, float]]] = [{} for _ in range(n)]
+        for c, k, a, b in zip(cycle[visible].tolist(), itertools.compress(key, visible.tolist()),
+                              px[visible].tolist(), py[visible].tolist()):
+            truth[c][k] = (a, b)
+        self.truth_frames.extend(truth)
+        tracked = [i for i, c in enumerate(noted) if c[6] is not None]
+        frames: list[dict[int, tuple[float, float]]] = [{} for _ in range(n)]
+        if tracked:
+            ids = np.concatenate([noted[i][6][0] for i in tracked])
+            pts = np.concatenate([noted[i][6][1] for i in tracked]).reshape(-1, 2)
+            owner = np.repeat(tracked, [len(noted[i][6][0]) for i in tracked])
+            c, s = (np.array([f(float(noted[i][2])) for i in tracked], dtype=np.float64) for f in (math.cos, math.sin))
+            c, s = np.repeat(c, [len(noted[i][6][0]) for i in tracked]), np.repeat(s, [len(noted[i][6][0]) for i in tracked])
+            wx = x[owner] + c * pts[:, 0] - s * pts[:, 1]  # robot_to_world's arithmetic
+            wy = y[owner] + s * pts[:, 0] + c * pts[:, 1]
+            for i, t, a, b in zip(owner.tolist(), ids.tolist(), wx.tolist(), wy.tolist()):
+                frames[i][int(t)] = (a, b)
+        self.track_frames.extend(frames)
 
     def result(self, planner: str) -> RunResult:
         """The run so far as a [`RunResult`][RunResult] (its metrics over the cycles logged)."""
+        self._frames()
         columns = list(zip(*self.rows)) if self.rows else [() for _ in _LOG_KEYS]
         arrays = {k: np.asarray(vals) for k, vals in zip(_LOG_KEYS, columns)}
         metrics = _metrics(arrays, self.config.follower, self.contacts, self.config.dt)
