@@ -1,10 +1,12 @@
-"""Simulator speed: per built-in scene, what a cycle costs (the laser's scan and
-its C++ ray casting against the former numpy caster, the camera, the world's
-clearance, Follower.step) and simulated seconds per wall second for every
-scene and planner; the grid-map ray caster on the shipped office map; and the
-paper's claims over seeds 0-9 on static and moving.
+"""Simulator speed: the loop as issue 31 times it (AT*, legs, the detector model, the tracker and
+swept contacts on) on "moving" and BIWI eth scenes, in simulated seconds per wall second, against
+the simulator's per-cycle Python it replaced in the same run; per built-in scene, what a cycle
+costs (the laser's scan and its C++ ray casting against the former numpy caster, the camera, the
+world's clearance, Follower.step) and simulated seconds per wall second for every scene and
+planner; the grid-map ray caster on the shipped office map; and the paper's claims over seeds 0-9
+on static and moving.
 
-    python benchmarks/sim.py [--quick]
+    python benchmarks/sim.py [--quick] [--eth N] [--loop]
 """
 
 from __future__ import annotations
@@ -81,6 +83,71 @@ def realtime_table(names, measure=realtime):
         print(f"{r[0]:<{widths[0]}}" + "".join(f"{c:>{w}}" for c, w in zip(r[1:], widths[1:])))
 
 
+def loop_speed(eth: int, repeats: int = 3) -> None:
+    """The loop as issue 31 times it: AT*, legs, the detector model, the tracker and swept contacts on
+    (the defaults), on "moving" and the first ``eth`` followable BIWI eth tracks, best of ``repeats``;
+    beside it in the same run, interleaved, the simulator's per-cycle Python it replaced
+    (tests/python/sim_reference.py: bb3a44f's contact count and tracking frames), the results
+    checked equal."""
+    import os
+    import platform
+
+    from shared_data import PEDESTRIANS
+    from sim_reference import NumpyContacts, note_people
+
+    import atstar.sim.runner as runner
+    from atstar.sim.pedestrians import default_step, followable, pedestrian_scenario, pedestrian_tracks
+
+    path = PEDESTRIANS / "biwi_eth.txt"
+    scenes: list[tuple[str, object]] = [("moving", "moving")]
+    if eth and path.is_file():
+        ids = followable(pedestrian_tracks(path, default_step(path)))[:eth]
+        scenes += [(f"biwi_eth:{pid}", pedestrian_scenario(path, pid)) for pid in ids]
+    elif eth:
+        print(f"(no {path}: set ATSTAR_PEDESTRIANS for the BIWI eth scenes)")
+    ours_contacts, ours_note = runner.Contacts, runner.Simulation._note_people
+
+    def timed(spec, oracle: bool):
+        runner.Contacts = NumpyContacts if oracle else ours_contacts
+        runner.Simulation._note_people = note_people if oracle else ours_note
+        try:
+            w0, c0 = time.perf_counter(), time.process_time()
+            run = sim.simulate(spec, "atstar", seed=0)
+            return run, time.perf_counter() - w0, time.process_time() - c0
+        finally:
+            runner.Contacts, runner.Simulation._note_people = ours_contacts, ours_note
+
+    model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+                 platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    print(f"\nthe loop, AT*, seed 0, best of {repeats} (wall and CPU time; the CPU: {model}, {os.cpu_count()} "
+          f"cores; load average {os.getloadavg()[0]:.2f} at the start)")
+    print("x real: simulated seconds per wall second; CPU: per CPU second (the process's, less the load's noise);\n"
+          "bb3a44f: the same with bb3a44f's contact count and tracking frames swapped back in; ratio: of the CPU times")
+    print(f"{'scene':<18}{'cycles':>7}{'x real':>9}{'CPU':>8}{'bb3a44f x real':>16}{'CPU':>8}{'ratio':>8}")
+    eth_totals = np.zeros(5)  # simulated s, best wall, best CPU, the oracle's best wall, best CPU
+    for name, spec in scenes:
+        best = [np.inf] * 4
+        runs = {}
+        for _ in range(repeats):
+            for oracle in (False, True):
+                runs[oracle], wall, cpu = timed(spec, oracle)
+                k = 2 * oracle
+                best[k], best[k + 1] = min(best[k], wall), min(best[k + 1], cpu)
+            assert runs[True].contacts == runs[False].contacts, name  # the same results
+            assert runs[True].truth_frames == runs[False].truth_frames, name
+        mine = runs[False]
+        simulated = mine.metrics["cycles"] * 0.1
+        if name != "moving":
+            eth_totals += np.array([simulated, *best])
+        print(f"{name:<18}{mine.metrics['cycles']:>7}{simulated / best[0]:>8.0f}x{simulated / best[1]:>7.0f}x"
+              f"{simulated / best[2]:>15.0f}x{simulated / best[3]:>7.0f}x{best[3] / best[1]:>7.2f}x")
+    if eth_totals[0]:
+        s, w, c, ow, oc = eth_totals
+        print(f"{'BIWI eth, all':<18}{int(round(s / 0.1)):>7}{s / w:>8.0f}x{s / c:>7.0f}x{s / ow:>15.0f}x"
+              f"{s / oc:>7.0f}x{oc / c:>7.2f}x")
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
+
+
 def grid_casting():
     office = maps.load_map(data.path("office.yaml"))
     angles = sim.Laser().angles
@@ -107,7 +174,14 @@ def claims():
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="moving and static only, no claims")
+    ap.add_argument("--eth", type=int, default=10, help="BIWI eth tracks in the loop's timing (default 10; 0: none)")
+    ap.add_argument("--loop", action="store_true", help="the loop's timing alone (moving and BIWI eth)")
     args = ap.parse_args()
+    if args.eth < 0:
+        raise SystemExit(f"--eth: expected a count >= 0, got {args.eth}")
+    loop_speed(args.eth)
+    if args.loop:
+        return
     names = ["moving", "static"] if args.quick else sorted(sim.SCENARIOS)
     scene_costs(names)
     realtime_table(names)
