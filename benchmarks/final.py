@@ -440,7 +440,7 @@ def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool, bool]) -
     """One scene with one configuration -> one row. Refuses a held-out scene unless ``final``;
     labels the counted contacts (cause, avoidability) when ``label``."""
     from atstar.sim import simulate
-    from atstar.sim.avoidability import label_contacts
+    from atstar.sim.avoidability import cause, label_contacts
 
     task, config, kind, params, final, label = job
     if not final and is_held_out(task):
@@ -453,7 +453,7 @@ def run_task(job: tuple[dict[str, Any], str, str, dict[str, Any], bool, bool]) -
     d = np.hypot(r.log["person_x"] - r.log["robot_x"], r.log["person_y"] - r.log["robot_y"])
     # each counted contact's cause and avoidability (after the timed run; seconds a contact in a dense crowd)
     labels = label_contacts(r) if label else []
-    causes = [lab.cause for lab in labels]
+    causes = [cause(c) for c in r.contacts if not c.appeared]  # (the cause alone is cheap: every configuration)
     return {"family": task["family"], "scenario": task["scenario"], "seed": task["seed"], "config": config,
             "kind": kind, **{k: m[k] for k in METRICS},
             "drove_into": sum(c.person and c.at_fault for c in r.contacts if not c.appeared),
@@ -567,10 +567,11 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
     configs = [c for c in f.planners if any(r["config"] == c for r in rows)]
     n_scenes = len({(r["scenario"], r["seed"]) for r in rows})
     out = [f"### {f.name} ({n_scenes} scenes; {_describe(f)})", ""]
-    out += ["| configuration | runs | with a contact | drove into | contacts: avoidable / not | success | timeouts | "
+    out += ["| configuration | runs | with a contact | drove into | contacts: drove into / struck stopped / struck "
+            "driving | avoidable / not | success | timeouts | "
             "path vs A\\* | " + " | ".join(LABEL[m] for m in PRIMARY + ("omega_limit_s", "stalled_s", "min_gap_people_m",
                                                                        "following_zone_ratio")) + " |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|" + "---:|" * 8]
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|" + "---:|" * 8]
     for c in configs:
         rs = [r for r in rows if r["config"] == c]
         n = len(rs)
@@ -580,7 +581,8 @@ def family_section(f: Family, rows: list[dict[str, Any]], rec: str, ties: dict[s
         out.append(f"| {c}{' (recommended)' if c == rec else ''} | {n} | "
                    f"{rate(sum((r['collisions'] or 0) > 0 for r in rs), n)} | "
                    f"{rate(sum((r['drove_into'] or 0) > 0 for r in rs), n)} | "
-                   f"{_labels(rs)} | "
+                   f"{int(sum(r['drove_into'] or 0 for r in rs))} / {int(sum(r['struck_stopped'] or 0 for r in rs))} / "
+                   f"{int(sum(r['struck_driving'] or 0 for r in rs))} | {_labels(rs)} | "
                    f"{rate(sum(r['success'] for r in rs), n)} | "
                    f"{sum(r['timeout'] for r in rs)} | {'-' if p is None else f'{100 * p:+.1f} %'} | "
                    + " | ".join(cells) + " |")
