@@ -23,7 +23,7 @@ _POSITIVE = (
 )
 _NONNEGATIVE = ("look_distance", "safety_margin", "person_clear", "gate_growth", "clearance", "heading_threshold_deg",
                 "check_margin", "people_margin", "people_time", "reaction_time", "stop_margin", "slowdown_margin",
-                "time_before_collision", "wait_time", "people_spread")
+                "time_before_collision", "wait_time", "people_spread", "yield_horizon", "yield_margin")
 _ANGLES = ("turn_start_deg", "turn_stop_deg", "max_heading_error_deg", "face_start_deg")
 #: The safety layer's checks (docs/algorithm.md §11): "rollout" (the command held over the horizon on its
 #: arc, against the points and the people at their predicted positions), "velocity_obstacle" (straight-line
@@ -126,6 +126,12 @@ class FollowerConfig:
     ``backoff_speed`` into space a laser sees behind it or that it drove
     through within ``memory`` s, or side-steps); a person seen beyond
     ``face_start_deg`` (behind or beside) is turned to in place.
+
+    Out of the way (`atstar.follow.yielding`, docs/contacts.md): when another person's
+    constant-velocity prediction would come within ``yield_margin`` m of the robot standing where it
+    is within ``yield_horizon`` s, and the desired command does not keep that clear either, the
+    motion within the limits that keeps the widest gap over that horizon is taken instead
+    (``yield_horizon`` 0: off).
     """
 
     window_cells: int = 50
@@ -187,6 +193,8 @@ class FollowerConfig:
     recovery_time: float = 1.5
     backoff_speed: float = 0.25
     face_start_deg: float = 90.0
+    yield_horizon: float = 3.0
+    yield_margin: float = 0.15
     footprint: Footprint | None = None
 
     def __post_init__(self) -> None:

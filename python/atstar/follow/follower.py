@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Union
 
 import numpy as np
@@ -22,6 +22,7 @@ from .perception import Perception
 from .safety import PredictedPeople, Safety, SafetyResult
 from .scan import Scan, as_scans, read_scans
 from .tracker import Estimate, People, Tracker
+from .yielding import Yield
 
 __all__ = ["PLANNERS", "Command", "Follower", "make_planner"]
 
@@ -186,6 +187,7 @@ class Follower:
         self.tracker = Tracker(self.config)
         self.controller = Controller(self.config)
         self.safety = Safety(self.config)
+        self.yielding = Yield(self.config, self.safety.footprint)
         self._mounts = self.config.mounts
         self._rear_key: tuple[tuple[float, float, int], ...] = ()
         self._rear: list[npt.NDArray[np.intp]] = []  # per laser, its beams in the rear sector
@@ -319,8 +321,13 @@ class Follower:
         # after a halt the command starts from standstill over one cycle, not over the time stood
         ramp = min(dt, self._period) if self._halted and self._period is not None else dt
         self._halted, self._period = False, ramp
-        safe = self.safety.step((v_d, w_d), self._command, view.points, people, ramp,
-                                -cfg.backoff_speed if may_reverse else 0.0)
+        v_min = -cfg.backoff_speed if may_reverse else 0.0
+        escape = self.yielding.step((v_d, w_d), self._command, view.points, people, v_min)
+        if escape is not None:  # out of a walker's way, before they are within reach; checked as any command is
+            v_d, w_d = escape.v, escape.omega
+        safe = self.safety.step((v_d, w_d), self._command, view.points, people, ramp, v_min)
+        if escape is not None:
+            safe = replace(safe, escape=escape.kind)
         v, omega = safe.v, safe.omega
         if safe.action == "emergency":
             state = "emergency_stop"

@@ -86,7 +86,8 @@ class SafetyResult:
     candidates checked (the desired command, then the window's targets cheapest
     first up to the first safe one; all of them when none is); ``action``: the monitor's (one of `ACTIONS`);
     ``time_to_collision``: of the command the monitor was given (s; inf: none
-    within the horizon).
+    within the horizon); ``escape``: the motion the yield stage took out of a walker's way (one
+    of `atstar.follow.yielding.ESCAPES`), "" when it did not act (the desired command was the controller's).
     """
 
     v: float
@@ -96,6 +97,7 @@ class SafetyResult:
     evaluated: int
     action: str
     time_to_collision: float
+    escape: str = ""
 
 
 def footprint_of(config: FollowerConfig) -> Footprint:

@@ -120,6 +120,8 @@ FOLLOWER_DESCRIPTIONS = {
     "recovery_time": "recovery lasts this long (s)",
     "backoff_speed": "recovery: backing-off speed (m/s)",
     "face_start_deg": "a person seen beyond this bearing is turned to in place (deg)",
+    "yield_horizon": "out of the way: a walker who would reach the robot standing within this time is escaped (s; 0: off)",
+    "yield_margin": "out of the way: the gap to a walker that counts as reached (m)",
 }
 
 #: The follower fields that are not single parameters: the mounts come from laser_poses, the footprint

@@ -401,7 +401,7 @@ _MOTION_KEPT = 50
 _LOG_KEYS = ("t", "robot_x", "robot_y", "robot_theta", "person_x", "person_y", "target_x", "target_y",
              "goal_row", "goal_col", "desired_heading", "window_heading", "v", "omega", "planner_ms", "clearance",
              "people_gap", "branch", "state", "target_seen", "thinned", "sensor_faults", "safety", "target_id",
-             "safety_changed", "ttc", "v_applied", "omega_applied")
+             "safety_changed", "ttc", "escape", "v_applied", "omega_applied")
 
 
 @dataclass(frozen=True)
@@ -423,7 +423,8 @@ class Cycle:
     stands without a step (a zero command): ``state`` "stale" or "error",
     ``reason`` why. ``safety_changed``: the safety layer changed the command
     (the check did not pass the desired one, or the monitor acted); ``ttc``:
-    the monitor's time before collision of the command it was given (s).
+    the monitor's time before collision of the command it was given (s); ``escape``: the motion
+    the yield stage took out of a walker's way (`atstar.follow.yielding.ESCAPES`), "" when none.
     """
 
     v: float
@@ -446,6 +447,7 @@ class Cycle:
     inputs: dict[str, Any] = field(default_factory=dict)
     safety_changed: bool = False
     ttc: float = math.inf
+    escape: str = ""
 
     @classmethod
     def of(cls, cmd: Any, prev_heading: float | None = None, *, stamp_ns: int | None = None,
@@ -459,7 +461,8 @@ class Cycle:
                    plan is not None and plan.skeleton is not None,
                    "none" if cmd.safety is None else cmd.safety.action, cmd, prev_heading,
                    -1 if cmd.estimate is None else getattr(cmd.estimate, "id", -1), stamp_ns, None,
-                   {} if inputs is None else inputs, *cls.safety_of(cmd))
+                   {} if inputs is None else inputs, *cls.safety_of(cmd),
+                   "" if cmd.safety is None else cmd.safety.escape)
 
     @staticmethod
     def safety_of(cmd: Any) -> tuple[bool, float]:
@@ -580,7 +583,8 @@ class Simulation:
                           goal[0] if goal else -1, goal[1] if goal else -1, cycle.desired_heading,
                           cycle.window_heading, cycle.v, cycle.omega, cycle.planner_ms, clearance,
                           people_gap, cycle.branch, cycle.state, cycle.seen, cycle.thinned,
-                          self.sensors.faults, cycle.safety, cycle.target_id, cycle.safety_changed, cycle.ttc)
+                          self.sensors.faults, cycle.safety, cycle.target_id, cycle.safety_changed, cycle.ttc,
+                          cycle.escape)
                          + self._apply(cycle))
         cmd = cycle.command
         self._note_people(x, y, theta, cmd)
