@@ -124,3 +124,20 @@ def test_yield_config_is_checked():
         FollowerConfig(yield_horizon=-1.0)
     with pytest.raises(ValueError, match="yield_margin"):
         replace(FollowerConfig(), yield_margin=float("nan"))
+
+
+def test_the_followed_person_walking_back_at_the_robot_is_a_threat_too():
+    # the followed person 1.5 m ahead turns round and walks at the waiting robot at 1 m/s; the other
+    # person stands far off: the escape is from the followed person (row 0)
+    t = np.arange(K) * STEP
+    xy = np.zeros((2, K, 2))
+    xy[0] = np.column_stack((1.5 - t, np.zeros(K)))
+    xy[1] = (6.0, 4.0)
+    people = PredictedPeople.of(xy, 0.3, [True, False], STEP)
+    y = _yield()
+    esc = y.step((0.0, 0.0), (0.0, 0.0), np.zeros((0, 2)), people, v_min=-0.25)
+    assert esc is not None and esc.threats == (0,)
+    assert esc.gap > esc.desired_gap
+    # standing still, the followed person not moving: no threat
+    xy[0] = (1.5, 0.0)
+    assert y.step((0.0, 0.0), (0.0, 0.0), np.zeros((0, 2)), PredictedPeople.of(xy, 0.3, [True, False], STEP)) is None
