@@ -141,3 +141,20 @@ def test_the_followed_person_walking_back_at_the_robot_is_a_threat_too():
     # standing still, the followed person not moving: no threat
     xy[0] = (1.5, 0.0)
     assert y.step((0.0, 0.0), (0.0, 0.0), np.zeros((0, 2)), PredictedPeople.of(xy, 0.3, [True, False], STEP)) is None
+
+
+def test_the_bucketed_point_test_is_the_brute_force_one():
+    from atstar.follow.yielding import _within
+
+    rng = np.random.default_rng(0)
+    limit = 0.3
+    for n in (0, 1, 50, 700):
+        pts = rng.uniform(-5, 5, (n, 2))
+        pts = np.vstack([pts, np.round(pts * 10) / 10])  # points on the cells' edges as well
+        px, py = rng.uniform(-5, 5, 2000), rng.uniform(-5, 5, 2000)
+        px[:len(pts)] = (pts[:, 0] + limit)[:2000]  # positions exactly one limit off a point
+        py[:len(pts)] = pts[:2000, 1]
+        d2 = (px[:, None] - pts[None, :, 0]) ** 2 + (py[:, None] - pts[None, :, 1]) ** 2
+        brute = d2.min(axis=1) < limit * limit if len(pts) else np.zeros(len(px), dtype=bool)
+        assert np.array_equal(_within(px, py, pts, limit), brute)
+        assert brute.any() or not len(pts)

@@ -61,6 +61,39 @@ _V_SAMPLES = 7
 _OMEGA_SAMPLES = 9
 #: Obstacle points farther than the robot can travel over the horizon plus this (m) are not looked at.
 _POINTS_SLACK = 0.5
+#: Offsets of the point cells' keys (cells of a few dm: any scan's points fit many times over).
+_KEY = 1 << 21
+
+
+def _within(px: Array, py: Array, points: Array, limit: float) -> npt.NDArray[np.bool_]:
+    """Whether each position (px[i], py[i]) has an obstacle point closer than ``limit`` (squared
+    distance < limit²): the points bucketed in cells of ``limit``, each position against the points of
+    its cell and the eight around it (a nearer point lies in one of them), not against all."""
+    hit = np.zeros(len(px), dtype=bool)
+    if not len(points) or not len(px):
+        return hit
+    span = 2 * _KEY
+    key = (np.floor(points[:, 0] / limit).astype(np.int64) + _KEY) * span \
+        + np.floor(points[:, 1] / limit).astype(np.int64) + _KEY
+    order = np.argsort(key, kind="stable")
+    skey, sx, sy = key[order], points[order, 0], points[order, 1]
+    qx = np.floor(px / limit).astype(np.int64) + _KEY
+    qy = np.floor(py / limit).astype(np.int64) + _KEY
+    lim2 = limit * limit
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            k = (qx + dx) * span + qy + dy
+            lo = np.searchsorted(skey, k, "left")
+            cnt = np.searchsorted(skey, k, "right") - lo
+            nz = np.flatnonzero(cnt)
+            if not len(nz):
+                continue
+            c = cnt[nz]
+            rep = np.repeat(nz, c)
+            j = np.repeat(lo[nz] - (np.cumsum(c) - c), c) + np.arange(int(c.sum()))
+            d2 = (px[rep] - sx[j]) ** 2 + (py[rep] - sy[j]) ** 2
+            hit[rep[d2 < lim2]] = True
+    return hit
 
 
 def escape_name(v: float, omega: float) -> str:
@@ -144,19 +177,13 @@ class Yield:
         near = points[np.einsum("ij,ij->i", points, points) < travel * travel] if len(points) else points
         if len(near) or len(bodies):
             limit = self.reach + cfg.check_margin
-            blocked = np.zeros((c, steps), dtype=bool)
-            for k in range(steps):
-                if len(near):
-                    d2 = (xs[:, k, None] - near[None, :, 0]) ** 2 + (ys[:, k, None] - near[None, :, 1]) ** 2
-                    blocked[:, k] = d2.min(axis=1) < limit * limit
-                for bx, by, br in bodies:
-                    blocked[:, k] |= (xs[:, k] - bx) ** 2 + (ys[:, k] - by) ** 2 < (limit + br) ** 2
-            hit = blocked.any(axis=1)
-            if hit.any():
-                for i in np.flatnonzero(hit):
-                    first = int(np.argmax(blocked[i]))
-                    px, py = (xs[i, first - 1], ys[i, first - 1]) if first > 0 else (0.0, 0.0)
-                    xs[i, first:], ys[i, first:] = px, py
+            blocked = _within(xs.ravel(), ys.ravel(), near, limit).reshape(c, steps)
+            for bx, by, br in bodies:
+                blocked |= (xs - bx) ** 2 + (ys - by) ** 2 < (limit + br) ** 2
+            for i in np.flatnonzero(blocked.any(axis=1)):
+                first = int(np.argmax(blocked[i]))
+                px, py = (xs[i, first - 1], ys[i, first - 1]) if first > 0 else (0.0, 0.0)
+                xs[i, first:], ys[i, first:] = px, py
         return xs, ys
 
     def step(self, desired: tuple[float, float], current: tuple[float, float], points: Array,
