@@ -109,12 +109,11 @@ def test_a_pedestrian_faster_than_v_max_from_behind_in_a_corridor_is_not_avoidab
 
 
 def test_causes_of_a_simulated_run_and_bad_arguments() -> None:
-    # a pedestrian walks through the robot, who waits behind a standing person (docs/contacts.md's example),
-    # the loop without its yield stage (with it, the robot gets out of the way: test_yielding)
+    # a pedestrian walks through the robot, who waits behind a standing person (docs/contacts.md's example)
     spec = {"duration": 4.0, "robot": {"x": 0.0, "y": 0.0, "theta": 0.0},
             "person": {"kind": "static", "x": 1.2, "y": 0.0},
             "obstacles": [{"type": "disc", "r": 0.3, "track": [[0.0, 0.0, -4.0], [4.0, 0.0, 4.0]]}]}
-    run = simulate(spec, "atstar", seed=0, config=SimConfig(follower=FollowerConfig(yield_horizon=0.0)))
+    run = simulate(spec, "atstar", seed=0)
     labels = label_contacts(run)
     assert [lab.contact for lab in labels] == [c for c in run.contacts if not c.appeared] and labels
     for lab in labels:

@@ -38,7 +38,7 @@ def _gap_standing(people: PredictedPeople, horizon: float, reach: float) -> floa
 
 
 def _yield(**changes: Any) -> Yield:
-    cfg = FollowerConfig(**changes)
+    cfg = FollowerConfig(**{"yield_horizon": 3.0, **changes})  # the setting measured (the default is off)
     return Yield(cfg, Footprint(cfg.robot_radius))
 
 
@@ -106,16 +106,17 @@ def _mirrored(spec: dict[str, Any]) -> dict[str, Any]:
 
 @pytest.mark.parametrize("spec", [DIAGONAL, _mirrored(DIAGONAL)], ids=["from_the_right", "from_the_left"])
 def test_the_loop_gets_out_of_the_way_where_standing_is_struck(spec):
-    off = SimConfig(follower=FollowerConfig(yield_horizon=0.0))
-    before = simulate(spec, "atstar", seed=0, config=off)
+    before = simulate(spec, "atstar", seed=0)  # the default: the stage off, the loop as it was
+    assert before.config.follower.yield_horizon == 0.0
     labels = label_contacts(before)
     assert labels and labels[0].cause == "struck while stopped"  # the loop without the stage: struck standing
     assert set(before.log["escape"]) == {""}
-    run = simulate(spec, "atstar", seed=0)
+    on = SimConfig(follower=FollowerConfig(yield_horizon=3.0))
+    run = simulate(spec, "atstar", seed=0, config=on)
     assert run.metrics["collisions"] == 0 and run.metrics["success"]
     escapes = [str(e) for e in run.log["escape"] if e]
     assert escapes and set(escapes) <= set(ESCAPES)  # the log says which motion was taken
-    again = simulate(spec, "atstar", seed=0)
+    again = simulate(spec, "atstar", seed=0, config=on)
     assert np.array_equal(run.log["v"], again.log["v"]) and list(run.log["escape"]) == list(again.log["escape"])
 
 

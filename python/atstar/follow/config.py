@@ -131,7 +131,7 @@ class FollowerConfig:
     constant-velocity prediction would come within ``yield_margin`` m of the robot standing where it
     is within ``yield_horizon`` s, and the desired command does not keep that clear either, the
     motion within the limits that keeps the widest gap over that horizon is taken instead
-    (``yield_horizon`` 0: off).
+    (``yield_horizon`` 0, the default: off; 3 s is the setting measured in docs/contacts.md).
     """
 
     window_cells: int = 50
@@ -193,7 +193,7 @@ class FollowerConfig:
     recovery_time: float = 1.5
     backoff_speed: float = 0.25
     face_start_deg: float = 90.0
-    yield_horizon: float = 3.0
+    yield_horizon: float = 0.0
     yield_margin: float = 0.15
     footprint: Footprint | None = None
 

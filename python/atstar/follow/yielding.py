@@ -29,7 +29,9 @@ earlier:
   (and the simulator's log, column ``escape``) says which motion was taken (`ESCAPES`), "" when the
   stage did not act.
 
-``yield_horizon = 0`` turns the stage off (the loop as it was).
+``yield_horizon = 0`` (the default) turns the stage off (the loop as it was); docs/contacts.md gives
+what 3 s does on the recorded crowds and the circle crossing (fewer contacts on the first, more on
+the second: not the default).
 """
 
 from __future__ import annotations

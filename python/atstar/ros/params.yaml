@@ -57,7 +57,7 @@ atstar_follower:
     recovery_time: 1.5
     backoff_speed: 0.25
     face_start_deg: 90.0
-    yield_horizon: 3.0
+    yield_horizon: 0.0
     yield_margin: 0.15
     planner: atstar
     footprint: ''
