@@ -28,7 +28,18 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ..frames import Window
 from .fields import _number
-from .writing import _ADD, _ARROW, _COLOURS, _CUBE_LIST, _CYLINDER, _DELETEALL, _SPHERE, _SPHERE_LIST, _path_points
+from .writing import (
+    _ADD,
+    _ARROW,
+    _COLOURS,
+    _CUBE_LIST,
+    _CYLINDER,
+    _DELETEALL,
+    _SPHERE,
+    _SPHERE_LIST,
+    _command_pair,
+    _path_points,
+)
 
 __all__ = ["NodeOutputs"]
 
@@ -72,13 +83,7 @@ class NodeOutputs:
         """geometry_msgs/Twist (``linear.x`` = v, ``angular.z`` = omega, the rest 0), or TwistStamped in
         ``frame_id`` at ``stamp_ns``, of an [`atstar.Command`][atstar.Command] or a (v, omega) pair:
         `atstar.ros.writing.twist_to_msg()`'s message (and its TypeError / ValueError for a bad one)."""
-        if hasattr(command, "v") and hasattr(command, "omega"):
-            v, omega = command.v, command.omega
-        else:
-            try:
-                v, omega = command
-            except (TypeError, ValueError):
-                raise TypeError(f"command: expected an atstar.Command or (v, omega), got {command!r}") from None
+        v, omega = _command_pair(command)
         v, omega = _finite(v, "command.v"), _finite(omega, "command.omega")
         if stamped:
             msg = self._twist_stamped

@@ -123,17 +123,23 @@ def path_to_msg(path: Any, frame: GridMap | Window, frame_id: str = "base_link",
     return {"header": header, "poses": poses}
 
 
+def _command_pair(command: Any) -> tuple[Any, Any]:
+    """(v, omega) of an [`atstar.Command`][atstar.Command] (anything with ``v`` and ``omega``) or a
+    pair, unchecked; anything else is one TypeError naming ``command``."""
+    if hasattr(command, "v") and hasattr(command, "omega"):
+        return command.v, command.omega
+    try:
+        v, omega = command
+    except (TypeError, ValueError):
+        raise TypeError(f"command: expected an atstar.Command or (v, omega), got {command!r}") from None
+    return v, omega
+
+
 def twist_to_msg(command: Any) -> dict[str, dict[str, float]]:
     """A geometry_msgs/Twist (dict) of a command: an [`atstar.Command`][atstar.Command]
     (anything with ``v`` and ``omega``) or a ``(v, omega)`` pair; ``linear.x``
     = v (m/s), ``angular.z`` = omega (rad/s), the rest 0."""
-    if hasattr(command, "v") and hasattr(command, "omega"):
-        v, omega = command.v, command.omega
-    else:
-        try:
-            v, omega = command
-        except (TypeError, ValueError):
-            raise TypeError(f"command: expected an atstar.Command or (v, omega), got {command!r}") from None
+    v, omega = _command_pair(command)
     return {"linear": {"x": _number(v, "command.v"), "y": 0.0, "z": 0.0},
             "angular": {"x": 0.0, "y": 0.0, "z": _number(omega, "command.omega")}}
 
