@@ -112,28 +112,26 @@ class BearingApart {
   }
 
   bool beyond(double qx, double qy) const {
-    if (fast_) {
-      const double qq = qx * qx + qy * qy;
-      if (qq > 1e-12 && qq < 1e12) {
-        const double n = std::sqrt(pp_ * qq), dot = px_ * qx + py_ * qy;
-        if (dot < apart_ * n) return true;
-        if (dot > close_ * n) return false;
-      }
-    }
-    return std::fabs(difference(qx, qy)) > limit_;
+    const int s = side(qx, qy);
+    return s != 0 ? s > 0 : std::fabs(difference(qx, qy)) > limit_;
   }
 
   /// The opposite question as the atan2 test asks it: |remainder(...)| <= limit (false for NaN).
   bool within(double qx, double qy) const {
-    if (fast_) {
-      const double qq = qx * qx + qy * qy;
-      if (qq > 1e-12 && qq < 1e12) {
-        const double n = std::sqrt(pp_ * qq), dot = px_ * qx + py_ * qy;
-        if (dot < apart_ * n) return false;
-        if (dot > close_ * n) return true;
-      }
-    }
-    return std::fabs(difference(qx, qy)) <= limit_;
+    const int s = side(qx, qy);
+    return s != 0 ? s < 0 : std::fabs(difference(qx, qy)) <= limit_;
+  }
+
+  /// What the cosine decides where it is certain: 1 the bearings are more than the limit apart,
+  /// -1 within it, 0 undecided (near the limit, a tiny or huge vector, NaN: the atan2 test decides).
+  int side(double qx, double qy) const {
+    if (!fast_) return 0;
+    const double qq = qx * qx + qy * qy;
+    if (!(qq > 1e-12 && qq < 1e12)) return 0;
+    const double n = std::sqrt(pp_ * qq), dot = px_ * qx + py_ * qy;
+    if (dot < apart_ * n) return 1;
+    if (dot > close_ * n) return -1;
+    return 0;
   }
 
   /// The atan2 test's bearing difference, remainder(atan2(qy, qx) - atan2(py, px), 2 pi) (the reference).
