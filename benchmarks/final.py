@@ -724,7 +724,7 @@ def report(plan: Plan, commit: str, tuning: dict[str, Any], rec: str, why: str, 
            f"scenes, on {tuning['commit']}): plain A\\* path {tuning['astar_path_m']:.2f} m.", "",
            "| planner | winner | tuning score (°) | qualifies | note |", "|---|---|---:|---|---|"]
     for k, w in tuning["winners"].items():
-        out.append(f"| {k} | " + ("no configuration qualifies | - | - | - |" if w is None else
+        out.append(f"| {k} | " + ("no configuration ran | - | - | - |" if w is None else
                                    f"{tune.fmt(w['params'])} | {w['score']:.2f} | {w['qualifies']} | {w['note']} |"))
     out += ["", f"**Recommended: {rec}** ({why}; the rule of the plan, from the tuning scenes alone).", "",
             "## The families", ""]

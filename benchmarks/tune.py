@@ -268,6 +268,11 @@ class Result:
         return int((self.runs[:, MEASURES.index("collisions_at_fault")] > 0).sum())
 
 
+def qualifies(r: Result, base_path: float) -> bool:
+    """No at-fault collision in any tuning run and a mean path at most PATH_SLACK x plain A*'s."""
+    return r.at_fault_runs == 0 and r.mean("path_length_m") <= PATH_SLACK * base_path
+
+
 def commit() -> str:
     def git(*args: str) -> str:
         return subprocess.run(["git", *args], capture_output=True, text=True, cwd=REPO).stdout.strip()
@@ -306,8 +311,11 @@ class Tuner:
     def best(self, results: list[Result], base_path: float, space: tuple[Param, ...] = ()) -> Result | None:
         """The qualifying configuration of least score; among equal scores the one nearest the
         centre of the first-round ranges (so that a tie is not reported as an edge), then the
-        earlier round."""
-        ok = [r for r in results if r.at_fault_runs == 0 and r.mean("path_length_m") <= PATH_SLACK * base_path]
+        earlier round. When none qualifies, the least-score one without an at-fault run (then of
+        all): a planner is never dropped, its winner is flagged as not qualifying (``qualifies``)
+        and its edges are widened like any other's. None only for no results."""
+        ok = [r for r in results if qualifies(r, base_path)] or [r for r in results if r.at_fault_runs == 0] \
+            or results
         return min(ok, key=lambda r: (round(r.score, 9), off_centre(space, r.params), r.round, fmt(r.params))) \
             if ok else None
 
@@ -361,7 +369,7 @@ def main() -> None:
         best = tuner.best(results, base_path, space)
         note, total = "", args.budget
         if best is None:
-            note = "no configuration qualifies"
+            note = "no configuration ran"
         else:
             edge = edges(space, best.params, args.budget)
             nums = {p.name: p for p in space if isinstance(p, Num)}
@@ -389,6 +397,9 @@ def main() -> None:
                         + ("; now on the edge of a range not widened (one widening per planner): "
                            + ", ".join(f"{n} {s}" for n, s in others.items()) if others else "")
                         + ("; " + "; ".join(at_limit) if at_limit else ""))
+        if best is not None and not qualifies(best, base_path):
+            note = (f"NO configuration qualifies (an at-fault run or a mean path over {PATH_SLACK} x plain A*'s in "
+                    "each): the least-score one, flagged; " + note)
         winners[kind] = (best, note, total)
         tuner.say(f"  -> {kind}: " + (f"{fmt(best.params)}  score {best.score:.2f}  ({note})" if best else note))
     if "atstar" in kinds and winners["atstar"][0] is not None:
@@ -402,9 +413,8 @@ def main() -> None:
     for kind, (best, note, total) in winners.items():
         info = " / ".join(INFORMATION[kind])
         text = f"{fmt(best.params)}  score {best.score:.2f}  jerk {best.mean('angular_jerk_applied_mean'):.2f}  " \
-               f"swings {best.mean('omega_swings'):.2f}" if best else "no configuration qualifies"
-        qualifies = best is not None and best.at_fault_runs == 0 and best.mean("path_length_m") <= PATH_SLACK * base_path
-        flag = "" if qualifies or best is None else "  (does not qualify)"
+               f"swings {best.mean('omega_swings'):.2f}" if best else "no configuration ran"
+        flag = "" if best is None or qualifies(best, base_path) else "  (does not qualify)"
         tuner.say(f"  {kind:<19} {total:3d}  {text}{flag}  [{note}]  uses: {info}")
     tuner.say()
     tuner.say(f"{time.perf_counter() - t0:.0f} s, load {os.getloadavg()[0]:.1f} at the end")
@@ -427,7 +437,7 @@ def winners_json(winners: dict[str, tuple[Result | None, str, int]], base_path: 
         out["winners"][kind] = None if best is None else {
             "params": {k: list(v) if isinstance(v, tuple) else v for k, v in best.params.items()},
             "score": best.score, "round": best.round, "configurations": total, "note": note,
-            "qualifies": bool(best.at_fault_runs == 0 and best.mean("path_length_m") <= PATH_SLACK * base_path),
+            "qualifies": qualifies(best, base_path),
             "means": {k: best.mean(k) for k in MEASURES}}
     return out
 

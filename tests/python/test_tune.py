@@ -55,3 +55,22 @@ def test_edges_and_one_widening_within_the_limits():
 def test_ties_go_to_the_centre_not_to_an_edge():
     p = tune.Num("x", 0.0, 1.0, 0.0, 1.0)
     assert tune.off_centre((p,), {"x": 0.5}) == 0.0 and tune.off_centre((p,), {"x": 0.0}) == 0.5
+
+
+def result(score: float, path: float, at_fault: int = 0, rnd: int = 1) -> tune.Result:
+    import numpy as np
+    row = np.zeros((1, len(tune.MEASURES)))
+    row[0, tune.MEASURES.index("max_heading_change_deg")] = score
+    row[0, tune.MEASURES.index("path_length_m")] = path
+    row[0, tune.MEASURES.index("collisions_at_fault")] = at_fault
+    return tune.Result("vfh", {"x": score}, rnd, row)
+
+
+def test_a_planner_none_of_whose_configurations_qualifies_still_gets_its_best_one_flagged():
+    best = tune.Tuner.best
+    ok, long_, faulty = result(30.0, 10.0), result(20.0, 10.5), result(10.0, 10.0, at_fault=1)
+    assert best(None, [ok, long_, faulty], 10.0) is ok  # a qualifying one wins over lower scores
+    assert best(None, [long_, faulty, result(25.0, 11.0)], 10.0) is long_  # none: least score, no at-fault run
+    assert best(None, [faulty, result(12.0, 10.0, at_fault=2)], 10.0) is faulty  # all at fault: least score
+    assert best(None, [], 10.0) is None
+    assert tune.qualifies(ok, 10.0) and not tune.qualifies(long_, 10.0) and not tune.qualifies(faulty, 10.0)
