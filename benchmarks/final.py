@@ -625,8 +625,7 @@ def _describe(f: Family) -> str:
     if f.kind == "circle":
         return (f"circle crossing, {f.humans} humans, {f.setting}, {f.model}, indices "
                 f"{f.indices[0]}-{f.indices[1]}")
-    return f"`{f.file}.txt`, every track of 10 s or more (a rehearsal: the first few)" + (
-        f", {f.boxes} boxes" if f.kind == "mixed" else "")
+    return f"`{f.file}.txt`, every track of 10 s or more" + (f", {f.boxes} boxes" if f.kind == "mixed" else "")
 
 
 def target_check(plan: Plan, fams: dict[str, Family], rows: dict[str, list[dict]], rec: str) -> list[str]:
