@@ -492,20 +492,11 @@ def run_family(jobs: list[tuple[Any, ...]], path: Path, workers: int, say: Calla
 
 
 def read_rows(path: Path) -> list[dict[str, Any]]:
+    """A family's CSV, typed (`atstar.sweep.typed_row`), in the order written."""
+    from atstar.sweep import typed_row
+
     with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    out = []
-    for r in rows:
-        row: dict[str, Any] = {}
-        for k, v in r.items():
-            if k in ("family", "scenario", "config", "kind"):
-                row[k] = v
-            elif k in ("success", "timeout"):
-                row[k] = v == "True"
-            else:
-                row[k] = None if v in ("", "None") else float(v)
-        out.append(row)
-    return out
+        return [typed_row(r, ("family", "scenario", "config", "kind")) for r in csv.DictReader(fh)]
 
 
 # --------------------------------------------------------------------------------- statistics

@@ -327,23 +327,28 @@ def _on_dask(todo: Iterator[dict[str, Any]], duration: float, dask: str | None, 
             c.close()
 
 
+def typed_row(raw: dict[str, str], text: tuple[str, ...], ints: tuple[str, ...] = ()) -> dict[str, Any]:
+    """A row of a results CSV (as csv.DictReader gives it) typed: the ``text`` columns as they are,
+    ``ints`` as int, ``success`` and ``timeout`` as bool, every other column a float; an empty or
+    "None" value of a bool or float column is None."""
+    row: dict[str, Any] = {}
+    for k, v in raw.items():
+        if k in text:
+            row[k] = v
+        elif k in ints:
+            row[k] = int(v)
+        elif k in ("success", "timeout"):
+            row[k] = None if v in ("", "None") else v == "True"
+        else:
+            row[k] = None if v in ("", "None") else float(v)
+    return row
+
+
 def read_rows(path: str) -> list[dict[str, Any]]:
     """Rows of a sweep CSV, typed, sorted by task."""
     with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    out = []
-    for r in rows:
-        row: dict[str, Any] = {}
-        for k, v in r.items():
-            if k in ("family", "scenario", "planner", "end_reason", "dgamma_hist"):
-                row[k] = v
-            elif k in ("task", "seed"):
-                row[k] = int(v)
-            elif k in ("success", "timeout"):
-                row[k] = None if v in ("", "None") else v == "True"
-            else:
-                row[k] = None if v in ("", "None") else float(v)
-        out.append(row)
+        out = [typed_row(r, ("family", "scenario", "planner", "end_reason", "dgamma_hist"), ("task", "seed"))
+               for r in csv.DictReader(fh)]
     return sorted(out, key=lambda r: r["task"])
 
 

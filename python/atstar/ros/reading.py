@@ -207,11 +207,17 @@ def check_scan(msg: Any, name: str = "scan") -> Scan:
     NaN, +-inf and 0.0 in ``ranges`` are readings (REP-117) and pass; a NaN
     or out-of-range stamp, angle, increment or range limit is a ValueError.
     """
+    return _scan_with_stamp(msg, name)[0]
+
+
+def _scan_with_stamp(msg: Any, name: str = "scan") -> tuple[Scan, int]:
+    """`check_scan()` and `stamp_ns()` together: an rclpy message by attribute when every check plainly
+    passes (`_scan_fast()`), anything else field by field, each check naming what is wrong."""
     if _is_rclpy(msg):
         fast = _scan_fast(msg)
         if fast is not None:
-            return fast[0]
-    stamp_ns(msg, f"{name}.header")
+            return fast
+    t = stamp_ns(msg, f"{name}.header")
     for key in ("angle_min", "angle_increment", "range_min"):
         _number(_field(msg, key), f"{name}.{key}")
     range_max = _field(msg, "range_max")
@@ -223,7 +229,7 @@ def check_scan(msg: Any, name: str = "scan") -> Scan:
     if n and abs(increment) * (n - 1) > 2 * math.pi + 1e-6:
         raise ValueError(f"{name}: {n} beams of {increment!r} rad span more than a full turn")
     try:
-        return as_scan(msg)
+        return as_scan(msg), t
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name}: {exc}") from None
 
@@ -245,15 +251,6 @@ def _scan_fast(msg: Any) -> tuple[Scan, int] | None:
             and high > low and n and abs(inc) * (n - 1) <= 2 * math.pi + 1e-6):
         return None
     return Scan.checked(np.frombuffer(ranges, dtype=np.float32).astype(np.float64), a0, inc, low, high), t
-
-
-def _scan_with_stamp(msg: Any, name: str = "scan") -> tuple[Scan, int]:
-    """`check_scan()` and `stamp_ns()` together (an rclpy message's stamp read once)."""
-    if _is_rclpy(msg):
-        fast = _scan_fast(msg)
-        if fast is not None:
-            return fast
-    return check_scan(msg, name), stamp_ns(msg, f"{name}.header")
 
 
 def check_imu(msg: Any, name: str = "imu") -> float:
@@ -307,11 +304,17 @@ def check_odometry(msg: Any, name: str = "odom") -> tuple[float, float, float]:
     """(x, y, yaw) of a nav_msgs/Odometry, after checking its header, pose and twist (finite) and
     its position (within `MAX_POSITION_M` of the origin: two finite poses whose difference
     overflows, x = 1e308 then -1e308, would make a step fail)."""
+    return _odometry_with_stamp(msg, name)[0]
+
+
+def _odometry_with_stamp(msg: Any, name: str = "odom") -> tuple[tuple[float, float, float], int]:
+    """`check_odometry()` and `stamp_ns()` together: an rclpy message by attribute when every check
+    plainly passes (`_odometry_fast()`), anything else field by field, each check naming what is wrong."""
     if _is_rclpy(msg):
         fast = _odometry_fast(msg)
         if fast is not None:
-            return fast[0]
-    stamp_ns(msg, f"{name}.header")
+            return fast
+    t = stamp_ns(msg, f"{name}.header")
     q = _field(msg, "pose.pose.orientation")
     if q is _MISSING:
         raise TypeError(f"{name}: expected nav_msgs/Odometry (pose.pose), got {type(msg).__name__}")
@@ -328,7 +331,7 @@ def check_odometry(msg: Any, name: str = "odom") -> tuple[float, float, float]:
                 v = _field(twist, f"{part}.{k}")
                 if v is not _MISSING:
                     _number(v, f"{name}.twist.twist.{part}.{k}")
-    return pose
+    return pose, t
 
 
 def _odometry_fast(msg: Any) -> tuple[tuple[float, float, float], int] | None:
@@ -350,15 +353,6 @@ def _odometry_fast(msg: Any) -> tuple[tuple[float, float, float], int] | None:
                            and abs(x) <= MAX_POSITION_M and abs(y) <= MAX_POSITION_M):
         return None
     return (x, y, yaw), t
-
-
-def _odometry_with_stamp(msg: Any, name: str = "odom") -> tuple[tuple[float, float, float], int]:
-    """`check_odometry()` and `stamp_ns()` together (an rclpy message's stamp read once)."""
-    if _is_rclpy(msg):
-        fast = _odometry_fast(msg)
-        if fast is not None:
-            return fast
-    return check_odometry(msg, name), stamp_ns(msg, f"{name}.header")
 
 
 # ---------------------------------------------------------------------------

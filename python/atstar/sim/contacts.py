@@ -101,8 +101,8 @@ def _pieces(robot: Array, bodies: Array, reach: Array) -> tuple[Array, Array]:
     """`_closest()` over every piece of the robot's path ``robot`` ((S + 1, 2): the pieces' ends)
     against every body of ``bodies`` ((S + 1, k, 2): each at the same instants), within ``reach``
     (k,) of each: the least distances and the onsets, (S, k) each. In C++
-    (``atstar._core.closest_approach``), the same arithmetic as `_closest()`, which stays as the
-    tests' oracle."""
+    (``atstar._core.closest_approach``), the same arithmetic as `_closest()`, which the avoidability
+    search (its broadcast shapes) and the tests' oracle still use."""
     out: tuple[Array, Array] = _core.closest_approach(np.ascontiguousarray(robot, dtype=np.float64),
                                                       np.ascontiguousarray(bodies, dtype=np.float64).reshape(-1, 2),
                                                       np.ascontiguousarray(reach, dtype=np.float64))

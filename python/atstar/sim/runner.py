@@ -670,9 +670,10 @@ class Simulation:
         if tracked:
             ids = np.concatenate([noted[i][6][0] for i in tracked])
             pts = np.concatenate([noted[i][6][1] for i in tracked]).reshape(-1, 2)
-            owner = np.repeat(tracked, [len(noted[i][6][0]) for i in tracked])
-            c, s = (np.array([f(float(noted[i][2])) for i in tracked], dtype=np.float64) for f in (math.cos, math.sin))
-            c, s = np.repeat(c, [len(noted[i][6][0]) for i in tracked]), np.repeat(s, [len(noted[i][6][0]) for i in tracked])
+            counts = [len(noted[i][6][0]) for i in tracked]  # each tracked cycle's confirmed tracks
+            owner = np.repeat(tracked, counts)
+            c, s = (np.repeat(np.array([f(float(noted[i][2])) for i in tracked], dtype=np.float64), counts)
+                    for f in (math.cos, math.sin))
             wx = x[owner] + c * pts[:, 0] - s * pts[:, 1]  # robot_to_world's arithmetic
             wy = y[owner] + s * pts[:, 0] + c * pts[:, 1]
             for i, t, a, b in zip(owner.tolist(), ids.tolist(), wx.tolist(), wy.tolist()):

@@ -45,25 +45,6 @@ class RadiusTest {
   double r_, lo_, hi_;
 };
 
-// The smallest std::hypot(x, y) over points, computing std::hypot only for
-// points whose squared distance could beat the current minimum.
-class NearestDistance {
- public:
-  void add(double x, double y) {
-    const double q = x * x + y * y;
-    if (!(q <= bound_) && !std::isnan(q)) return;  // farther than the nearest so far, for certain
-    const double d = std::hypot(x, y);
-    if (d < best_) {
-      best_ = d;
-      bound_ = d > 1e-100 && d < 1e100 ? d * d * (1.0 + 1e-12) : HUGE_VAL;
-    }
-  }
-  double value() const { return best_; }
-
- private:
-  double best_ = HUGE_VAL, bound_ = HUGE_VAL;
-};
-
 // A running nearest distance: farther(x, y) is true only when std::hypot(x, y) > the distance last
 // set, for certain (its square beyond the set distance's square by more than their rounding); false
 // otherwise (std::hypot must say). Nothing set: never farther.
@@ -74,6 +55,25 @@ class NearerThan {
 
  private:
   double bound_ = HUGE_VAL;
+};
+
+// The smallest std::hypot(x, y) over points, computing std::hypot only for
+// points whose squared distance could beat the current minimum.
+class NearestDistance {
+ public:
+  void add(double x, double y) {
+    if (nearer_.farther(x, y)) return;  // farther than the nearest so far, for certain
+    const double d = std::hypot(x, y);
+    if (d < best_) {
+      best_ = d;
+      nearer_.set(d);
+    }
+  }
+  double value() const { return best_; }
+
+ private:
+  double best_ = HUGE_VAL;
+  NearerThan nearer_;
 };
 
 // std::hypot(ax, ay) > std::hypot(bx, by), decided from the squared sums wherever they differ by
